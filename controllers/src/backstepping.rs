@@ -1,0 +1,121 @@
+use serde::{Deserialize, Serialize};
+use wmr_core::error::{positive, ConfigError};
+use wmr_core::{KinematicInput, KinematicLaw, KinematicOutput, PoseError, Vec2, VelocityCommand};
+
+/// The backstepping kinematic law of eq 7 (Kanayama et al.):
+///
+/// ```text
+/// v_c = v_r cos e3 + k1 e1
+/// w_c = w_r + k2 v_r e2 + k3 v_r sin e3
+/// ```
+///
+/// with its derivative in closed form, using the MEASURED `(v, w)` in the error dynamics of
+/// eq 6: `e1' = -v + w e2 + v_r cos e3`, `e2' = -w e1 + v_r sin e3`, `e3' = w_r - w`,
+/// `v_c' = v_r' cos e3 - v_r sin(e3) e3' + k1 e1'`,
+/// `w_c' = w_r' + k2 (v_r' e2 + v_r e2') + k3 (v_r' sin e3 + v_r cos(e3) e3')`.
+///
+/// Channel `L1` is the Lyapunov function of eq 28, `(e1^2 + e2^2)/2 + (1 - cos e3)/k2`, whose
+/// derivative is `-k1 e1^2 - (k3/k2) v_r sin^2 e3 <= 0` (eq 30) when `nu = nu_c`, `v_r >= 0`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Backstepping {
+    /// Gain on the longitudinal error `e1` (1/s), > 0.
+    pub k1: f64,
+    /// Gain on the lateral error `e2` (1/m^2), > 0.
+    pub k2: f64,
+    /// Gain on the heading error `e3` (1/m), > 0.
+    pub k3: f64,
+}
+
+impl Default for Backstepping {
+    /// The paper's gains (section 4, pinned by MODEL.md): k1 = 10, k2 = 25, k3 = 10.
+    fn default() -> Self {
+        Self {
+            k1: 10.0,
+            k2: 25.0,
+            k3: 10.0,
+        }
+    }
+}
+
+impl Backstepping {
+    /// `L1` of eq 28.
+    pub fn lyapunov(&self, e: &PoseError) -> f64 {
+        0.5 * (e.e1 * e.e1 + e.e2 * e.e2) + (1.0 - e.e3.cos()) / self.k2
+    }
+}
+
+#[typetag::serde(name = "backstepping")]
+impl KinematicLaw for Backstepping {
+    #[inline]
+    fn command(&mut self, input: &KinematicInput) -> KinematicOutput {
+        let PoseError { e1, e2, e3 } = input.error;
+        let (k1, k2, k3) = (self.k1, self.k2, self.k3);
+        let r = input.reference;
+        let (vr, wr) = (r.nu[0], r.nu[1]);
+        let (vr_dot, wr_dot) = (r.nu_dot[0], r.nu_dot[1]);
+        let (v, w) = (input.nu[0], input.nu[1]);
+        let (s3, c3) = e3.sin_cos();
+        let e1_dot = -v + w * e2 + vr * c3;
+        let e2_dot = -w * e1 + vr * s3;
+        let e3_dot = wr - w;
+        let nu_c = Vec2::new(vr * c3 + k1 * e1, wr + k2 * vr * e2 + k3 * vr * s3);
+        let nu_c_dot = Vec2::new(
+            vr_dot * c3 - vr * s3 * e3_dot + k1 * e1_dot,
+            wr_dot + k2 * (vr_dot * e2 + vr * e2_dot) + k3 * (vr_dot * s3 + vr * c3 * e3_dot),
+        );
+        let mut out = KinematicOutput {
+            command: VelocityCommand { nu_c, nu_c_dot },
+            ..Default::default()
+        };
+        out.channels[0] = 0.5 * (e1 * e1 + e2 * e2) + (1.0 - c3) / k2;
+        out
+    }
+
+    fn channels(&self) -> &'static [&'static str] {
+        &["L1"]
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
+        positive("k1", self.k1, "the gain k1 of eq 7")?;
+        positive("k2", self.k2, "the gain k2 of eq 7")?;
+        positive("k3", self.k3, "the gain k3 of eq 7")?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wmr_core::{Pose, RefSample};
+
+    #[test]
+    fn zero_error_commands_the_reference() {
+        let r = RefSample {
+            pose: Pose::new(1.0, 2.0, 0.3),
+            nu: Vec2::new(0.4, 0.1),
+            nu_dot: Vec2::new(0.01, -0.02),
+        };
+        let input = KinematicInput {
+            t: 0.0,
+            pose: r.pose,
+            nu: r.nu,
+            reference: &r,
+            error: PoseError::default(),
+        };
+        let out = Backstepping::default().command(&input);
+        assert_eq!(out.command.nu_c, r.nu);
+        // With nu = nu_r and zero error, the error stays zero, so nu_c' = nu_r'.
+        assert!((out.command.nu_c_dot - r.nu_dot).norm() < 1e-15);
+        assert_eq!(out.channels[0], 0.0);
+    }
+
+    #[test]
+    fn gains_must_be_positive() {
+        let law = Backstepping {
+            k2: 0.0,
+            ..Default::default()
+        };
+        assert_eq!(law.validate().unwrap_err().field, "k2");
+    }
+}

@@ -1,0 +1,127 @@
+//! The PI sliding surface of eq 14 and the torque structure shared by SMDC and ASMDC
+//! (eqs 17-25): `s = e_c + beta z`, `z = int e_c`, `tau = E0^-1 [nu_c' + beta e_c + G o(s)]`.
+
+use nalgebra::Matrix2;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::FRAC_2_PI;
+use wmr_core::dynamic::require_nominal;
+use wmr_core::error::{positive_each, ConfigError};
+use wmr_core::{DynamicInput, Setup, Vec2};
+
+/// `sgn(x)`: 1, -1, or 0 at 0 (unlike `f64::signum`, which gives 1 at +0).
+#[inline]
+pub fn sgn(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// The boundary-layer switching function of eq 23: `o(s, eps) = (2/pi) atan(s / eps)`.
+#[inline]
+pub fn atan_switch(s: f64, eps: f64) -> f64 {
+    FRAC_2_PI * (s / eps).atan()
+}
+
+/// The switching function `o(s)` of a sliding law.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Switching {
+    /// `sgn(s)` (eq 22): exact sliding, chattering under sampling.
+    Sgn,
+    /// `(2/pi) atan(s / eps)` (eq 23), with a boundary-layer width per channel.
+    Atan { eps: [f64; 2] },
+}
+
+impl Switching {
+    #[inline]
+    pub fn apply(&self, s: &Vec2) -> Vec2 {
+        match self {
+            Switching::Sgn => Vec2::new(sgn(s[0]), sgn(s[1])),
+            Switching::Atan { eps } => {
+                Vec2::new(atan_switch(s[0], eps[0]), atan_switch(s[1], eps[1]))
+            }
+        }
+    }
+
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        match self {
+            Switching::Sgn => Ok(()),
+            Switching::Atan { eps } => {
+                positive_each("eps", eps, "the boundary-layer width eps of eq 23")
+            }
+        }
+    }
+}
+
+/// The run-time part of a sliding law: `E0^-1`, the control period and the integral `z`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Surface {
+    e0_inv: Matrix2<f64>,
+    h: f64,
+    /// `z = int e_c dt`, advanced by forward Euler.
+    z: Vec2,
+}
+
+impl Default for Surface {
+    fn default() -> Self {
+        Self {
+            e0_inv: Matrix2::zeros(),
+            h: 0.0,
+            z: Vec2::zeros(),
+        }
+    }
+}
+
+/// One sample of the surface: `e_c = nu_c - nu` (eq 12) and `s = e_c + beta z` (eq 14).
+pub(crate) struct Sliding {
+    pub e_c: Vec2,
+    pub s: Vec2,
+}
+
+impl Surface {
+    pub fn prepare(&mut self, setup: &Setup, law: &str) -> Result<(), ConfigError> {
+        self.e0_inv = require_nominal(setup, law)?.e_inv;
+        self.h = setup.control_period;
+        self.z = Vec2::zeros();
+        Ok(())
+    }
+
+    pub fn reset(&mut self) {
+        self.z = Vec2::zeros();
+    }
+
+    #[inline]
+    pub fn sliding(&self, beta: f64, input: &DynamicInput) -> Sliding {
+        let e_c = input.command.nu_c - input.nu;
+        Sliding {
+            e_c,
+            s: e_c + self.z * beta,
+        }
+    }
+
+    /// `tau = E0^-1 [nu_c' + beta e_c + g_o]` with `g_o = G o(s)` (eqs 22, 23, 25).
+    #[inline]
+    pub fn torque(&self, beta: f64, input: &DynamicInput, e_c: &Vec2, g_o: &Vec2) -> Vec2 {
+        self.e0_inv * (input.command.nu_c_dot + e_c * beta + g_o)
+    }
+
+    /// `z += h e_c`.
+    #[inline]
+    pub fn advance(&mut self, e_c: &Vec2) {
+        self.z += e_c * self.h;
+    }
+
+    /// The control period `h` (s).
+    pub fn period(&self) -> f64 {
+        self.h
+    }
+}
+
+/// A sliding surface gain `beta` must be positive (eq 14).
+pub(crate) fn validate_beta(beta: f64) -> Result<(), ConfigError> {
+    wmr_core::error::positive("beta", beta, "the sliding-surface gain beta of eq 14").map(|_| ())
+}

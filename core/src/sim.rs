@@ -1,0 +1,335 @@
+//! The sampled-control simulator of MODEL.md and the observers it feeds.
+//!
+//! At each sample `t_k = k h` (`h = control_every * dt`, `k = 0..N`) the controller reads the
+//! state, the kinematic law computes `nu_c, nu_c'`, the dynamic law computes `u_k` and advances
+//! its own state by forward Euler; observers see the sample; then `u_k` is held while the plant
+//! takes `control_every` classic RK4 steps of `dt`, with disturbances evaluated at every stage.
+
+use crate::disturbance::Disturbance;
+use crate::dynamic::{DynamicInput, DynamicLaw, Setup};
+use crate::error::{positive, ConfigError, SimError};
+use crate::kinematic::{KinematicInput, KinematicLaw, VelocityCommand};
+use crate::plant::{rk4_step, InputKind, Plant, PlantState};
+use crate::reference::{RefSample, Reference};
+use crate::types::{Channels, PoseError, Vec2, MAX_CHANNELS};
+use serde::{Deserialize, Serialize};
+
+/// Time stepping and stop conditions of a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimSettings {
+    /// Final time (s).
+    pub t_end: f64,
+    /// Integration step of the plant (s).
+    pub dt: f64,
+    /// Controller period as a whole number of integration steps (1: the paper's 1 ms).
+    #[serde(default = "one")]
+    pub control_every: u32,
+    /// A run whose position error exceeds this (m) stops as diverged.
+    #[serde(default = "default_max_position_error")]
+    pub max_position_error: f64,
+}
+
+fn one() -> u32 {
+    1
+}
+
+fn default_max_position_error() -> f64 {
+    100.0
+}
+
+/// The largest trace a run may ask for, in samples (about 2.4 GB of a 20-column trace).
+pub const MAX_SAMPLES: u64 = 15_000_000;
+
+impl SimSettings {
+    /// Controller period `h = control_every * dt` (s).
+    pub fn control_period(&self) -> f64 {
+        self.control_every as f64 * self.dt
+    }
+
+    /// Number of control periods `N`; the run has `N + 1` samples, `k = 0..N`.
+    pub fn periods(&self) -> u64 {
+        (self.t_end / self.control_period()).round() as u64
+    }
+
+    /// Checks the settings; the error names the field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        positive("t_end", self.t_end, "the final time")?;
+        positive("dt", self.dt, "the integration step")?;
+        positive(
+            "max_position_error",
+            self.max_position_error,
+            "the divergence bound",
+        )?;
+        if self.control_every == 0 {
+            return Err(ConfigError::new(
+                "control_every",
+                "must be a whole number >= 1",
+            ));
+        }
+        let h = self.control_period();
+        let n = self.t_end / h;
+        if (n - n.round()).abs() > 1e-6 * n.max(1.0) {
+            return Err(ConfigError::new(
+                "t_end",
+                format!(
+                    "t_end = {} is not a whole number of control periods ({h} s); \
+                     make it a multiple of control_every * dt",
+                    self.t_end
+                ),
+            ));
+        }
+        if n.round() as u64 + 1 > MAX_SAMPLES {
+            return Err(ConfigError::new(
+                "t_end",
+                format!(
+                    "t_end / (control_every * dt) gives {} samples, more than the {MAX_SAMPLES} a \
+                     trace may hold; shorten t_end or lengthen the control period",
+                    n.round() as u64 + 1
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// What observers are told before the first sample.
+#[derive(Clone, Debug)]
+pub struct RunInfo {
+    /// Number of samples the run will have if it completes, `N + 1`.
+    pub samples: usize,
+    /// Controller period `h` (s).
+    pub control_period: f64,
+    /// What the plant input means (names its trace columns).
+    pub input: InputKind,
+    /// Diagnostic channel names: the dynamic law's, then the kinematic law's.
+    pub channels: Vec<&'static str>,
+}
+
+/// Everything known at one sample `t_k`.
+#[derive(Clone, Copy, Debug)]
+pub struct Sample {
+    pub k: u64,
+    pub t: f64,
+    /// The (true) plant state at `t_k`.
+    pub state: PlantState,
+    pub reference: RefSample,
+    pub error: PoseError,
+    pub command: VelocityCommand,
+    /// The input `u_k` held over `[t_k, t_k + h)`.
+    pub u: Vec2,
+    /// Diagnostic channels, as named by [`RunInfo::channels`]; `n_channels` are meaningful.
+    pub channels: Channels,
+    pub n_channels: usize,
+}
+
+/// Sees every sample of a run, like an argmin observer. Only [`Observer::observe`] is
+/// required; `observe` is on the hot path and must not allocate (allocate in `start`).
+pub trait Observer {
+    /// Called once before the first sample.
+    fn start(&mut self, info: &RunInfo) {
+        let _ = info;
+    }
+    /// Called at every sample.
+    fn observe(&mut self, sample: &Sample);
+}
+
+impl<A: Observer, B: Observer> Observer for (A, B) {
+    fn start(&mut self, info: &RunInfo) {
+        self.0.start(info);
+        self.1.start(info);
+    }
+    fn observe(&mut self, sample: &Sample) {
+        self.0.observe(sample);
+        self.1.observe(sample);
+    }
+}
+
+impl<O: Observer + ?Sized> Observer for &mut O {
+    fn start(&mut self, info: &RunInfo) {
+        (**self).start(info);
+    }
+    fn observe(&mut self, sample: &Sample) {
+        (**self).observe(sample);
+    }
+}
+
+/// Why a run did not complete: a configuration refused before the first step, or a
+/// divergence during it (the observers keep what they saw).
+#[derive(Clone, Debug, thiserror::Error, PartialEq)]
+pub enum RunError {
+    #[error("invalid configuration: {0}")]
+    Config(#[from] ConfigError),
+    #[error("{0}")]
+    Diverged(#[from] SimError),
+}
+
+/// One closed loop: a plant, a reference, a kinematic and a dynamic law, and disturbances.
+/// Generic so that concrete types run without dynamic dispatch, and `dyn` plug-ins loaded from
+/// a scenario file run through the same code.
+pub struct Simulator<'a, P: ?Sized, R: ?Sized, K: ?Sized, D: ?Sized> {
+    pub plant: &'a P,
+    pub reference: &'a R,
+    pub kinematic: &'a mut K,
+    pub dynamic: &'a mut D,
+    pub disturbances: &'a [Box<dyn Disturbance>],
+}
+
+impl<P, R, K, D> Simulator<'_, P, R, K, D>
+where
+    P: Plant + ?Sized,
+    R: Reference + ?Sized,
+    K: KinematicLaw + ?Sized,
+    D: DynamicLaw + ?Sized,
+{
+    /// Validates every part, prepares the laws (resetting their state) and returns what the
+    /// observers will be told. [`Simulator::run`] calls it; call it alone to check a setup.
+    pub fn prepare(&mut self, settings: &SimSettings) -> Result<RunInfo, ConfigError> {
+        settings.validate().map_err(|e| e.within("sim"))?;
+        self.plant.validate().map_err(|e| e.within("plant"))?;
+        self.reference
+            .validate()
+            .map_err(|e| e.within("reference"))?;
+        self.kinematic
+            .validate()
+            .map_err(|e| e.within("kinematic"))?;
+        self.dynamic.validate().map_err(|e| e.within("dynamic"))?;
+        for (i, d) in self.disturbances.iter().enumerate() {
+            let section = format!("disturbances[{i}]");
+            d.validate().map_err(|e| e.within(&section))?;
+            if !self.plant.accepts(d.level()) {
+                return Err(ConfigError::new(
+                    format!("{section}.level"),
+                    format!("this plant takes no disturbance at level {:?}; remove it or use a plant that does", d.level()),
+                ));
+            }
+        }
+        let h = settings.control_period();
+        let setup = Setup {
+            control_period: h,
+            input: self.plant.input_kind(),
+            nominal: self.plant.nominal_model(),
+        };
+        self.kinematic
+            .prepare(h)
+            .map_err(|e| e.within("kinematic"))?;
+        self.dynamic
+            .prepare(&setup)
+            .map_err(|e| e.within("dynamic"))?;
+        let channels: Vec<&'static str> = self
+            .dynamic
+            .channels()
+            .iter()
+            .chain(self.kinematic.channels())
+            .copied()
+            .collect();
+        if channels.len() > MAX_CHANNELS {
+            return Err(ConfigError::new(
+                "",
+                format!(
+                    "the laws report {} diagnostic channels, more than {MAX_CHANNELS}",
+                    channels.len()
+                ),
+            ));
+        }
+        Ok(RunInfo {
+            samples: settings.periods() as usize + 1,
+            control_period: h,
+            input: setup.input,
+            channels,
+        })
+    }
+
+    /// Runs from `initial` to `t_end`, feeding `observer` every sample. Stops early with
+    /// [`RunError::Diverged`] on a non-finite quantity or a position error beyond
+    /// `settings.max_position_error`; the observer keeps every sample up to there (the
+    /// offending sample included when it was observable).
+    pub fn run<O: Observer + ?Sized>(
+        &mut self,
+        settings: &SimSettings,
+        initial: &PlantState,
+        observer: &mut O,
+    ) -> Result<RunInfo, RunError> {
+        let info = self.prepare(settings)?;
+        observer.start(&info);
+        let n = settings.periods();
+        let m = settings.control_every as u64;
+        let (dt, bound) = (settings.dt, settings.max_position_error);
+        let n_dyn = self.dynamic.channels().len();
+        let n_channels = info.channels.len();
+        let mut x = *initial;
+        for k in 0..=n {
+            let t = (k * m) as f64 * dt;
+            let reference = self.reference.sample(t);
+            let error = PoseError::between(&reference.pose, &x.pose);
+            let kin = self.kinematic.command(&KinematicInput {
+                t,
+                pose: x.pose,
+                nu: x.nu,
+                reference: &reference,
+                error,
+            });
+            let out = self.dynamic.control(&DynamicInput {
+                t,
+                nu: x.nu,
+                command: kin.command,
+            });
+            let mut channels = out.channels;
+            channels[n_dyn..n_channels].copy_from_slice(&kin.channels[..n_channels - n_dyn]);
+            observer.observe(&Sample {
+                k,
+                t,
+                state: x,
+                reference,
+                error,
+                command: kin.command,
+                u: out.u,
+                channels,
+                n_channels,
+            });
+            check_output(t, &kin.command, &out.u)?;
+            let e = error.position();
+            if e > bound {
+                return Err(SimError::ErrorBound { t, value: e, bound }.into());
+            }
+            if k == n {
+                break;
+            }
+            self.plant.hold(&mut x, &out.u);
+            for j in 0..m {
+                x = rk4_step(
+                    self.plant,
+                    self.disturbances,
+                    (k * m + j) as f64 * dt,
+                    dt,
+                    &x,
+                    &out.u,
+                );
+            }
+            if let Some((quantity, value)) = x.first_non_finite() {
+                return Err(SimError::NonFinite {
+                    t: ((k + 1) * m) as f64 * dt,
+                    quantity,
+                    value,
+                }
+                .into());
+            }
+        }
+        Ok(info)
+    }
+}
+
+fn check_output(t: f64, c: &VelocityCommand, u: &Vec2) -> Result<(), SimError> {
+    let named = [
+        ("vc", c.nu_c[0]),
+        ("wc", c.nu_c[1]),
+        ("vc'", c.nu_c_dot[0]),
+        ("wc'", c.nu_c_dot[1]),
+        ("u[0]", u[0]),
+        ("u[1]", u[1]),
+    ];
+    match named.into_iter().find(|(_, v)| !v.is_finite()) {
+        None => Ok(()),
+        Some((quantity, value)) => Err(SimError::NonFinite { t, quantity, value }),
+    }
+}

@@ -1,0 +1,113 @@
+//! The trace: one row per control sample, preallocated at the start of the run.
+
+use crate::sim::{Observer, RunInfo, Sample};
+use std::io::{self, Write};
+
+/// The first columns of every trace, in order; the plant input's two columns follow
+/// (`tau_r,tau_l` for a torque plant), then the laws' diagnostic channels.
+pub const STATE_COLUMNS: [&str; 14] = [
+    "t", "x", "y", "phi", "xr", "yr", "phir", "e1", "e2", "e3", "v", "w", "vc", "wc",
+];
+
+/// Every sample of a run, row-major, with its column names.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Trace {
+    columns: Vec<String>,
+    data: Vec<f64>,
+}
+
+impl Trace {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Column names, in order.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    /// Number of rows recorded.
+    pub fn len(&self) -> usize {
+        if self.columns.is_empty() {
+            0
+        } else {
+            self.data.len() / self.columns.len()
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Row `i`.
+    pub fn row(&self, i: usize) -> &[f64] {
+        let n = self.columns.len();
+        &self.data[i * n..(i + 1) * n]
+    }
+
+    /// Index of a column by name.
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+
+    /// A whole column by name (copied out; for plots and checks, not the hot path).
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let j = self.index(name)?;
+        Some((0..self.len()).map(|i| self.row(i)[j]).collect())
+    }
+
+    /// Writes the trace as CSV: one header row, then one row per sample, every number in the
+    /// shortest form that reads back to the same `f64`.
+    pub fn write_csv<W: Write>(&self, mut w: W) -> io::Result<()> {
+        writeln!(w, "{}", self.columns.join(","))?;
+        for i in 0..self.len() {
+            let mut first = true;
+            for v in self.row(i) {
+                if !first {
+                    w.write_all(b",")?;
+                }
+                first = false;
+                write!(w, "{v}")?;
+            }
+            w.write_all(b"\n")?;
+        }
+        w.flush()
+    }
+}
+
+impl Observer for Trace {
+    fn start(&mut self, info: &RunInfo) {
+        self.columns = STATE_COLUMNS
+            .iter()
+            .chain(info.input.columns().iter())
+            .chain(info.channels.iter())
+            .map(|s| s.to_string())
+            .collect();
+        self.data.clear();
+        self.data.reserve_exact(info.samples * self.columns.len());
+    }
+
+    fn observe(&mut self, s: &Sample) {
+        let p = &s.state.pose;
+        let r = &s.reference.pose;
+        self.data.extend_from_slice(&[
+            s.t,
+            p.x,
+            p.y,
+            p.phi,
+            r.x,
+            r.y,
+            r.phi,
+            s.error.e1,
+            s.error.e2,
+            s.error.e3,
+            s.state.nu[0],
+            s.state.nu[1],
+            s.command.nu_c[0],
+            s.command.nu_c[1],
+            s.u[0],
+            s.u[1],
+        ]);
+        self.data.extend_from_slice(&s.channels[..s.n_channels]);
+    }
+}

@@ -1,0 +1,254 @@
+use nalgebra::Matrix2;
+use serde::{Deserialize, Serialize};
+use wmr_core::error::{positive, ConfigError};
+use wmr_core::{NominalModel, Perturbation, Plant, PlantState, Pose, Schedule, Vec2};
+
+/// The controller's model of the robot: constant nominal parameters, from which `E0` (eq 11)
+/// and `E0^-1` (eq 17) are built.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NominalParameters {
+    /// `m`, total mass (kg).
+    pub mass: f64,
+    /// `I`, moment of inertia about the vertical axis through the axle centre (kg m^2).
+    pub inertia: f64,
+    /// `r`, wheel radius (m).
+    pub wheel_radius: f64,
+    /// `b`, HALF the distance between the wheels (m).
+    pub half_track: f64,
+}
+
+impl NominalParameters {
+    /// The paper's robot (section 4): m = 4 kg, I = 3.75 kg m^2, r = 0.03 m, b = 0.15 m.
+    pub const PAPER: Self = Self {
+        mass: 4.0,
+        inertia: 3.75,
+        wheel_radius: 0.03,
+        half_track: 0.15,
+    };
+
+    /// `E = (1/r) [[1/m, 1/m], [b/I, -b/I]]` (eq 11).
+    pub fn input_matrix(&self) -> Matrix2<f64> {
+        input_matrix(self.mass, self.inertia, self.wheel_radius, self.half_track)
+    }
+
+    /// `E^-1 = (r / 2b) [[b m, I], [b m, -I]]` (eq 17), in closed form.
+    pub fn input_matrix_inverse(&self) -> Matrix2<f64> {
+        let (m, i, r, b) = (self.mass, self.inertia, self.wheel_radius, self.half_track);
+        let k = r / (2.0 * b);
+        Matrix2::new(k * b * m, k * i, k * b * m, -k * i)
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
+        positive("mass", self.mass, "the mass")?;
+        positive("inertia", self.inertia, "the moment of inertia")?;
+        positive("wheel_radius", self.wheel_radius, "the wheel radius")?;
+        positive("half_track", self.half_track, "the half wheel separation b")?;
+        Ok(())
+    }
+}
+
+fn input_matrix(m: f64, i: f64, r: f64, b: f64) -> Matrix2<f64> {
+    Matrix2::new(1.0 / (r * m), 1.0 / (r * m), b / (r * i), -b / (r * i))
+}
+
+/// The robot's true parameters, each a [`Schedule`] (constant, step or ramp in time).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActualParameters {
+    pub mass: Schedule,
+    pub inertia: Schedule,
+    pub wheel_radius: Schedule,
+    pub half_track: Schedule,
+}
+
+impl ActualParameters {
+    /// The paper's varied robot (section 4): m = 6 kg, I = 5 kg m^2 from t = 0, r and b as
+    /// nominal (MODEL.md pins the variation to hold from the start).
+    pub const PAPER: Self = Self {
+        mass: Schedule::Constant(6.0),
+        inertia: Schedule::Constant(5.0),
+        wheel_radius: Schedule::Constant(0.03),
+        half_track: Schedule::Constant(0.15),
+    };
+
+    fn validate(&self) -> Result<(), ConfigError> {
+        for (name, s, what) in [
+            ("mass", &self.mass, "the mass"),
+            ("inertia", &self.inertia, "the moment of inertia"),
+            ("wheel_radius", &self.wheel_radius, "the wheel radius"),
+            (
+                "half_track",
+                &self.half_track,
+                "the half wheel separation b",
+            ),
+        ] {
+            s.validate(name)?;
+            positive(
+                name,
+                s.min(),
+                &format!("{what} (its smallest scheduled value)"),
+            )?;
+        }
+        Ok(())
+    }
+}
+
+impl From<NominalParameters> for ActualParameters {
+    fn from(p: NominalParameters) -> Self {
+        Self {
+            mass: p.mass.into(),
+            inertia: p.inertia.into(),
+            wheel_radius: p.wheel_radius.into(),
+            half_track: p.half_track.into(),
+        }
+    }
+}
+
+/// The differential-drive robot of MODEL.md:
+///
+/// ```text
+/// x' = v cos(phi),  y' = v sin(phi),  phi' = w                       (eq 1)
+/// nu' = E(t) (tau + tau_d) + delta,  E = (1/r) [[1/m, 1/m], [b/I, -b/I]]   (eqs 10, 11, 19)
+/// ```
+///
+/// `E(t)` uses the ACTUAL parameters at `t`; the controller gets `E0` from the NOMINAL ones.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DifferentialDrive {
+    pub nominal: NominalParameters,
+    pub actual: ActualParameters,
+}
+
+impl Default for DifferentialDrive {
+    /// The paper's scenario: nominal model and the varied plant of section 4.
+    fn default() -> Self {
+        Self {
+            nominal: NominalParameters::PAPER,
+            actual: ActualParameters::PAPER,
+        }
+    }
+}
+
+impl DifferentialDrive {
+    /// A robot whose actual parameters equal the nominal ones.
+    pub fn exact(nominal: NominalParameters) -> Self {
+        Self {
+            nominal,
+            actual: nominal.into(),
+        }
+    }
+}
+
+#[typetag::serde(name = "differential_drive")]
+impl Plant for DifferentialDrive {
+    #[inline]
+    fn derivative(&self, t: f64, x: &PlantState, u: &Vec2, d: &Perturbation) -> PlantState {
+        let a = &self.actual;
+        let (m, i, r, b) = (
+            a.mass.at(t),
+            a.inertia.at(t),
+            a.wheel_radius.at(t),
+            a.half_track.at(t),
+        );
+        let tau = u + d.torque;
+        let (s, c) = x.pose.phi.sin_cos();
+        let v = x.nu[0];
+        PlantState {
+            pose: Pose::new(v * c, v * s, x.nu[1]),
+            nu: Vec2::new((tau[0] + tau[1]) / (r * m), b * (tau[0] - tau[1]) / (r * i)) + d.accel,
+        }
+    }
+
+    fn nominal_model(&self) -> Option<NominalModel> {
+        Some(NominalModel {
+            e: self.nominal.input_matrix(),
+            e_inv: self.nominal.input_matrix_inverse(),
+        })
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
+        self.nominal.validate().map_err(|e| e.within("nominal"))?;
+        self.actual.validate().map_err(|e| e.within("actual"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn inverse_times_matrix_is_identity() {
+        for p in [
+            NominalParameters::PAPER,
+            NominalParameters {
+                mass: 9.3,
+                inertia: 1.1,
+                wheel_radius: 0.07,
+                half_track: 0.31,
+            },
+        ] {
+            let prod = p.input_matrix_inverse() * p.input_matrix();
+            assert_relative_eq!(prod, Matrix2::identity(), epsilon = 1e-12);
+            let inv = p.input_matrix().try_inverse().unwrap();
+            assert_relative_eq!(inv, p.input_matrix_inverse(), epsilon = 1e-9);
+        }
+    }
+
+    #[test]
+    fn equal_torques_accelerate_straight() {
+        let plant = DifferentialDrive::exact(NominalParameters::PAPER);
+        let x = PlantState {
+            pose: Pose::new(0.0, 0.0, 0.3),
+            nu: Vec2::new(2.0, 0.0),
+        };
+        let d = plant.derivative(0.0, &x, &Vec2::new(0.06, 0.06), &Perturbation::default());
+        // v' = 2 tau / (r m) = 0.12 / 0.12 = 1 m/s^2; no turning.
+        assert_relative_eq!(d.nu[0], 1.0, epsilon = 1e-12);
+        assert_eq!(d.nu[1], 0.0);
+        assert_relative_eq!(d.pose.x, 2.0 * 0.3f64.cos(), epsilon = 1e-15);
+        assert_relative_eq!(d.pose.y, 2.0 * 0.3f64.sin(), epsilon = 1e-15);
+    }
+
+    #[test]
+    fn torque_disturbance_acts_like_torque_and_schedule_is_used() {
+        let mut plant = DifferentialDrive::default();
+        plant.actual.mass = Schedule::Step {
+            before: 4.0,
+            after: 8.0,
+            at: 1.0,
+        };
+        let x = PlantState::default();
+        let d = Perturbation {
+            accel: Vec2::new(0.5, -0.5),
+            torque: Vec2::new(0.03, 0.0),
+        };
+        let early = plant.derivative(0.5, &x, &Vec2::new(0.03, 0.0), &d);
+        let late = plant.derivative(1.5, &x, &Vec2::new(0.03, 0.0), &d);
+        assert_relative_eq!(early.nu[0], 0.06 / (0.03 * 4.0) + 0.5, epsilon = 1e-12);
+        assert_relative_eq!(late.nu[0], 0.06 / (0.03 * 8.0) + 0.5, epsilon = 1e-12);
+        assert_relative_eq!(
+            early.nu[1],
+            0.15 * 0.06 / (0.03 * 5.0) - 0.5,
+            epsilon = 1e-12
+        );
+    }
+
+    #[test]
+    fn non_physical_parameters_are_refused_by_name() {
+        let mut p = DifferentialDrive::default();
+        p.nominal.mass = -4.0;
+        let e = p.validate().unwrap_err();
+        assert_eq!(e.field, "nominal.mass");
+        assert!(e.message.contains("must be > 0"), "{e}");
+        let mut p = DifferentialDrive::default();
+        p.actual.inertia = Schedule::Ramp {
+            from: 3.0,
+            to: 0.0,
+            start: 1.0,
+            end: 2.0,
+        };
+        assert_eq!(p.validate().unwrap_err().field, "actual.inertia");
+    }
+}

@@ -1,0 +1,61 @@
+//! The paper study: `cargo run --release --bin paper [-- --out DIR]`.
+//!
+//! Runs `paper-smdc`, `paper-smdc-atan` and `paper-asmdc` (and each on the exact plant, for
+//! claim 1), writes their traces and metrics, the panels of Figs 3 and 4 as SVG, prints the
+//! window table and checks the paper's four claims. Exit status 1 if a claim fails.
+
+use clap::Parser;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use wmr_studies::output;
+use wmr_studies::paper::{claims, figure, table, LawRun};
+
+#[derive(Parser)]
+#[command(about = "Reproduce Koubaa et al. (2015): Figs 3 and 4, window metrics, the four claims")]
+struct Args {
+    /// Output folder.
+    #[arg(long, default_value = "out/paper")]
+    out: PathBuf,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    match run(&args) {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(1),
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(args: &Args) -> Result<bool, String> {
+    let smdc = LawRun::new("paper-smdc")?;
+    let atan = LawRun::new("paper-smdc-atan")?;
+    let asmdc = LawRun::new("paper-asmdc")?;
+    let mut files = vec![];
+    for r in [&smdc, &atan, &asmdc] {
+        let dir = args.out.join(&r.scenario.name);
+        output::write(&dir, &r.scenario, &r.varied)
+            .map_err(|e| format!("{}: {e}", dir.display()))?;
+        files.push(format!("{}/{{trace.csv, metrics.json}}", r.scenario.name));
+    }
+    files.extend(figure(&smdc.varied.trace, "fig3", "SMDC (sgn)", &args.out)?);
+    files.extend(figure(&asmdc.varied.trace, "fig4", "ASMDC", &args.out)?);
+
+    println!("Koubaa et al. 2015, section 4: backstepping + SMDC / ASMDC, m 4 -> 6 kg, I 3.75 -> 5 kg m^2, delta = (2 sin 3t, 2 cos 3t) for t > 10 s\n");
+    println!("{}", table(&[&smdc, &atan, &asmdc]));
+    let checked = claims(&smdc, &asmdc);
+    for c in &checked {
+        println!(
+            "claim {} [{}] {}: {}",
+            c.number,
+            if c.pass { "pass" } else { "FAIL" },
+            c.statement,
+            c.detail
+        );
+    }
+    println!("\nwrote to {}: {}", args.out.display(), files.join(", "));
+    Ok(checked.iter().all(|c| c.pass))
+}

@@ -1,0 +1,75 @@
+//! The built-in scenarios: the paper's experiments, exactly as MODEL.md pins them.
+
+use wmr_controllers::{Asmdc, Backstepping, Smdc, Switching};
+use wmr_core::reference::Sinusoid;
+use wmr_core::{DynamicLaw, Harmonic, Initial, Scenario, SimSettings, Window};
+use wmr_plants::DifferentialDrive;
+
+/// Names of the built-in scenarios, in the order `wmr list` shows them.
+pub const NAMES: [&str; 3] = ["paper-smdc", "paper-smdc-atan", "paper-asmdc"];
+
+/// The paper's metric windows: before the disturbance (after the initial transient) and after
+/// the disturbance's transient.
+pub fn paper_windows() -> Vec<Window> {
+    vec![
+        Window::new("5-10s", 5.0, 10.0),
+        Window::new("15-30s", 15.0, 30.0),
+    ]
+}
+
+/// The paper's scenario (section 4 and MODEL.md's table) with the given dynamic law:
+/// nominal m = 4, I = 3.75, r = 0.03, b = 0.15; actual m = 6, I = 5 from t = 0;
+/// `delta = (2 sin 3t, 2 cos 3t)` for t > 10 s at acceleration level; start at rest at the
+/// origin; backstepping k = (10, 25, 10); 30 s at dt = 1 ms, control every step.
+pub fn paper(name: &str, description: &str, dynamic: Box<dyn DynamicLaw>) -> Scenario {
+    Scenario {
+        name: name.to_string(),
+        description: description.to_string(),
+        sim: SimSettings {
+            t_end: 30.0,
+            dt: 1e-3,
+            control_every: 1,
+            max_position_error: 100.0,
+        },
+        initial: Initial::default(),
+        plant: Box::new(DifferentialDrive::default()),
+        reference: Box::new(Sinusoid::default()),
+        kinematic: Box::new(Backstepping::default()),
+        dynamic,
+        disturbances: vec![Box::new(Harmonic::default())],
+        windows: paper_windows(),
+    }
+}
+
+/// A built-in scenario by name.
+pub fn builtin(name: &str) -> Option<Scenario> {
+    Some(match name {
+        "paper-smdc" => paper(
+            name,
+            "Koubaa et al. 2015, Fig. 3: backstepping + SMDC with sgn (eq 22), K = diag(2, 2), beta = 5",
+            Box::new(Smdc::default()),
+        ),
+        "paper-smdc-atan" => paper(
+            name,
+            "Koubaa et al. 2015, eq 23: backstepping + SMDC with the atan boundary layer, K = diag(2, 2), eps = 0.05",
+            Box::new(Smdc::new(5.0, [2.0, 2.0], Switching::Atan { eps: [0.05, 0.05] })),
+        ),
+        "paper-asmdc" => paper(
+            name,
+            "Koubaa et al. 2015, Fig. 4: backstepping + ASMDC (eqs 24-25), eps = 0.05, rho = 50, gamma(0) = 0",
+            Box::new(Asmdc::default()),
+        ),
+        _ => return None,
+    })
+}
+
+/// The same scenario on the exact plant (actual parameters = nominal): the reference run that
+/// isolates the effect of the parameter variation.
+pub fn with_exact_plant(scenario: &Scenario) -> Scenario {
+    let mut s = scenario.clone();
+    s.name = format!("{}-exact-plant", scenario.name);
+    s.plant = Box::new(DifferentialDrive::exact(
+        wmr_plants::NominalParameters::PAPER,
+    ));
+    s
+}

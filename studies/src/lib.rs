@@ -1,0 +1,13 @@
+//! # wmr-studies
+//!
+//! The study harness of `wmr`: built-in scenarios, running and writing results, SVG plots,
+//! and the paper study. The `wmr` program and one program per study live in `src/bin`.
+
+pub mod builtin;
+pub mod output;
+
+// Link every plug-in crate, so that typetag and the catalog see their registrations.
+pub use wmr_controllers;
+pub use wmr_plants;
+pub mod paper;
+pub mod plot;

@@ -1,0 +1,193 @@
+//! Line plots as SVG (plotters' SVG backend: text stays SVG `<text>`, no font library).
+
+use plotters::prelude::*;
+use std::path::Path;
+
+/// Colours of successive series, readable on white and distinct in grey.
+pub const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 90, 200),
+    RGBColor(215, 40, 40),
+    RGBColor(0, 140, 0),
+    RGBColor(240, 140, 0),
+    RGBColor(130, 50, 170),
+    BLACK,
+];
+
+/// One curve of a panel.
+pub struct Series<'a> {
+    pub label: String,
+    pub x: &'a [f64],
+    pub y: &'a [f64],
+    pub color: RGBColor,
+    /// Dashed (a reference or command) rather than solid (a measured signal).
+    pub dashed: bool,
+}
+
+impl<'a> Series<'a> {
+    pub fn solid(label: &str, x: &'a [f64], y: &'a [f64], color: RGBColor) -> Self {
+        Self {
+            label: label.to_string(),
+            x,
+            y,
+            color,
+            dashed: false,
+        }
+    }
+    pub fn dashed(label: &str, x: &'a [f64], y: &'a [f64], color: RGBColor) -> Self {
+        Self {
+            label: label.to_string(),
+            x,
+            y,
+            color,
+            dashed: true,
+        }
+    }
+}
+
+/// One panel: axes with units, a legend, optional vertical event markers.
+pub struct Panel<'a> {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series<'a>>,
+    /// Vertical lines at these x, with a label (e.g. the disturbance onset).
+    pub markers: Vec<(f64, String)>,
+}
+
+/// At most this many points are drawn per series; longer series keep each bucket's min and
+/// max, so chattering stays visible as an envelope.
+const MAX_POINTS: usize = 4000;
+
+fn decimate(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
+    let n = x.len().min(y.len());
+    if n <= MAX_POINTS {
+        return (0..n).map(|i| (x[i], y[i])).collect();
+    }
+    let buckets = MAX_POINTS / 2;
+    let mut out = Vec::with_capacity(MAX_POINTS + 2);
+    for b in 0..buckets {
+        let (lo, hi) = (
+            b * n / buckets,
+            ((b + 1) * n / buckets).max(b * n / buckets + 1),
+        );
+        let (mut imin, mut imax) = (lo, lo);
+        for i in lo..hi {
+            if y[i] < y[imin] {
+                imin = i;
+            }
+            if y[i] > y[imax] {
+                imax = i;
+            }
+        }
+        let (a, c) = if imin <= imax {
+            (imin, imax)
+        } else {
+            (imax, imin)
+        };
+        out.push((x[a], y[a]));
+        if c != a {
+            out.push((x[c], y[c]));
+        }
+    }
+    out
+}
+
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    if !lo.is_finite() {
+        return (-1.0, 1.0);
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-9 * (1.0 + lo.abs()));
+    (lo - pad, hi + pad)
+}
+
+/// Renders the panel to an SVG file of `width` x `height` pixels.
+pub fn render(panel: &Panel, path: &Path, (width, height): (u32, u32)) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let root = SVGBackend::new(path, (width, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let (x0, x1) = range(panel.series.iter().flat_map(|s| s.x.iter().copied()));
+    let (y0, y1) = range(panel.series.iter().flat_map(|s| s.y.iter().copied()));
+    let mut chart = ChartBuilder::on(&root)
+        .caption(&panel.title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc(&panel.x_label)
+        .y_desc(&panel.y_label)
+        .label_style(("sans-serif", 14))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|e| err(&e))?;
+    for s in &panel.series {
+        let pts = decimate(s.x, s.y);
+        let color = s.color;
+        let style = color.stroke_width(if s.dashed { 2 } else { 1 });
+        let drawn = if s.dashed {
+            chart.draw_series(DashedLineSeries::new(pts, 8, 5, style))
+        } else {
+            chart.draw_series(LineSeries::new(pts, style))
+        };
+        drawn
+            .map_err(|e| err(&e))?
+            .label(&s.label)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+    }
+    for (x, label) in &panel.markers {
+        let grey = RGBColor(110, 110, 110);
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(*x, y0), (*x, y1)],
+                4,
+                4,
+                grey.stroke_width(1),
+            ))
+            .map_err(|e| err(&e))?
+            .label(label)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(1))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_keeps_the_envelope() {
+        let x: Vec<f64> = (0..100_000).map(|i| i as f64).collect();
+        let y: Vec<f64> = (0..100_000)
+            .map(|i| if i % 2 == 0 { 1.0 } else { -1.0 } * (1.0 + i as f64 * 1e-5))
+            .collect();
+        let d = decimate(&x, &y);
+        assert!(d.len() <= MAX_POINTS);
+        let max = d.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        let min = d.iter().map(|p| p.1).fold(f64::MAX, f64::min);
+        assert_eq!(max, y.iter().copied().fold(f64::MIN, f64::max));
+        assert_eq!(min, y.iter().copied().fold(f64::MAX, f64::min));
+        assert!(
+            d.windows(2).all(|w| w[0].0 <= w[1].0),
+            "points stay in time order"
+        );
+    }
+}
