@@ -18,6 +18,16 @@ pub enum Level {
     Torque,
 }
 
+impl Level {
+    /// The name used in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Level::Acceleration => "acceleration",
+            Level::Torque => "torque",
+        }
+    }
+}
+
 /// The sum of all disturbances at one time, per entry point.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Perturbation {

@@ -82,6 +82,7 @@ impl Scenario {
 
     /// Checks every part, as a run would before its first step; the error names the field.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        self.sim.validate().map_err(|e| e.within("sim"))?;
         self.initial.validate().map_err(|e| e.within("initial"))?;
         for (i, w) in self.windows.iter().enumerate() {
             w.validate(self.sim.t_end)

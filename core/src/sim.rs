@@ -200,7 +200,7 @@ where
             if !self.plant.accepts(d.level()) {
                 return Err(ConfigError::new(
                     format!("{section}.level"),
-                    format!("this plant takes no disturbance at level {:?}; remove it or use a plant that does", d.level()),
+                    format!("this plant takes no disturbance at level `{}`; remove it or use a plant that does", d.level().name()),
                 ));
             }
         }

@@ -4,6 +4,7 @@
 //! and the paper study. The `wmr` program and one program per study live in `src/bin`.
 
 pub mod builtin;
+pub mod cli;
 pub mod output;
 
 // Link every plug-in crate, so that typetag and the catalog see their registrations.

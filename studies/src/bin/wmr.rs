@@ -1,14 +1,84 @@
+//! The `wmr` program: run a scenario, show a built-in, list the plug-ins.
+//!
+//! Exit status: 0 on success; 1 when a run diverged (its trace up to there and a `diverged`
+//! status are written); 2 when the input is refused (nothing is written).
+
+use clap::{Parser, Subcommand};
 use std::path::PathBuf;
-fn main() {
-    let name = std::env::args().nth(1).unwrap();
-    let s = wmr_studies::builtin::builtin(&name).unwrap();
-    let o = wmr_studies::output::run(&s);
-    println!("{:?}", o.result);
-    wmr_studies::output::write(&PathBuf::from("out").join(&name), &s, &o).unwrap();
-    for w in o.metrics.results() {
-        println!(
-            "{} rms {:.6} max {:.6} tv {:.3} peak {:.3}",
-            w.name, w.position.rms, w.position.max, w.torque_tv, w.peak_torque
-        );
+use std::process::ExitCode;
+use wmr_studies::{builtin, cli, output};
+
+#[derive(Parser)]
+#[command(
+    name = "wmr",
+    version,
+    about = "Simulate and compare trajectory-tracking controllers of differential-drive robots"
+)]
+struct Args {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a built-in scenario or a scenario file; write DIR/trace.csv and DIR/metrics.json.
+    Run {
+        /// A built-in name (see `wmr list`) or a path to a TOML scenario file.
+        scenario: String,
+        /// Output folder [default: out/<scenario name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Print a built-in scenario as TOML (that `wmr run` accepts back unchanged).
+    Show {
+        /// A built-in name.
+        name: String,
+    },
+    /// List every registered plug-in with its parameters and defaults, and the built-ins.
+    List,
+}
+
+fn main() -> ExitCode {
+    match Args::parse().command {
+        Command::Run { scenario, out } => {
+            let s = match cli::load(&scenario) {
+                Ok(s) => s,
+                Err(e) => return refuse(&e),
+            };
+            let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
+            let outcome = output::run(&s);
+            if let Err(e) = output::write(&dir, &s, &outcome) {
+                eprintln!("error: cannot write to {}: {e}", dir.display());
+                return ExitCode::from(2);
+            }
+            print!("{}", cli::summary(&s, &outcome, &dir));
+            match &outcome.result {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!(
+                        "error: {}: {e}; the trace up to there is in {}",
+                        s.name,
+                        dir.join("trace.csv").display()
+                    );
+                    ExitCode::from(1)
+                }
+            }
+        }
+        Command::Show { name } => match builtin::builtin(&name) {
+            Some(s) => {
+                print!("{}", s.to_toml());
+                ExitCode::SUCCESS
+            }
+            None => refuse(&cli::unknown_builtin(&name)),
+        },
+        Command::List => {
+            print!("{}", cli::list());
+            ExitCode::SUCCESS
+        }
     }
+}
+
+fn refuse(message: &str) -> ExitCode {
+    eprintln!("error: {message}");
+    ExitCode::from(2)
 }

@@ -1,0 +1,182 @@
+//! Scenario files: every built-in round-trips; every bad input gets a message naming the field.
+
+use wmr::core::catalog::plugins;
+use wmr::studies::builtin;
+use wmr::{Scenario, ScenarioError};
+
+fn paper_toml() -> String {
+    builtin::builtin("paper-asmdc").unwrap().to_toml()
+}
+
+fn refuse(text: &str) -> String {
+    match Scenario::from_toml(text, "bad.toml") {
+        Ok(_) => panic!("accepted a bad scenario:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn every_built_in_round_trips_through_toml() {
+    for name in builtin::NAMES {
+        let s = builtin::builtin(name).unwrap();
+        let text = s.to_toml();
+        let back = Scenario::from_toml(&text, name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(back.to_toml(), text, "{name}");
+        // Same file, same run.
+        let (mut a, mut b) = (wmr::Trace::new(), wmr::Trace::new());
+        s.run(&mut a).unwrap();
+        back.run(&mut b).unwrap();
+        assert_eq!(a, b, "{name}");
+    }
+}
+
+#[test]
+fn every_catalog_entry_loads_back_from_its_example() {
+    let base: toml::Table = toml::from_str(&paper_toml()).unwrap();
+    let list = plugins();
+    assert!(
+        list.len() >= 11,
+        "the workspace registers at least 11 plug-ins, found {}",
+        list.len()
+    );
+    for p in list {
+        let mut doc = base.clone();
+        let example = toml::Value::Table((p.example)());
+        let section = p.kind.section();
+        if section == "disturbances" {
+            doc.insert(section.into(), toml::Value::Array(vec![example]));
+        } else {
+            doc.insert(section.into(), example);
+        }
+        let text = toml::to_string(&doc).unwrap();
+        // Parsing must succeed; validation may refuse a pairing (e.g. a unicycle under a torque law).
+        if let Err(ScenarioError::Parse { message, .. }) = Scenario::from_toml(&text, "example") {
+            panic!("`{}` does not load back: {message}", p.tag());
+        }
+    }
+}
+
+#[test]
+fn unknown_tag_lists_the_known_ones_with_the_line() {
+    let text = paper_toml().replace("type = \"asmdc\"", "type = \"asmc\"");
+    let e = refuse(&text);
+    assert!(e.contains("bad.toml") && e.contains("line"), "{e}");
+    assert!(
+        e.contains("unknown variant `asmc`") && e.contains("`asmdc`") && e.contains("`smdc`"),
+        "{e}"
+    );
+    let text = paper_toml().replace("type = \"sinusoid\"", "type = \"spiral\"");
+    let e = refuse(&text);
+    assert!(
+        e.contains("`circle`") && e.contains("`lemniscate`") && e.contains("`line`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn missing_unknown_and_mistyped_fields_are_named() {
+    let e = refuse(&paper_toml().replace("k2 = 25.0\n", ""));
+    assert!(e.contains("missing field `k2`"), "{e}");
+    let e = refuse(&paper_toml().replace("k3 = 10.0\n", "k3 = 10.0\nk4 = 1.0\n"));
+    assert!(e.contains("unknown field `k4`"), "{e}");
+    let e = refuse(&paper_toml().replace("beta = 5.0", "beta = \"five\""));
+    assert!(e.contains("invalid type: string \"five\""), "{e}");
+    let e = refuse(&paper_toml().replace("t_end = 30.0", "t_end = 30.0\nt_stop = 1.0"));
+    assert!(e.contains("unknown field `t_stop`"), "{e}");
+    let e = refuse("name = \"x\"\n[sim]\nt_end = 1.0\ndt = 0.001\n");
+    assert!(e.contains("missing field `plant`"), "{e}");
+}
+
+#[test]
+fn non_physical_values_are_refused_by_field() {
+    let cases = [
+        (
+            "[plant.nominal]\nmass = 4.0",
+            "[plant.nominal]\nmass = -4.0",
+            "`plant.nominal.mass`",
+        ),
+        (
+            "[plant.actual]\nmass = 6.0",
+            "[plant.actual]\nmass = 0.0",
+            "`plant.actual.mass`",
+        ),
+        (
+            "inertia = 3.75",
+            "inertia = -1.0",
+            "`plant.nominal.inertia`",
+        ),
+        (
+            "[plant.nominal]\nmass = 4.0\ninertia = 3.75\nwheel_radius = 0.03",
+            "[plant.nominal]\nmass = 4.0\ninertia = 3.75\nwheel_radius = 0.0",
+            "`plant.nominal.wheel_radius`",
+        ),
+        (
+            "eps = [0.05, 0.05]",
+            "eps = [0.05, 0.0]",
+            "`dynamic.eps[1]`",
+        ),
+        (
+            "rho = [50.0, 50.0]",
+            "rho = [-50.0, 50.0]",
+            "`dynamic.rho[0]`",
+        ),
+        ("beta = 5.0", "beta = 0.0", "`dynamic.beta`"),
+        ("k1 = 10.0", "k1 = -10.0", "`kinematic.k1`"),
+        ("dt = 0.001", "dt = 0.0", "`sim.dt`"),
+        ("t_end = 30.0", "t_end = nan", "`sim.t_end`"),
+        ("t_end = 30.0", "t_end = 30.0005", "`sim.t_end`"),
+        ("t_end = 30.0", "t_end = 1e9", "`sim.t_end`"),
+        (
+            "control_every = 1",
+            "control_every = 0",
+            "`sim.control_every`",
+        ),
+        ("speed = 0.2", "speed = 0.0", "`reference.speed`"),
+        ("onset = 10.0", "onset = inf", "`disturbances[0].onset`"),
+        ("[initial]\nx = 0.0", "[initial]\nx = nan", "`initial.x`"),
+        (
+            "start = 15.0\nend = 30.0",
+            "start = 15.0\nend = 31.0",
+            "`windows[1].end`",
+        ),
+    ];
+    for (from, to, field) in cases {
+        let text = paper_toml();
+        assert!(text.contains(from), "test case does not apply: {from}");
+        let e = refuse(&text.replacen(from, to, 1));
+        assert!(
+            e.contains(field),
+            "expected the error to name {field}, got: {e}"
+        );
+    }
+    let e = refuse(&paper_toml().replace("t_end = 30.0", "t_end = 1e9"));
+    assert!(
+        e.contains("samples"),
+        "too-large traces say their size: {e}"
+    );
+}
+
+#[test]
+fn a_law_refuses_a_plant_it_cannot_drive() {
+    let mut s = builtin::builtin("paper-asmdc").unwrap();
+    s.plant = Box::new(wmr::plants::Unicycle::default());
+    let e = s.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("`disturbances[0].level`") && e.contains("acceleration"),
+        "{e}"
+    );
+    s.disturbances.clear();
+    let e = s.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("`dynamic`") && e.contains("asmdc") && e.contains("velocity input"),
+        "{e}"
+    );
+    s.dynamic = Box::new(wmr::controllers::Passthrough::default());
+    s.validate().unwrap();
+    s.plant = Box::new(wmr::plants::DifferentialDrive::default());
+    let e = s.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("passthrough") && e.contains("wheel torques"),
+        "{e}"
+    );
+}
