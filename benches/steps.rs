@@ -1,1 +1,214 @@
-fn main() {}
+//! Per-step cost of every law, of the paper pair through the framework's traits against a
+//! hand-inlined version, of one plant RK4 step, and of a whole paper scenario.
+//!
+//! `cargo bench` (all) or `cargo bench -- step/pair` (a group). Targets and measured values:
+//! PERFORMANCE.md.
+
+#[path = "../tests/support/straight_line.rs"]
+mod straight_line;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+use std::time::Duration;
+use wmr::controllers::{Asmdc, Backstepping, Smdc, Switching};
+use wmr::core::plant::{rk4_step, StagePerturbations};
+use wmr::plants::DifferentialDrive;
+use wmr::studies::builtin;
+use wmr::{
+    DynamicInput, DynamicLaw, KinematicInput, KinematicLaw, Metrics, Perturbation, Plant,
+    PlantState, Pose, PoseError, RefSample, Reference, Setup, Trace, Vec2,
+};
+
+/// A mid-run operating point of the paper scenario (t = 12 s, disturbance on).
+struct Point {
+    t: f64,
+    state: PlantState,
+    reference: RefSample,
+}
+
+fn point() -> Point {
+    let t = 12.0;
+    let reference = wmr::core::reference::Sinusoid::default().sample(t);
+    let p = reference.pose;
+    let state = PlantState {
+        pose: Pose::new(p.x - 0.002, p.y + 0.001, p.phi + 0.01),
+        nu: reference.nu + Vec2::new(0.003, -0.02),
+    };
+    Point {
+        t,
+        state,
+        reference,
+    }
+}
+
+fn setup() -> Setup {
+    let plant = DifferentialDrive::default();
+    Setup {
+        control_period: 1e-3,
+        input: plant.input_kind(),
+        nominal: plant.nominal_model(),
+    }
+}
+
+fn dynamic_laws() -> Vec<(&'static str, Box<dyn DynamicLaw>)> {
+    vec![
+        ("smdc", Box::new(Smdc::default())),
+        (
+            "smdc_atan",
+            Box::new(Smdc::new(
+                5.0,
+                [2.0, 2.0],
+                Switching::Atan { eps: [0.05, 0.05] },
+            )),
+        ),
+        ("asmdc", Box::new(Asmdc::default())),
+    ]
+}
+
+fn laws(c: &mut Criterion) {
+    let p = point();
+    let mut g = c.benchmark_group("step");
+    let mut kin: Box<dyn KinematicLaw> = Box::new(Backstepping::default());
+    kin.prepare(1e-3).unwrap();
+    g.bench_function("kinematic/backstepping", |b| {
+        b.iter(|| {
+            let error = PoseError::between(&p.reference.pose, &p.state.pose);
+            let input = KinematicInput {
+                t: p.t,
+                pose: p.state.pose,
+                nu: p.state.nu,
+                reference: &p.reference,
+                error,
+            };
+            black_box(kin.command(black_box(&input)))
+        })
+    });
+    let command = {
+        let error = PoseError::between(&p.reference.pose, &p.state.pose);
+        kin.command(&KinematicInput {
+            t: p.t,
+            pose: p.state.pose,
+            nu: p.state.nu,
+            reference: &p.reference,
+            error,
+        })
+        .command
+    };
+    for (name, mut law) in dynamic_laws() {
+        law.prepare(&setup()).unwrap();
+        let input = DynamicInput {
+            t: p.t,
+            nu: p.state.nu,
+            command,
+        };
+        g.bench_function(format!("dynamic/{name}"), |b| {
+            b.iter(|| black_box(law.control(black_box(&input))))
+        });
+    }
+    for (name, mut law) in dynamic_laws()
+        .into_iter()
+        .filter(|(n, _)| *n != "smdc_atan")
+    {
+        law.prepare(&setup()).unwrap();
+        g.bench_function(format!("pair/backstepping+{name}"), |b| {
+            b.iter(|| {
+                let (pose, nu, reference) = (
+                    black_box(p.state.pose),
+                    black_box(p.state.nu),
+                    black_box(&p.reference),
+                );
+                let error = PoseError::between(&reference.pose, &pose);
+                let k = kin.command(&KinematicInput {
+                    t: p.t,
+                    pose,
+                    nu,
+                    reference,
+                    error,
+                });
+                black_box(law.control(&DynamicInput {
+                    t: p.t,
+                    nu,
+                    command: k.command,
+                }))
+            })
+        });
+    }
+    let mut inlined = straight_line::Loop {
+        q: [
+            p.state.pose.x,
+            p.state.pose.y,
+            p.state.pose.phi,
+            p.state.nu[0],
+            p.state.nu[1],
+        ],
+        ..Default::default()
+    };
+    let r = &p.reference;
+    let sl_ref = straight_line::Ref {
+        xr: r.pose.x,
+        yr: r.pose.y,
+        phir: r.pose.phi,
+        vr: r.nu[0],
+        wr: r.nu[1],
+        vr_dot: r.nu_dot[0],
+        wr_dot: r.nu_dot[1],
+    };
+    g.bench_function("pair/hand_inlined_backstepping+asmdc", |b| {
+        b.iter(|| black_box(inlined.control(black_box(p.t), black_box(&sl_ref))))
+    });
+    g.finish();
+}
+
+fn plant(c: &mut Criterion) {
+    let p = point();
+    let plant = DifferentialDrive::default();
+    let disturbances = builtin::builtin("paper-asmdc").unwrap().disturbances;
+    let u = Vec2::new(0.4, -0.3);
+    let at = |t: f64| Perturbation::at(&disturbances, t);
+    c.bench_function("plant/rk4_step/differential_drive", |b| {
+        b.iter(|| {
+            let t = black_box(p.t);
+            // As the simulator does: the start value is carried from the previous step.
+            let d = StagePerturbations {
+                start: Perturbation::default(),
+                mid: at(t + 5e-4),
+                end: at(t + 1e-3),
+            };
+            black_box(rk4_step(&plant, t, 1e-3, black_box(&p.state), &u, &d))
+        })
+    });
+}
+
+fn scenario(c: &mut Criterion) {
+    let s = builtin::builtin("paper-asmdc").unwrap();
+    let mut g = c.benchmark_group("scenario/paper_asmdc_30s");
+    g.sample_size(20);
+    g.bench_function("trace", |b| {
+        b.iter(|| {
+            let mut t = Trace::new();
+            s.run(&mut t).unwrap();
+            black_box(t.len())
+        })
+    });
+    g.bench_function("metrics_only", |b| {
+        b.iter(|| {
+            let mut m = Metrics::new(&s.windows);
+            s.run(&mut m).unwrap();
+            black_box(m.window("all"))
+        })
+    });
+    g.finish();
+}
+
+fn short() -> Criterion {
+    Criterion::default()
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2))
+}
+
+criterion_group! {
+    name = benches;
+    config = short();
+    targets = laws, plant, scenario
+}
+criterion_main!(benches);

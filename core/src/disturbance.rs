@@ -118,11 +118,15 @@ impl Disturbance for Harmonic {
         if t <= self.onset {
             return Vec2::zeros();
         }
-        let ch = |i: usize| {
-            let (s, c) = (self.omega[i] * t).sin_cos();
-            self.bias[i] + self.sin[i] * s + self.cos[i] * c
+        let sc0 = (self.omega[0] * t).sin_cos();
+        // One sine-cosine pair serves both channels when they share a frequency (the paper's).
+        let sc1 = if self.omega[1] == self.omega[0] {
+            sc0
+        } else {
+            (self.omega[1] * t).sin_cos()
         };
-        Vec2::new(ch(0), ch(1))
+        let ch = |i: usize, (s, c): (f64, f64)| self.bias[i] + self.sin[i] * s + self.cos[i] * c;
+        Vec2::new(ch(0, sc0), ch(1, sc1))
     }
 
     fn validate(&self) -> Result<(), ConfigError> {

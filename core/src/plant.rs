@@ -111,24 +111,30 @@ pub trait Plant: DynClone + Debug + Send + Sync {
 
 dyn_clone::clone_trait_object!(Plant);
 
-/// One classic RK4 step of length `h` from `(t, x)` with `u` held and the disturbances
-/// evaluated at each stage time `t, t + h/2, t + h/2, t + h`.
+/// The disturbances at the three distinct RK4 stage times of one step: `t`, `t + h/2`, `t + h`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StagePerturbations {
+    pub start: Perturbation,
+    pub mid: Perturbation,
+    pub end: Perturbation,
+}
+
+/// One classic RK4 step of length `h` from `(t, x)` with `u` held, the disturbances taken at
+/// each stage time (`d.start` at `t`, `d.mid` at both `t + h/2` stages, `d.end` at `t + h`).
 #[inline]
 pub fn rk4_step<P: Plant + ?Sized>(
     plant: &P,
-    disturbances: &[Box<dyn crate::disturbance::Disturbance>],
     t: f64,
     h: f64,
     x: &PlantState,
     u: &Vec2,
+    d: &StagePerturbations,
 ) -> PlantState {
     let half = 0.5 * h;
-    let f =
-        |tt: f64, xx: &PlantState| plant.derivative(tt, xx, u, &Perturbation::at(disturbances, tt));
-    let k1 = f(t, x);
-    let k2 = f(t + half, &x.add_scaled(half, &k1));
-    let k3 = f(t + half, &x.add_scaled(half, &k2));
-    let k4 = f(t + h, &x.add_scaled(h, &k3));
+    let k1 = plant.derivative(t, x, u, &d.start);
+    let k2 = plant.derivative(t + half, &x.add_scaled(half, &k1), u, &d.mid);
+    let k3 = plant.derivative(t + half, &x.add_scaled(half, &k2), u, &d.mid);
+    let k4 = plant.derivative(t + h, &x.add_scaled(h, &k3), u, &d.end);
     let sixth = h / 6.0;
     PlantState {
         pose: Pose::new(

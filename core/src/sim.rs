@@ -6,10 +6,11 @@
 //! takes `control_every` classic RK4 steps of `dt`, with disturbances evaluated at every stage.
 
 use crate::disturbance::Disturbance;
+use crate::disturbance::Perturbation;
 use crate::dynamic::{DynamicInput, DynamicLaw, Setup};
 use crate::error::{positive, ConfigError, SimError};
 use crate::kinematic::{KinematicInput, KinematicLaw, VelocityCommand};
-use crate::plant::{rk4_step, InputKind, Plant, PlantState};
+use crate::plant::{rk4_step, InputKind, Plant, PlantState, StagePerturbations};
 use crate::reference::{RefSample, Reference};
 use crate::types::{Channels, PoseError, Vec2, MAX_CHANNELS};
 use serde::{Deserialize, Serialize};
@@ -258,6 +259,8 @@ where
         let n_dyn = self.dynamic.channels().len();
         let n_channels = info.channels.len();
         let mut x = *initial;
+        // The disturbance at the end of one RK4 step is the one at the start of the next.
+        let mut d_start = Perturbation::at(self.disturbances, 0.0);
         for k in 0..=n {
             let t = (k * m) as f64 * dt;
             let reference = self.reference.sample(t);
@@ -296,15 +299,15 @@ where
                 break;
             }
             self.plant.hold(&mut x, &out.u);
-            for j in 0..m {
-                x = rk4_step(
-                    self.plant,
-                    self.disturbances,
-                    (k * m + j) as f64 * dt,
-                    dt,
-                    &x,
-                    &out.u,
-                );
+            for j in k * m..(k + 1) * m {
+                let t_j = j as f64 * dt;
+                let d = StagePerturbations {
+                    start: d_start,
+                    mid: Perturbation::at(self.disturbances, t_j + 0.5 * dt),
+                    end: Perturbation::at(self.disturbances, (j + 1) as f64 * dt),
+                };
+                x = rk4_step(self.plant, t_j, dt, &x, &out.u, &d);
+                d_start = d.end;
             }
             if let Some((quantity, value)) = x.first_non_finite() {
                 return Err(SimError::NonFinite {
