@@ -65,9 +65,30 @@ pub trait Disturbance: DynClone + Debug + Send + Sync {
     fn validate(&self) -> Result<(), ConfigError> {
         Ok(())
     }
+
+    /// Applies a Monte Carlo variation (amplitude and frequency factors, onset shift). The
+    /// default refuses: a disturbance must say how it varies.
+    fn vary(&mut self, variation: &Variation) -> Result<(), ConfigError> {
+        let _ = variation;
+        Err(ConfigError::new(
+            "disturbance",
+            "this disturbance cannot be varied by a Monte Carlo study",
+        ))
+    }
 }
 
 dyn_clone::clone_trait_object!(Disturbance);
+
+/// One Monte Carlo variation of a disturbance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Variation {
+    /// Factor on every amplitude (and bias).
+    pub amplitude: f64,
+    /// Factor on every frequency.
+    pub frequency: f64,
+    /// Added to the onset time (s).
+    pub onset_shift: f64,
+}
 
 /// Per channel `i`: `bias_i + sin_i sin(omega_i t) + cos_i cos(omega_i t)` for `t > onset`,
 /// 0 before. The paper's disturbance (section 4) is `onset = 10`, `omega = (3, 3)`,
@@ -135,6 +156,17 @@ impl Disturbance for Harmonic {
         finite_each("sin", &self.sin)?;
         finite_each("cos", &self.cos)?;
         finite_each("bias", &self.bias)
+    }
+
+    fn vary(&mut self, v: &Variation) -> Result<(), ConfigError> {
+        for i in 0..2 {
+            self.sin[i] *= v.amplitude;
+            self.cos[i] *= v.amplitude;
+            self.bias[i] *= v.amplitude;
+            self.omega[i] *= v.frequency;
+        }
+        self.onset += v.onset_shift;
+        Ok(())
     }
 }
 

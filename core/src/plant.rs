@@ -103,10 +103,36 @@ pub trait Plant: DynClone + Debug + Send + Sync {
         true
     }
 
+    /// Names of the actual (true) parameters that [`Plant::scale_actual`] can vary, for
+    /// Monte Carlo studies; none unless the plant says otherwise.
+    fn uncertain_parameters(&self) -> &'static [&'static str] {
+        &[]
+    }
+
+    /// Multiplies the actual parameter `name` by `factor` (the controller's nominal model is
+    /// left alone). The default refuses every name.
+    fn scale_actual(&mut self, name: &str, factor: f64) -> Result<(), ConfigError> {
+        let _ = factor;
+        Err(unknown_parameter(name, self.uncertain_parameters()))
+    }
+
     /// Checks every parameter; the error names the field.
     fn validate(&self) -> Result<(), ConfigError> {
         Ok(())
     }
+}
+
+/// The error of [`Plant::scale_actual`] for a name the plant does not know.
+pub fn unknown_parameter(name: &str, known: &[&str]) -> ConfigError {
+    let known = if known.is_empty() {
+        "this plant has no uncertain parameters".to_string()
+    } else {
+        format!("known: {}", known.join(", "))
+    };
+    ConfigError::new(
+        name,
+        format!("not an uncertain parameter of the plant ({known})"),
+    )
 }
 
 dyn_clone::clone_trait_object!(Plant);

@@ -5,6 +5,7 @@ use crate::dynamic::DynamicLaw;
 use crate::error::ConfigError;
 use crate::kinematic::KinematicLaw;
 use crate::metrics::Window;
+use crate::montecarlo::MonteCarlo;
 use crate::plant::{Initial, Plant};
 use crate::reference::Reference;
 use crate::sim::{Observer, RunError, RunInfo, SimSettings, Simulator};
@@ -31,6 +32,9 @@ pub struct Scenario {
     pub disturbances: Vec<Box<dyn Disturbance>>,
     #[serde(default)]
     pub windows: Vec<Window>,
+    /// The uncertainty set of `wmr montecarlo`; ignored by a single run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub montecarlo: Option<MonteCarlo>,
 }
 
 /// Why a scenario could not be loaded.
@@ -87,6 +91,9 @@ impl Scenario {
         for (i, w) in self.windows.iter().enumerate() {
             w.validate(self.sim.t_end)
                 .map_err(|e| e.within(&format!("windows[{i}]")))?;
+        }
+        if let Some(mc) = &self.montecarlo {
+            mc.validate(self).map_err(|e| e.within("montecarlo"))?;
         }
         let (mut k, mut d) = (self.kinematic.clone(), self.dynamic.clone());
         self.simulator(&mut k, &mut d)

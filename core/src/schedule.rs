@@ -67,6 +67,30 @@ impl Schedule {
         }
     }
 
+    /// The same schedule with every value multiplied by `factor` (times unchanged): how a
+    /// Monte Carlo draw varies an actual parameter.
+    pub fn scaled(&self, factor: f64) -> Self {
+        match *self {
+            Schedule::Constant(v) => Schedule::Constant(factor * v),
+            Schedule::Step { before, after, at } => Schedule::Step {
+                before: factor * before,
+                after: factor * after,
+                at,
+            },
+            Schedule::Ramp {
+                from,
+                to,
+                start,
+                end,
+            } => Schedule::Ramp {
+                from: factor * from,
+                to: factor * to,
+                start,
+                end,
+            },
+        }
+    }
+
     /// Checks that every number is finite, the times are ordered, and (through the caller's
     /// check on [`Schedule::min`]) the values are physical.
     pub fn validate(&self, field: &str) -> Result<(), ConfigError> {

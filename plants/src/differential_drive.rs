@@ -1,6 +1,7 @@
 use nalgebra::Matrix2;
 use serde::{Deserialize, Serialize};
 use wmr_core::error::{positive, ConfigError};
+use wmr_core::plant::unknown_parameter;
 use wmr_core::{NominalModel, Perturbation, Plant, PlantState, Pose, Schedule, Vec2};
 
 /// The controller's model of the robot: constant nominal parameters, from which `E0` (eq 11)
@@ -165,6 +166,23 @@ impl Plant for DifferentialDrive {
             e: self.nominal.input_matrix(),
             e_inv: self.nominal.input_matrix_inverse(),
         })
+    }
+
+    fn uncertain_parameters(&self) -> &'static [&'static str] {
+        &["mass", "inertia", "wheel_radius", "half_track"]
+    }
+
+    fn scale_actual(&mut self, name: &str, factor: f64) -> Result<(), ConfigError> {
+        let a = &mut self.actual;
+        let s = match name {
+            "mass" => &mut a.mass,
+            "inertia" => &mut a.inertia,
+            "wheel_radius" => &mut a.wheel_radius,
+            "half_track" => &mut a.half_track,
+            _ => return Err(unknown_parameter(name, self.uncertain_parameters())),
+        };
+        *s = s.scaled(factor);
+        Ok(())
     }
 
     fn validate(&self) -> Result<(), ConfigError> {

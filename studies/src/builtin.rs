@@ -38,6 +38,7 @@ pub fn paper(name: &str, description: &str, dynamic: Box<dyn DynamicLaw>) -> Sce
         dynamic,
         disturbances: vec![Box::new(Harmonic::default())],
         windows: paper_windows(),
+        montecarlo: None,
     }
 }
 

@@ -5,6 +5,7 @@
 
 pub mod builtin;
 pub mod cli;
+pub mod montecarlo;
 pub mod output;
 
 // Link every plug-in crate, so that typetag and the catalog see their registrations.
@@ -12,3 +13,4 @@ pub use wmr_controllers;
 pub use wmr_plants;
 pub mod paper;
 pub mod plot;
+pub mod stats;

@@ -169,9 +169,113 @@ pub fn render(panel: &Panel, path: &Path, (width, height): (u32, u32)) -> Result
     root.present().map_err(|e| err(&e))
 }
 
+/// A histogram: `values` counted in `bins` equal bins, with labelled vertical markers
+/// (e.g. the success threshold).
+pub struct Histogram<'a> {
+    pub title: String,
+    pub x_label: String,
+    pub values: &'a [f64],
+    pub bins: usize,
+    pub markers: Vec<(f64, String)>,
+}
+
+/// Bin edges `lo + i (hi - lo) / bins` and the count of finite values per bin.
+fn bin_counts(values: &[f64], bins: usize) -> (f64, f64, Vec<u64>) {
+    let (lo, hi) = values
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    if !lo.is_finite() {
+        return (0.0, 1.0, vec![0; bins]);
+    }
+    let hi = if hi > lo {
+        hi
+    } else {
+        lo + 1e-9 * (1.0 + lo.abs())
+    };
+    let mut counts = vec![0u64; bins];
+    for &v in values.iter().filter(|v| v.is_finite()) {
+        let i = (((v - lo) / (hi - lo)) * bins as f64) as usize;
+        counts[i.min(bins - 1)] += 1;
+    }
+    (lo, hi, counts)
+}
+
+/// Renders the histogram to an SVG file of `width` x `height` pixels.
+pub fn render_histogram(
+    h: &Histogram,
+    path: &Path,
+    (width, height): (u32, u32),
+) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let bins = h.bins.max(1);
+    let (lo, hi, counts) = bin_counts(h.values, bins);
+    let (x0, x1) = range([lo, hi].into_iter().chain(h.markers.iter().map(|m| m.0)));
+    let top = counts.iter().copied().max().unwrap_or(0).max(1) as f64 * 1.1;
+    let root = SVGBackend::new(path, (width, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(&h.title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x0..x1, 0.0..top)
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc(&h.x_label)
+        .y_desc("runs")
+        .label_style(("sans-serif", 14))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|e| err(&e))?;
+    let w = (hi - lo) / bins as f64;
+    let fill = PALETTE[0].mix(0.6).filled();
+    chart
+        .draw_series(counts.iter().enumerate().map(|(i, &c)| {
+            let a = lo + i as f64 * w;
+            Rectangle::new([(a, 0.0), (a + w, c as f64)], fill)
+        }))
+        .map_err(|e| err(&e))?
+        .label(format!("{} runs", h.values.len()))
+        .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], fill));
+    for (i, (x, label)) in h.markers.iter().enumerate() {
+        let c = PALETTE[1 + i % (PALETTE.len() - 1)];
+        chart
+            .draw_series(LineSeries::new(
+                vec![(*x, 0.0), (*x, top)],
+                c.stroke_width(2),
+            ))
+            .map_err(|e| err(&e))?
+            .label(label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bins_count_every_value_once() {
+        let v = [0.0, 0.1, 0.2, 0.25, 0.9, 1.0, f64::NAN];
+        let (lo, hi, c) = bin_counts(&v, 4);
+        assert_eq!((lo, hi), (0.0, 1.0));
+        assert_eq!(c, vec![3, 1, 0, 2], "the maximum falls in the last bin");
+        let (_, _, c) = bin_counts(&[2.0, 2.0], 3);
+        assert_eq!(c.iter().sum::<u64>(), 2);
+    }
 
     #[test]
     fn decimation_keeps_the_envelope() {

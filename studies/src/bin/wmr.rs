@@ -4,9 +4,10 @@
 //! status are written); 2 when the input is refused (nothing is written).
 
 use clap::{Parser, Subcommand};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use wmr_studies::{builtin, cli, output};
+use wmr_studies::{builtin, cli, montecarlo, output};
 
 #[derive(Parser)]
 #[command(
@@ -33,6 +34,30 @@ enum Command {
     Show {
         /// A built-in name.
         name: String,
+    },
+    /// Run a scenario many times over its `[montecarlo]` uncertainty set (or the default one);
+    /// write DIR/runs.csv, DIR/summary.json and DIR/histogram.svg.
+    Montecarlo {
+        /// A built-in name or a path to a TOML scenario file.
+        scenario: String,
+        /// Number of runs [default: the file's, else 100].
+        #[arg(long)]
+        runs: Option<u64>,
+        /// Seed of every draw [default: the file's, else 0].
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Worker threads [default: one per core]; results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Success threshold on the post-transient max position error, m [default: 0.01].
+        #[arg(long)]
+        threshold: Option<f64>,
+        /// Start of the post-transient window, s [default: 15].
+        #[arg(long)]
+        transient: Option<f64>,
+        /// Output folder [default: out/<scenario name>-montecarlo].
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// List every registered plug-in with its parameters and defaults, and the built-ins.
     List,
@@ -71,6 +96,42 @@ fn main() -> ExitCode {
             }
             None => refuse(&cli::unknown_builtin(&name)),
         },
+        Command::Montecarlo {
+            scenario,
+            runs,
+            seed,
+            threads,
+            threshold,
+            transient,
+            out,
+        } => {
+            let s = match cli::load(&scenario) {
+                Ok(s) => s,
+                Err(e) => return refuse(&e),
+            };
+            let spec = montecarlo::spec_with(&s, runs, seed, threshold, transient);
+            if threads == Some(0) {
+                return refuse("--threads must be >= 1");
+            }
+            let study = match montecarlo::run(&s, &spec, threads, std::io::stderr().is_terminal()) {
+                Ok(study) => study,
+                Err(e) => return refuse(&e),
+            };
+            let dir =
+                out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-montecarlo", s.name)));
+            if let Err(e) = montecarlo::write(&dir, &study) {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+            print!("{}", study.summary().text());
+            println!(
+                "wrote {}, {} and {}",
+                dir.join("runs.csv").display(),
+                dir.join("summary.json").display(),
+                dir.join("histogram.svg").display()
+            );
+            ExitCode::SUCCESS
+        }
         Command::List => {
             print!("{}", cli::list());
             ExitCode::SUCCESS

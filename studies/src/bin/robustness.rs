@@ -1,0 +1,72 @@
+//! The robustness study: the paper's two torque laws (SMDC with sgn, ASMDC) over the same
+//! Monte Carlo uncertainty set (the same draws run for run), and which is more robust.
+//!
+//! `cargo run --release --bin robustness [-- --runs N --seed S --threshold M --out DIR]`
+//! writes `DIR/<law>/{runs.csv, summary.json, histogram.svg}` (default `out/robustness`).
+
+use clap::Parser;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use wmr_studies::{builtin, montecarlo};
+
+#[derive(Parser)]
+#[command(about = "Monte Carlo robustness of the paper's SMDC and ASMDC")]
+struct Args {
+    #[arg(long, default_value_t = 200)]
+    runs: u64,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Success threshold on the max position error after 15 s (m).
+    #[arg(long, default_value_t = 0.01)]
+    threshold: f64,
+    #[arg(long)]
+    threads: Option<usize>,
+    #[arg(long, default_value = "out/robustness")]
+    out: PathBuf,
+}
+
+fn main() -> ExitCode {
+    let a = Args::parse();
+    let mut studies = Vec::new();
+    for name in ["paper-smdc", "paper-asmdc"] {
+        let s = builtin::builtin(name).expect("a built-in");
+        let spec = montecarlo::spec_with(&s, Some(a.runs), Some(a.seed), Some(a.threshold), None);
+        let study = match montecarlo::run(&s, &spec, a.threads, false) {
+            Ok(study) => study,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        if let Err(e) = montecarlo::write(&a.out.join(name), &study) {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+        print!("{}", study.summary().text());
+        studies.push(study);
+    }
+    let (smdc, asmdc) = (&studies[0], &studies[1]);
+    let (s, t) = (smdc.summary(), asmdc.summary());
+    let better = smdc
+        .runs
+        .iter()
+        .zip(&asmdc.runs)
+        .filter(|(a, b)| b.diverged.is_none() && b.post.position.max < a.post.position.max)
+        .count();
+    println!(
+        "paired: ASMDC has the smaller post-transient max error in {better} of {} identical draws",
+        a.runs
+    );
+    let verdict = if t.ci95.0 > s.ci95.1 {
+        "ASMDC is more robust: its success interval lies entirely above SMDC's"
+    } else if s.ci95.0 > t.ci95.1 {
+        "SMDC is more robust: its success interval lies entirely above ASMDC's"
+    } else {
+        "the success intervals overlap: neither law is more robust at 95% on this threshold"
+    };
+    println!(
+        "verdict: {verdict} (SMDC {:.3} [{:.3}, {:.3}], ASMDC {:.3} [{:.3}, {:.3}])",
+        s.success_probability, s.ci95.0, s.ci95.1, t.success_probability, t.ci95.0, t.ci95.1
+    );
+    ExitCode::SUCCESS
+}

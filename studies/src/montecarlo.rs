@@ -1,0 +1,289 @@
+//! The Monte Carlo runner: draws every run of a [`MonteCarlo`] specification, spreads the
+//! runs over a rayon pool, and summarizes them. Run `i` depends only on `(seed, i)`, and
+//! results are kept in run order, so the same seed gives the same results whatever the
+//! thread count.
+
+use crate::stats::{clopper_pearson, mean, quantile};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::io::Write;
+use wmr_core::{Metrics, MonteCarlo, Scenario, Window, WindowMetrics};
+
+/// The window name of the post-transient metrics.
+pub const POST: &str = "post-transient";
+
+/// One run's outcome.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunResult {
+    pub run: u64,
+    /// The drawn values, in [`MonteCarlo::columns`] order.
+    pub values: Vec<f64>,
+    /// The divergence, when the run stopped early.
+    pub diverged: Option<String>,
+    /// Metrics over `[transient, t_end]` (up to the divergence, if any).
+    pub post: WindowMetrics,
+    /// Metrics over the whole run.
+    pub all: WindowMetrics,
+}
+
+impl RunResult {
+    /// Completed, and the post-transient max position error is below `threshold`.
+    pub fn success(&self, threshold: f64) -> bool {
+        self.diverged.is_none() && self.post.samples > 0 && self.post.position.max < threshold
+    }
+}
+
+/// Every run of one study, in run order.
+#[derive(Clone, Debug)]
+pub struct Study {
+    pub scenario: String,
+    pub spec: MonteCarlo,
+    pub columns: Vec<String>,
+    pub runs: Vec<RunResult>,
+}
+
+/// What `wmr montecarlo` reports.
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    pub scenario: String,
+    pub runs: u64,
+    pub seed: u64,
+    pub diverged: u64,
+    /// Quantiles of the post-transient max position error over completed runs (m).
+    pub post_max_mean: f64,
+    pub post_max_p05: f64,
+    pub post_max_p50: f64,
+    pub post_max_p95: f64,
+    pub post_max_max: f64,
+    pub threshold: f64,
+    pub transient: f64,
+    pub successes: u64,
+    pub success_probability: f64,
+    /// Clopper-Pearson 95% interval of the success probability.
+    pub ci95: (f64, f64),
+}
+
+/// Runs every draw of `spec` on `base` with `threads` workers (rayon's default: one per
+/// core). `progress` shows a bar on stderr when it is a terminal. A draw that fails
+/// validation stops the study with its error.
+pub fn run(
+    base: &Scenario,
+    spec: &MonteCarlo,
+    threads: Option<usize>,
+    progress: bool,
+) -> Result<Study, String> {
+    spec.validate(base)
+        .map_err(|e| e.within("montecarlo").to_string())?;
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = threads {
+        pool = pool.num_threads(t);
+    }
+    let pool = pool
+        .build()
+        .map_err(|e| format!("cannot start threads: {e}"))?;
+    let bar = if progress {
+        ProgressBar::with_draw_target(Some(spec.runs), ProgressDrawTarget::stderr())
+    } else {
+        ProgressBar::hidden()
+    };
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {eta} left") {
+        bar.set_style(style);
+    }
+    let windows = [Window::new(POST, spec.transient, base.sim.t_end)];
+    let runs: Result<Vec<RunResult>, String> = pool.install(|| {
+        (0..spec.runs)
+            .into_par_iter()
+            .map(|i| {
+                let draw = spec
+                    .draw(base, i)
+                    .map_err(|e| format!("run {i}: {}", e.within("montecarlo")))?;
+                let mut metrics = Metrics::new(&windows);
+                let diverged = draw.scenario.run(&mut metrics).err().map(|e| e.to_string());
+                bar.inc(1);
+                Ok(RunResult {
+                    run: i,
+                    values: draw.values,
+                    diverged,
+                    post: metrics.window(POST).unwrap_or_default(),
+                    all: metrics.window("all").unwrap_or_default(),
+                })
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    Ok(Study {
+        scenario: base.name.clone(),
+        spec: spec.clone(),
+        columns: spec.columns(),
+        runs: runs?,
+    })
+}
+
+impl Study {
+    /// Mean and quantiles of the post-transient error, divergences, and the success
+    /// probability with its Clopper-Pearson 95% interval.
+    pub fn summary(&self) -> Summary {
+        let mut post: Vec<f64> = self
+            .runs
+            .iter()
+            .filter(|r| r.diverged.is_none())
+            .map(|r| r.post.position.max)
+            .collect();
+        post.sort_by(f64::total_cmp);
+        let n = self.runs.len() as u64;
+        let successes = self
+            .runs
+            .iter()
+            .filter(|r| r.success(self.spec.threshold))
+            .count() as u64;
+        Summary {
+            scenario: self.scenario.clone(),
+            runs: n,
+            seed: self.spec.seed,
+            diverged: n - post.len() as u64,
+            post_max_mean: mean(&post),
+            post_max_p05: quantile(&post, 0.05),
+            post_max_p50: quantile(&post, 0.5),
+            post_max_p95: quantile(&post, 0.95),
+            post_max_max: quantile(&post, 1.0),
+            threshold: self.spec.threshold,
+            transient: self.spec.transient,
+            successes,
+            success_probability: successes as f64 / n as f64,
+            ci95: clopper_pearson(successes, n, 0.95),
+        }
+    }
+
+    /// The per-run CSV: run, the drawn values, status and metrics.
+    pub fn write_csv<W: Write>(&self, out: W) -> std::io::Result<()> {
+        let mut w = csv::Writer::from_writer(out);
+        let mut header = vec!["run".to_string()];
+        header.extend(self.columns.iter().cloned());
+        header.extend(
+            [
+                "status",
+                "success",
+                "post_rms_position",
+                "post_max_position",
+                "post_max_heading",
+                "max_position",
+                "torque_tv",
+                "peak_torque",
+                "energy",
+            ]
+            .map(String::from),
+        );
+        w.write_record(&header)?;
+        for r in &self.runs {
+            let mut row = vec![r.run.to_string()];
+            row.extend(r.values.iter().map(|v| v.to_string()));
+            row.push(
+                if r.diverged.is_some() {
+                    "diverged"
+                } else {
+                    "complete"
+                }
+                .to_string(),
+            );
+            row.push(r.success(self.spec.threshold).to_string());
+            row.extend(
+                [
+                    r.post.position.rms,
+                    r.post.position.max,
+                    r.post.heading.max,
+                    r.all.position.max,
+                    r.all.torque_tv,
+                    r.all.peak_torque,
+                    r.all.energy,
+                ]
+                .map(|v| v.to_string()),
+            );
+            w.write_record(&row)?;
+        }
+        w.flush()
+    }
+}
+
+impl Summary {
+    /// A few lines for the terminal.
+    pub fn text(&self) -> String {
+        let mut s = String::new();
+        let mm = |v: f64| v * 1e3;
+        let _ = writeln!(
+            s,
+            "{}: {} runs (seed {}), {} diverged",
+            self.scenario, self.runs, self.seed, self.diverged
+        );
+        let _ = writeln!(
+            s,
+            "max position error after {} s (mm): mean {:.3}, p5 {:.3}, median {:.3}, p95 {:.3}, max {:.3}",
+            self.transient,
+            mm(self.post_max_mean),
+            mm(self.post_max_p05),
+            mm(self.post_max_p50),
+            mm(self.post_max_p95),
+            mm(self.post_max_max)
+        );
+        let _ = writeln!(
+            s,
+            "P(max error after {} s < {} mm) = {}/{} = {:.3}, 95% Clopper-Pearson [{:.3}, {:.3}]",
+            self.transient,
+            mm(self.threshold),
+            self.successes,
+            self.runs,
+            self.success_probability,
+            self.ci95.0,
+            self.ci95.1
+        );
+        s
+    }
+}
+
+/// The spec of `scenario`'s `[montecarlo]` table (or [`MonteCarlo::default`]) with the given
+/// overrides from the command line.
+pub fn spec_with(
+    scenario: &Scenario,
+    runs: Option<u64>,
+    seed: Option<u64>,
+    threshold: Option<f64>,
+    transient: Option<f64>,
+) -> MonteCarlo {
+    let mut spec = scenario.montecarlo.clone().unwrap_or_default();
+    spec.runs = runs.unwrap_or(spec.runs);
+    spec.seed = seed.unwrap_or(spec.seed);
+    spec.threshold = threshold.unwrap_or(spec.threshold);
+    spec.transient = transient.unwrap_or(spec.transient);
+    spec
+}
+
+/// Writes `dir/runs.csv`, `dir/summary.json` and `dir/histogram.svg`, creating `dir`.
+pub fn write(dir: &std::path::Path, study: &Study) -> Result<(), String> {
+    let io = |e: std::io::Error| format!("cannot write to {}: {e}", dir.display());
+    std::fs::create_dir_all(dir).map_err(io)?;
+    let file = std::fs::File::create(dir.join("runs.csv")).map_err(io)?;
+    study.write_csv(std::io::BufWriter::new(file)).map_err(io)?;
+    let json = serde_json::to_string_pretty(&study.summary()).map_err(|e| e.to_string())?;
+    std::fs::write(dir.join("summary.json"), json + "\n").map_err(io)?;
+    let post: Vec<f64> = study
+        .runs
+        .iter()
+        .filter(|r| r.diverged.is_none())
+        .map(|r| r.post.position.max * 1e3)
+        .collect();
+    crate::plot::render_histogram(
+        &crate::plot::Histogram {
+            title: format!(
+                "{}: max position error after {} s ({} runs)",
+                study.scenario, study.spec.transient, study.spec.runs
+            ),
+            x_label: "max position error (mm)".to_string(),
+            values: &post,
+            bins: 30,
+            markers: vec![(study.spec.threshold * 1e3, "success threshold".to_string())],
+        },
+        &dir.join("histogram.svg"),
+        (900, 500),
+    )
+}
