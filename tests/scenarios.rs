@@ -120,7 +120,19 @@ fn non_physical_values_are_refused_by_field() {
             "rho = [-50.0, 50.0]",
             "`dynamic.rho[0]`",
         ),
+        (
+            "half_track = 0.15",
+            "half_track = -0.15",
+            "`plant.nominal.half_track`",
+        ),
         ("beta = 5.0", "beta = 0.0", "`dynamic.beta`"),
+        (
+            "gamma0 = [0.0, 0.0]",
+            "gamma0 = [0.0, -1.0]",
+            "`dynamic.gamma0[1]`",
+        ),
+        ("k2 = 25.0", "k2 = 0.0", "`kinematic.k2`"),
+        ("k3 = 10.0", "k3 = -inf", "`kinematic.k3`"),
         ("k1 = 10.0", "k1 = -10.0", "`kinematic.k1`"),
         ("dt = 0.001", "dt = 0.0", "`sim.dt`"),
         ("t_end = 30.0", "t_end = nan", "`sim.t_end`"),
@@ -179,4 +191,74 @@ fn a_law_refuses_a_plant_it_cannot_drive() {
         e.contains("passthrough") && e.contains("wheel torques"),
         "{e}"
     );
+}
+
+#[test]
+fn a_sliding_gain_outside_its_stability_condition_is_refused() {
+    // eq 22 needs K > 0 (K must also dominate the lumped uncertainty, which is unknown).
+    let text = builtin::builtin("paper-smdc").unwrap().to_toml();
+    assert!(text.contains("k = [2.0, 2.0]"));
+    let e = refuse(&text.replace("k = [2.0, 2.0]", "k = [2.0, -2.0]"));
+    assert!(e.contains("`dynamic.k[1]`") && e.contains("> 0"), "{e}");
+}
+
+mod mutated_files {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A one-line edit of a valid file: delete the line, give its value another type or an
+    /// out-of-range number, duplicate it, or cut the file in the middle of it.
+    fn mutate(text: &str, line: usize, op: usize, junk: &str) -> String {
+        let lines: Vec<&str> = text.lines().collect();
+        let i = line % lines.len();
+        let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+        match op % 4 {
+            0 => {
+                out.remove(i);
+            }
+            1 => {
+                if let Some((key, _)) = lines[i].split_once(" = ") {
+                    out[i] = format!("{key} = {junk}");
+                }
+            }
+            2 => out.insert(i, lines[i].to_string()),
+            _ => {
+                let cut = lines[i].len() / 2;
+                out.truncate(i + 1);
+                out[i] = lines[i][..cut].to_string();
+            }
+        }
+        out.join("\n")
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() })]
+
+        /// Whatever the edit, loading returns (never panics); a refusal names the file, and
+        /// an accepted file is a scenario that validates and writes itself back.
+        #[test]
+        fn loading_an_edited_file_never_panics(
+            name in prop::sample::select(builtin::NAMES.to_vec()),
+            line in any::<usize>(),
+            op in any::<usize>(),
+            junk in prop::sample::select(vec![
+                "-1.0", "0.0", "nan", "inf", "-inf", "1e400", "\"text\"", "[1.0]", "[]",
+                "{ a = 1 }", "true", "18446744073709551616", "[1.0, 2.0, 3.0]",
+            ]),
+        ) {
+            let text = builtin::builtin(name).unwrap().to_toml();
+            let edited = mutate(&text, line, op, junk);
+            match Scenario::from_toml(&edited, "edited.toml") {
+                Ok(s) => {
+                    prop_assert!(s.validate().is_ok());
+                    prop_assert!(Scenario::from_toml(&s.to_toml(), "back.toml").is_ok());
+                }
+                Err(e) => {
+                    let m = e.to_string();
+                    prop_assert!(m.starts_with("edited.toml"), "{m}");
+                    prop_assert!(m.len() > "edited.toml: ".len() + 10, "{m}");
+                }
+            }
+        }
+    }
 }

@@ -16,6 +16,8 @@ pub mod kinematic;
 pub mod metrics;
 pub mod montecarlo;
 pub mod plant;
+#[cfg(feature = "proptest")]
+pub mod proptest;
 pub mod reference;
 pub mod scenario;
 pub mod schedule;

@@ -5,6 +5,8 @@
 //! kinematic model of eq 1 for kinematic-only studies.
 
 mod differential_drive;
+#[cfg(feature = "proptest")]
+pub mod proptest;
 mod unicycle;
 
 pub use differential_drive::{ActualParameters, DifferentialDrive, NominalParameters};

@@ -1,0 +1,166 @@
+//! The control step allocates nothing: a counting global allocator shows that a step of
+//! every law, a plant RK4 step, and the simulator's loop (per sample) allocate zero times.
+//! Allocations are counted per thread, so the test harness's other threads do not interfere.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made on this thread while `f` runs.
+fn allocations(f: impl FnOnce()) -> u64 {
+    let before = ALLOCATIONS.with(|c| c.get());
+    f();
+    ALLOCATIONS.with(|c| c.get()) - before
+}
+
+use std::hint::black_box;
+use wmr::controllers::{Asmdc, Backstepping, Passthrough, Smdc, Switching};
+use wmr::core::plant::{rk4_step, StagePerturbations};
+use wmr::plants::{DifferentialDrive, Unicycle};
+use wmr::studies::builtin;
+use wmr::{
+    DynamicInput, DynamicLaw, InputKind, KinematicInput, KinematicLaw, Metrics, Perturbation,
+    Plant, PlantState, Pose, PoseError, Reference, Setup, Trace, Vec2,
+};
+
+fn dynamic_laws() -> Vec<(&'static str, Box<dyn DynamicLaw>, InputKind)> {
+    vec![
+        ("smdc", Box::new(Smdc::default()), InputKind::Torque),
+        (
+            "smdc-atan",
+            Box::new(Smdc::new(5.0, [2.0; 2], Switching::Atan { eps: [0.05; 2] })),
+            InputKind::Torque,
+        ),
+        ("asmdc", Box::new(Asmdc::default()), InputKind::Torque),
+        ("passthrough", Box::new(Passthrough {}), InputKind::Velocity),
+    ]
+}
+
+#[test]
+fn no_step_allocates() {
+    assert_eq!(
+        allocations(|| drop(black_box(vec![1u8]))),
+        1,
+        "the counter sees allocations"
+    );
+    let reference = wmr::core::reference::Sinusoid::default();
+    let r = reference.sample(3.0);
+    let state = PlantState {
+        pose: Pose::new(r.pose.x + 0.01, r.pose.y - 0.02, r.pose.phi + 0.1),
+        nu: r.nu,
+    };
+    let mut kin: Box<dyn KinematicLaw> = Box::new(Backstepping::default());
+    kin.prepare(1e-3).unwrap();
+    let input = KinematicInput {
+        t: 3.0,
+        pose: state.pose,
+        nu: state.nu,
+        reference: &r,
+        error: PoseError::between(&r.pose, &state.pose),
+    };
+    let mut command = None;
+    let n = allocations(|| {
+        for _ in 0..100 {
+            command = Some(black_box(kin.command(black_box(&input))).command);
+        }
+    });
+    assert_eq!(n, 0, "backstepping allocated {n} times in 100 steps");
+    let command = command.unwrap();
+
+    let plant = DifferentialDrive::default();
+    for (name, mut law, input_kind) in dynamic_laws() {
+        law.prepare(&Setup {
+            control_period: 1e-3,
+            input: input_kind,
+            nominal: plant.nominal_model(),
+        })
+        .unwrap();
+        let input = DynamicInput {
+            t: 3.0,
+            nu: state.nu,
+            command,
+        };
+        let n = allocations(|| {
+            for _ in 0..100 {
+                black_box(law.control(black_box(&input)));
+            }
+        });
+        assert_eq!(n, 0, "{name} allocated {n} times in 100 steps");
+    }
+
+    let disturbances = builtin::builtin("paper-asmdc").unwrap().disturbances;
+    let plants: [(&str, Box<dyn Plant>); 2] = [
+        ("differential drive", Box::new(plant.clone())),
+        ("unicycle", Box::new(Unicycle {})),
+    ];
+    for (name, p) in plants {
+        let n = allocations(|| {
+            let mut x = state;
+            for j in 0..100 {
+                let t = 10.0 + j as f64 * 1e-3;
+                let d = StagePerturbations {
+                    start: Perturbation::at(&disturbances, t),
+                    mid: Perturbation::at(&disturbances, t + 5e-4),
+                    end: Perturbation::at(&disturbances, t + 1e-3),
+                };
+                x = rk4_step(&*p, t, 1e-3, &x, &Vec2::new(0.1, -0.1), &d);
+            }
+            black_box(x);
+        });
+        assert_eq!(
+            n, 0,
+            "the {name}'s RK4 step allocated {n} times in 100 steps"
+        );
+    }
+}
+
+/// The simulator allocates only while it sets up: a run of 30 s makes exactly as many
+/// allocations as a run of 3 s, with metrics and with a trace (preallocated at the start).
+#[test]
+fn a_run_allocates_only_at_setup() {
+    for name in builtin::NAMES {
+        let count = |t_end: f64, trace: bool| {
+            let mut s = builtin::builtin(name).unwrap();
+            s.sim.t_end = t_end;
+            s.windows.clear();
+            let mut metrics = Metrics::new(&[]);
+            let mut t = Trace::new();
+            allocations(|| {
+                if trace {
+                    s.run(&mut (&mut metrics, &mut t)).unwrap();
+                } else {
+                    s.run(&mut metrics).unwrap();
+                }
+            })
+        };
+        for trace in [false, true] {
+            let (short, long) = (count(3.0, trace), count(30.0, trace));
+            assert_eq!(
+                short, long,
+                "{name} (trace: {trace}): {short} allocations in 3 s, {long} in 30 s"
+            );
+        }
+    }
+}
