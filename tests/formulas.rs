@@ -42,7 +42,19 @@ fn nominal_inverse_times_nominal_matrix_is_identity() {
 
 #[test]
 fn command_derivative_matches_finite_differences_along_the_paper_run() {
-    let s = builtin::builtin("paper-asmdc").unwrap();
+    check_command_derivative(&builtin::builtin("paper-asmdc").unwrap());
+}
+
+#[test]
+fn pure_pursuit_derivative_matches_finite_differences_along_the_paper_run() {
+    let mut s = builtin::builtin("paper-asmdc").unwrap();
+    s.kinematic = Box::new(wmr::controllers::PurePursuit::default());
+    check_command_derivative(&s);
+}
+
+/// The kinematic law's closed-form `nu_c'` against central differences of `nu_c` along the
+/// scenario's run.
+fn check_command_derivative(s: &wmr::Scenario) {
     let mut obs = Samples::default();
     s.run(&mut obs).unwrap();
     let h = s.sim.control_period();

@@ -4,7 +4,10 @@
 
 use proptest::prelude::*;
 use proptest::test_runner::Config;
-use wmr::controllers::{Asmdc, Backstepping, Passthrough, Smdc, Switching};
+use wmr::controllers::{
+    Asmdc, Backstepping, ComputedTorque, Inner, Passthrough, PurePursuit, Smdc, SuperTwisting,
+    Switching, TorqueQp,
+};
 use wmr::core::proptest as ps;
 use wmr::plants::proptest as pp;
 use wmr::plants::Unicycle;
@@ -145,6 +148,30 @@ proptest! {
         }
     }
 
+    /// Property 4. The torque-limited law never commands more than its limit, whatever the
+    /// robot, reference, disturbances, initial error, inner law and limit of the sets.
+    #[test]
+    fn torque_limited_law_never_exceeds_its_limit(
+        plant in pp::mismatched(0.5),
+        reference in ps::reference(),
+        disturbances in ps::disturbances(),
+        offset in ps::initial_error(),
+        tau_max in 0.2..5.0f64,
+        adaptive in any::<bool>(),
+    ) {
+        let inner = if adaptive { Inner::Asmdc(Asmdc::default()) } else { Inner::Smdc(Smdc::default()) };
+        let mut s = tracking(Box::new(plant), reference, disturbances, offset,
+            Box::new(TorqueQp::new(inner, tau_max)));
+        s.sim.t_end = 10.0;
+        s.windows.clear();
+        let (t, _) = run(&s);
+        let (tr, tl) = (col(&t, "tau_r"), col(&t, "tau_l"));
+        for k in 0..t.len() {
+            prop_assert!(tr[k].abs() <= tau_max && tl[k].abs() <= tau_max,
+                "row {k}: ({}, {}) beyond {tau_max}\n{}", tr[k], tl[k], s.to_toml());
+        }
+    }
+
     /// Property 5. Every valid scenario (any plant, reference, law pair, gains,
     /// disturbances, step and controller rate of the sets below) either completes or stops
     /// with a divergence error, never records a non-finite value, and its TOML reads back
@@ -202,8 +229,19 @@ fn same_bits(a: &Trace, b: &Trace) -> bool {
 
 /// A kinematic law with gains in backstepping's stable range (all positive).
 fn kinematic() -> impl Strategy<Value = Box<dyn KinematicLaw>> {
-    (0.1..30.0f64, 0.1..60.0f64, 0.1..30.0f64)
-        .prop_map(|(k1, k2, k3)| Box::new(Backstepping { k1, k2, k3 }) as Box<dyn KinematicLaw>)
+    prop_oneof![
+        (0.1..30.0f64, 0.1..60.0f64, 0.1..30.0f64).prop_map(|(k1, k2, k3)| Box::new(Backstepping {
+            k1,
+            k2,
+            k3
+        })
+            as Box<dyn KinematicLaw>),
+        (0.05..1.0f64, 0.0..5.0f64).prop_map(|(lookahead, k_s)| Box::new(PurePursuit {
+            lookahead,
+            k_s
+        })
+            as Box<dyn KinematicLaw>),
+    ]
 }
 
 /// A torque law of the library with valid parameters.
@@ -219,11 +257,30 @@ fn torque_law() -> impl Strategy<Value = Box<dyn DynamicLaw>> {
         (0.1..20.0f64, gains.clone(), eps.clone()).prop_map(|(beta, k, eps)| {
             Box::new(Smdc::new(beta, k, Switching::Atan { eps })) as Box<dyn DynamicLaw>
         }),
-        (0.1..20.0f64, eps, [0.1..200.0f64, 0.1..200.0f64], gains).prop_map(
-            |(beta, eps, rho, gamma0)| {
+        (
+            0.1..20.0f64,
+            eps,
+            [0.1..200.0f64, 0.1..200.0f64],
+            gains.clone()
+        )
+            .prop_map(|(beta, eps, rho, gamma0)| {
                 Box::new(Asmdc::new(beta, eps, rho, gamma0)) as Box<dyn DynamicLaw>
-            }
-        ),
+            }),
+        (gains.clone(), gains.clone())
+            .prop_map(|(kp, ki)| Box::new(ComputedTorque::new(kp, ki)) as Box<dyn DynamicLaw>),
+        (0.1..20.0f64, 1.0..100.0f64).prop_map(|(beta, l)| {
+            // k1 = 1.5 sqrt(L) > sqrt(k2) = sqrt(1.1 L): the condition holds.
+            Box::new(SuperTwisting::new(beta, [1.5 * l.sqrt(); 2], [1.1 * l; 2]))
+                as Box<dyn DynamicLaw>
+        }),
+        (0.1..10.0f64, gains, any::<bool>()).prop_map(|(tau_max, k, adaptive)| {
+            let inner = if adaptive {
+                Inner::Asmdc(Asmdc::default())
+            } else {
+                Inner::Smdc(Smdc::new(5.0, k, Switching::Sgn))
+            };
+            Box::new(TorqueQp::new(inner, tau_max)) as Box<dyn DynamicLaw>
+        }),
     ]
 }
 

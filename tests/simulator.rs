@@ -6,29 +6,12 @@ use wmr::controllers::Asmdc;
 use wmr::error::ConfigError;
 use wmr::studies::builtin;
 use wmr::{
-    DynamicInput, DynamicLaw, DynamicOutput, Harmonic, KinematicInput, KinematicLaw,
-    KinematicOutput, Level, RunError, Scenario, Setup, SimError, Trace, Vec2, VelocityCommand,
+    DynamicInput, DynamicLaw, DynamicOutput, Harmonic, Level, RunError, Scenario, Setup, SimError,
+    Trace, Vec2,
 };
 
-/// A user's kinematic law: a constant velocity command.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-struct ConstantCommand {
-    v: f64,
-    w: f64,
-}
-
-#[typetag::serde(name = "constant_command")]
-impl KinematicLaw for ConstantCommand {
-    fn command(&mut self, _input: &KinematicInput) -> KinematicOutput {
-        KinematicOutput {
-            command: VelocityCommand {
-                nu_c: Vec2::new(self.v, self.w),
-                nu_c_dot: Vec2::zeros(),
-            },
-            ..Default::default()
-        }
-    }
-}
+#[path = "support/constant_command.rs"]
+mod constant_command;
 
 /// A user's dynamic law: constant wheel torques, NaN from `nan_after` on.
 #[derive(Clone, Debug, Serialize, Deserialize)]

@@ -1,4 +1,5 @@
-use crate::sliding::{atan_switch, validate_beta, Surface};
+use crate::sliding::{atan_switch, validate_beta, Desired, SlidingLaw, Surface};
+use nalgebra::Matrix2;
 use serde::{Deserialize, Serialize};
 use wmr_core::error::{non_negative_each, positive_each, ConfigError};
 use wmr_core::{DynamicInput, DynamicLaw, DynamicOutput, Setup, Vec2};
@@ -14,6 +15,14 @@ use wmr_core::{DynamicInput, DynamicLaw, DynamicOutput, Setup, Vec2};
 /// `E0^-1` is the plant's NOMINAL model. State: `z = int e_c` and `gamma_hat`, both advanced
 /// by forward Euler after the torque of the sample is computed. Channels: `s1`, `s2`,
 /// `gamma1`, `gamma2` (the `gamma_hat` used at the sample, before its update).
+///
+/// Against gain drift (eq 24 only ever increases `gamma_hat`, so noise or a persistent
+/// disturbance makes it grow without bound), two standard options, both off by default so
+/// that the paper's law is unchanged:
+/// - leakage (sigma-modification): `gamma_hat_i' = rho_i s_i o_i - sigma_i gamma_hat_i`,
+///   which bounds `gamma_hat` at the cost of a residual error;
+/// - dead zone: no adaptation while `|s_i| <= dead_zone_i`, so that noise inside the band
+///   does not pump the gain.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Asmdc {
@@ -25,6 +34,12 @@ pub struct Asmdc {
     pub rho: [f64; 2],
     /// `gamma_hat(0)`, >= 0.
     pub gamma0: [f64; 2],
+    /// Leakage rate `sigma_i` (1/s), >= 0; 0 (the paper) disables it.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub sigma: [f64; 2],
+    /// Dead-zone half-width on `|s_i|`, >= 0; 0 (the paper) disables it.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub dead_zone: [f64; 2],
     #[serde(skip)]
     surface: Surface,
     #[serde(skip)]
@@ -45,6 +60,8 @@ impl Asmdc {
             eps,
             rho,
             gamma0,
+            sigma: [0.0; 2],
+            dead_zone: [0.0; 2],
             surface: Surface::default(),
             gamma_hat: Vec2::from(gamma0),
         }
@@ -56,27 +73,60 @@ impl Asmdc {
     }
 }
 
-#[typetag::serde(name = "asmdc")]
-impl DynamicLaw for Asmdc {
+fn is_zero(v: &[f64; 2]) -> bool {
+    *v == [0.0; 2]
+}
+
+impl SlidingLaw for Asmdc {
     #[inline]
-    fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
+    fn desired(&self, input: &DynamicInput) -> Desired {
         let sl = self.surface.sliding(self.beta, input);
         let o = Vec2::new(
             atan_switch(sl.s[0], self.eps[0]),
             atan_switch(sl.s[1], self.eps[1]),
         );
-        let gamma = self.gamma_hat;
-        let u = self
-            .surface
-            .torque(self.beta, input, &sl.e_c, &gamma.component_mul(&o));
-        self.surface.advance(&sl.e_c);
+        self.surface
+            .desired(self.beta, input, &sl, o, &self.gamma_hat.component_mul(&o))
+    }
+
+    #[inline]
+    fn advance(&mut self, d: &Desired, adapt: bool) {
+        if !adapt {
+            return;
+        }
+        self.surface.advance(&d.e_c);
         let h = self.surface.period();
-        self.gamma_hat += Vec2::new(self.rho[0] * sl.s[0] * o[0], self.rho[1] * sl.s[1] * o[1]) * h;
+        for i in 0..2 {
+            if d.s[i].abs() > self.dead_zone[i] {
+                self.gamma_hat[i] += self.rho[i] * d.s[i] * d.o[i] * h;
+            }
+            if self.sigma[i] != 0.0 {
+                self.gamma_hat[i] -= self.sigma[i] * self.gamma_hat[i] * h;
+            }
+        }
+    }
+
+    fn channel_values(&self, d: &Desired) -> [f64; 4] {
+        [d.s[0], d.s[1], self.gamma_hat[0], self.gamma_hat[1]]
+    }
+
+    fn e0_inv(&self) -> &Matrix2<f64> {
+        self.surface.e0_inv()
+    }
+}
+
+#[typetag::serde(name = "asmdc")]
+impl DynamicLaw for Asmdc {
+    #[inline]
+    fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
+        let d = self.desired(input);
+        let u = self.surface.e0_inv() * d.a;
         let mut out = DynamicOutput {
             u,
             ..Default::default()
         };
-        out.channels[..4].copy_from_slice(&[sl.s[0], sl.s[1], gamma[0], gamma[1]]);
+        out.channels[..4].copy_from_slice(&self.channel_values(&d));
+        self.advance(&d, true);
         out
     }
 
@@ -103,6 +153,12 @@ impl DynamicLaw for Asmdc {
             "gamma0",
             &self.gamma0,
             "the initial adaptive gain gamma_hat(0)",
+        )?;
+        non_negative_each("sigma", &self.sigma, "the leakage rate sigma (1/s)")?;
+        non_negative_each(
+            "dead_zone",
+            &self.dead_zone,
+            "the dead-zone half-width on |s|",
         )
     }
 }

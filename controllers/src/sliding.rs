@@ -82,6 +82,34 @@ pub(crate) struct Sliding {
     pub s: Vec2,
 }
 
+/// One sample of a sliding law at acceleration level, before `E0^-1` is applied.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Desired {
+    /// `e_c = nu_c - nu` (eq 12).
+    pub e_c: Vec2,
+    /// `s = e_c + beta z` (eq 14).
+    pub s: Vec2,
+    /// `o(s)`, the switching function's value.
+    pub o: Vec2,
+    /// The desired acceleration `a_des = nu_c' + beta e_c + G o(s)`: the law's torque is
+    /// `E0^-1 a_des` (eqs 22, 23, 25).
+    pub a: Vec2,
+}
+
+/// A sliding law split at acceleration level, so that another law can shape its torque (the
+/// torque-limited QP law): `desired` computes the sample, `advance` steps the law's state.
+pub trait SlidingLaw {
+    /// The sample at `input`, from the current state; changes nothing.
+    fn desired(&self, input: &DynamicInput) -> Desired;
+    /// One forward-Euler step of the law's state after the sample. `adapt = false` freezes
+    /// every integrator (`z` and any adaptive gain): the anti-windup of a saturated torque.
+    fn advance(&mut self, d: &Desired, adapt: bool);
+    /// Diagnostic channel values of the sample, in [`wmr_core::DynamicLaw::channels`] order.
+    fn channel_values(&self, d: &Desired) -> [f64; 4];
+    /// `E0^-1`, once prepared.
+    fn e0_inv(&self) -> &Matrix2<f64>;
+}
+
 impl Surface {
     pub fn prepare(&mut self, setup: &Setup, law: &str) -> Result<(), ConfigError> {
         self.e0_inv = require_nominal(setup, law)?.e_inv;
@@ -103,10 +131,33 @@ impl Surface {
         }
     }
 
-    /// `tau = E0^-1 [nu_c' + beta e_c + g_o]` with `g_o = G o(s)` (eqs 22, 23, 25).
+    /// `a_des = nu_c' + beta e_c + g_o` with `g_o = G o(s)` (eqs 22, 23, 25); the torque is
+    /// `E0^-1 a_des`.
     #[inline]
-    pub fn torque(&self, beta: f64, input: &DynamicInput, e_c: &Vec2, g_o: &Vec2) -> Vec2 {
-        self.e0_inv * (input.command.nu_c_dot + e_c * beta + g_o)
+    pub fn desired(
+        &self,
+        beta: f64,
+        input: &DynamicInput,
+        sl: &Sliding,
+        o: Vec2,
+        g_o: &Vec2,
+    ) -> Desired {
+        Desired {
+            e_c: sl.e_c,
+            s: sl.s,
+            o,
+            a: input.command.nu_c_dot + sl.e_c * beta + g_o,
+        }
+    }
+
+    /// `z = int e_c dt`.
+    pub fn z(&self) -> Vec2 {
+        self.z
+    }
+
+    /// `E0^-1`.
+    pub fn e0_inv(&self) -> &Matrix2<f64> {
+        &self.e0_inv
     }
 
     /// `z += h e_c`.

@@ -1,4 +1,5 @@
-use crate::sliding::{validate_beta, Surface, Switching};
+use crate::sliding::{validate_beta, Desired, SlidingLaw, Surface, Switching};
+use nalgebra::Matrix2;
 use serde::{Deserialize, Serialize};
 use wmr_core::error::{positive_each, ConfigError};
 use wmr_core::{DynamicInput, DynamicLaw, DynamicOutput, Setup, Vec2};
@@ -42,20 +43,43 @@ impl Smdc {
     }
 }
 
+impl SlidingLaw for Smdc {
+    #[inline]
+    fn desired(&self, input: &DynamicInput) -> Desired {
+        let sl = self.surface.sliding(self.beta, input);
+        let o = self.switching.apply(&sl.s);
+        let g_o = Vec2::new(self.k[0] * o[0], self.k[1] * o[1]);
+        self.surface.desired(self.beta, input, &sl, o, &g_o)
+    }
+
+    #[inline]
+    fn advance(&mut self, d: &Desired, adapt: bool) {
+        if adapt {
+            self.surface.advance(&d.e_c);
+        }
+    }
+
+    fn channel_values(&self, d: &Desired) -> [f64; 4] {
+        [d.s[0], d.s[1], 0.0, 0.0]
+    }
+
+    fn e0_inv(&self) -> &Matrix2<f64> {
+        self.surface.e0_inv()
+    }
+}
+
 #[typetag::serde(name = "smdc")]
 impl DynamicLaw for Smdc {
     #[inline]
     fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
-        let sl = self.surface.sliding(self.beta, input);
-        let o = self.switching.apply(&sl.s);
-        let g_o = Vec2::new(self.k[0] * o[0], self.k[1] * o[1]);
-        let u = self.surface.torque(self.beta, input, &sl.e_c, &g_o);
-        self.surface.advance(&sl.e_c);
+        let d = self.desired(input);
+        let u = self.surface.e0_inv() * d.a;
+        self.advance(&d, true);
         let mut out = DynamicOutput {
             u,
             ..Default::default()
         };
-        out.channels[..2].copy_from_slice(sl.s.as_slice());
+        out.channels[..2].copy_from_slice(d.s.as_slice());
         out
     }
 

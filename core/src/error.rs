@@ -71,7 +71,7 @@ pub fn non_negative(field: &str, value: f64, what: &str) -> Result<f64, ConfigEr
 }
 
 /// [`positive`] for each channel of a per-channel gain, naming `field[i]`.
-pub fn positive_each(field: &str, values: &[f64; 2], what: &str) -> Result<(), ConfigError> {
+pub fn positive_each(field: &str, values: &[f64], what: &str) -> Result<(), ConfigError> {
     for (i, v) in values.iter().enumerate() {
         positive(&format!("{field}[{i}]"), *v, what)?;
     }
@@ -79,7 +79,7 @@ pub fn positive_each(field: &str, values: &[f64; 2], what: &str) -> Result<(), C
 }
 
 /// [`non_negative`] for each channel, naming `field[i]`.
-pub fn non_negative_each(field: &str, values: &[f64; 2], what: &str) -> Result<(), ConfigError> {
+pub fn non_negative_each(field: &str, values: &[f64], what: &str) -> Result<(), ConfigError> {
     for (i, v) in values.iter().enumerate() {
         non_negative(&format!("{field}[{i}]"), *v, what)?;
     }
@@ -87,7 +87,7 @@ pub fn non_negative_each(field: &str, values: &[f64; 2], what: &str) -> Result<(
 }
 
 /// [`finite`] for each channel, naming `field[i]`.
-pub fn finite_each(field: &str, values: &[f64; 2]) -> Result<(), ConfigError> {
+pub fn finite_each(field: &str, values: &[f64]) -> Result<(), ConfigError> {
     for (i, v) in values.iter().enumerate() {
         finite(&format!("{field}[{i}]"), *v)?;
     }

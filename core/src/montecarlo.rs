@@ -343,6 +343,8 @@ impl MonteCarlo {
             }
         }
         values.extend([dx, dy, dphi, v.amplitude, v.frequency, v.onset_shift]);
+        // Each run's sensor noise is its own, drawn from the run's stream.
+        s.sim.sensor.seed = rng.random();
         s.validate()
             .map_err(|e| ConfigError::new(e.field, format!("{} (in run {run})", e.message)))?;
         Ok(Draw {

@@ -71,6 +71,19 @@ pub struct NominalModel {
     pub e: Matrix2<f64>,
     /// `E0^-1`.
     pub e_inv: Matrix2<f64>,
+    /// Nominal wheel radius `r` (m) and half-track `b` (m), which map the body velocity to
+    /// wheel speeds `omega_{r,l} = (v +- b w) / r` (for speed-dependent motor limits).
+    pub wheel_radius: f64,
+    pub half_track: f64,
+}
+
+impl NominalModel {
+    /// Wheel angular speeds `(omega_r, omega_l)` (rad/s) at body velocity `nu`.
+    #[inline]
+    pub fn wheel_speeds(&self, nu: &Vec2) -> Vec2 {
+        let (r, b) = (self.wheel_radius, self.half_track);
+        Vec2::new((nu[0] + b * nu[1]) / r, (nu[0] - b * nu[1]) / r)
+    }
 }
 
 /// A continuous-time plant `x' = f(t, x, u, d)` with the state [`PlantState`]. Only

@@ -12,6 +12,7 @@ use crate::error::{positive, ConfigError, SimError};
 use crate::kinematic::{KinematicInput, KinematicLaw, VelocityCommand};
 use crate::plant::{rk4_step, InputKind, Plant, PlantState, StagePerturbations};
 use crate::reference::{RefSample, Reference};
+use crate::sensor::{Sensor, SensorState};
 use crate::types::{Channels, PoseError, Vec2, MAX_CHANNELS};
 use serde::{Deserialize, Serialize};
 
@@ -29,6 +30,9 @@ pub struct SimSettings {
     /// A run whose position error exceeds this (m) stops as diverged.
     #[serde(default = "default_max_position_error")]
     pub max_position_error: f64,
+    /// What the controller measures (exact and immediate unless set).
+    #[serde(default, skip_serializing_if = "Sensor::is_ideal")]
+    pub sensor: Sensor,
 }
 
 fn one() -> u32 {
@@ -62,6 +66,7 @@ impl SimSettings {
             self.max_position_error,
             "the divergence bound",
         )?;
+        self.sensor.validate().map_err(|e| e.within("sensor"))?;
         if self.control_every == 0 {
             return Err(ConfigError::new(
                 "control_every",
@@ -261,20 +266,27 @@ where
         let mut x = *initial;
         // The disturbance at the end of one RK4 step is the one at the start of the next.
         let mut d_start = Perturbation::at(self.disturbances, 0.0);
+        let mut sensor = SensorState::new(&settings.sensor);
         for k in 0..=n {
             let t = (k * m) as f64 * dt;
             let reference = self.reference.sample(t);
+            // The laws see the measurement; the observers, the true state and error.
+            let seen = sensor.measure(&x);
             let error = PoseError::between(&reference.pose, &x.pose);
             let kin = self.kinematic.command(&KinematicInput {
                 t,
-                pose: x.pose,
-                nu: x.nu,
+                pose: seen.pose,
+                nu: seen.nu,
                 reference: &reference,
-                error,
+                error: if settings.sensor.is_ideal() {
+                    error
+                } else {
+                    PoseError::between(&reference.pose, &seen.pose)
+                },
             });
             let out = self.dynamic.control(&DynamicInput {
                 t,
-                nu: x.nu,
+                nu: seen.nu,
                 command: kin.command,
             });
             let mut channels = out.channels;

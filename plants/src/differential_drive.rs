@@ -114,11 +114,18 @@ impl From<NominalParameters> for ActualParameters {
 /// ```
 ///
 /// `E(t)` uses the ACTUAL parameters at `t`; the controller gets `E0` from the NOMINAL ones.
+///
+/// With `torque_limit`, the motors saturate whatever the law asks: the applied torque is
+/// `clamp(u_i, -limit, limit) + tau_d` (the torque disturbance acts after the motor). The
+/// trace records the law's `u`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DifferentialDrive {
     pub nominal: NominalParameters,
     pub actual: ActualParameters,
+    /// Actuator saturation per wheel (N m), none by default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_limit: Option<f64>,
 }
 
 impl Default for DifferentialDrive {
@@ -127,6 +134,7 @@ impl Default for DifferentialDrive {
         Self {
             nominal: NominalParameters::PAPER,
             actual: ActualParameters::PAPER,
+            torque_limit: None,
         }
     }
 }
@@ -137,6 +145,7 @@ impl DifferentialDrive {
         Self {
             nominal,
             actual: nominal.into(),
+            torque_limit: None,
         }
     }
 }
@@ -152,7 +161,10 @@ impl Plant for DifferentialDrive {
             a.wheel_radius.at(t),
             a.half_track.at(t),
         );
-        let tau = u + d.torque;
+        let tau = match self.torque_limit {
+            None => u + d.torque,
+            Some(l) => Vec2::new(u[0].clamp(-l, l), u[1].clamp(-l, l)) + d.torque,
+        };
         let (s, c) = x.pose.phi.sin_cos();
         let v = x.nu[0];
         PlantState {
@@ -165,6 +177,8 @@ impl Plant for DifferentialDrive {
         Some(NominalModel {
             e: self.nominal.input_matrix(),
             e_inv: self.nominal.input_matrix_inverse(),
+            wheel_radius: self.nominal.wheel_radius,
+            half_track: self.nominal.half_track,
         })
     }
 
@@ -187,6 +201,9 @@ impl Plant for DifferentialDrive {
 
     fn validate(&self) -> Result<(), ConfigError> {
         self.nominal.validate().map_err(|e| e.within("nominal"))?;
+        if let Some(l) = self.torque_limit {
+            positive("torque_limit", l, "the actuator torque limit (N m)")?;
+        }
         self.actual.validate().map_err(|e| e.within("actual"))
     }
 }
@@ -251,6 +268,25 @@ mod tests {
             0.15 * 0.06 / (0.03 * 5.0) - 0.5,
             epsilon = 1e-12
         );
+    }
+
+    #[test]
+    fn saturation_clamps_the_motor_torque_before_the_disturbance() {
+        let plant = DifferentialDrive {
+            torque_limit: Some(0.05),
+            ..DifferentialDrive::exact(NominalParameters::PAPER)
+        };
+        let d = Perturbation {
+            accel: Vec2::zeros(),
+            torque: Vec2::new(0.01, 0.0),
+        };
+        let x = PlantState::default();
+        let f = plant.derivative(0.0, &x, &Vec2::new(3.0, -0.02), &d);
+        // (0.05 + 0.01 + (-0.02)) / (r m) with r m = 0.12.
+        assert_relative_eq!(f.nu[0], 0.04 / 0.12, epsilon = 1e-12);
+        let mut bad = plant.clone();
+        bad.torque_limit = Some(0.0);
+        assert_eq!(bad.validate().unwrap_err().field, "torque_limit");
     }
 
     #[test]

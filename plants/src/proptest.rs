@@ -26,6 +26,10 @@ pub fn mismatched(max_relative: f64) -> impl Strategy<Value = DifferentialDrive>
         let mut actual = ActualParameters::from(nominal);
         actual.mass = (nominal.mass * fm).into();
         actual.inertia = (nominal.inertia * fi).into();
-        DifferentialDrive { nominal, actual }
+        DifferentialDrive {
+            nominal,
+            actual,
+            torque_limit: None,
+        }
     })
 }

@@ -2,7 +2,7 @@
 
 use wmr_controllers::{Asmdc, Backstepping, Smdc, Switching};
 use wmr_core::reference::Sinusoid;
-use wmr_core::{DynamicLaw, Harmonic, Initial, Scenario, SimSettings, Window};
+use wmr_core::{DynamicLaw, Harmonic, Initial, Scenario, Sensor, SimSettings, Window};
 use wmr_plants::DifferentialDrive;
 
 /// Names of the built-in scenarios, in the order `wmr list` shows them.
@@ -30,6 +30,7 @@ pub fn paper(name: &str, description: &str, dynamic: Box<dyn DynamicLaw>) -> Sce
             dt: 1e-3,
             control_every: 1,
             max_position_error: 100.0,
+            sensor: Sensor::default(),
         },
         initial: Initial::default(),
         plant: Box::new(DifferentialDrive::default()),

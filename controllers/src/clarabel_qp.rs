@@ -1,0 +1,101 @@
+//! The torque-limited law's box QP through clarabel's interior-point solver: set up once per
+//! run (the Hessian is constant), then only `q` and `b` are updated each step.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+};
+use nalgebra::Matrix2;
+use std::fmt;
+use wmr_core::Vec2;
+
+/// A clarabel solver of `min 1/2 tau' H tau - g' tau  s.t.  [I; -I] tau <= [l; l]`.
+/// Cloning gives an unbuilt copy: [`ClarabelBoxQp::build`] runs again in the law's `prepare`.
+#[derive(Default)]
+pub struct ClarabelBoxQp {
+    solver: Option<DefaultSolver<f64>>,
+}
+
+impl Clone for ClarabelBoxQp {
+    fn clone(&self) -> Self {
+        Self::default()
+    }
+}
+
+impl fmt::Debug for ClarabelBoxQp {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("ClarabelBoxQp")
+            .field("built", &self.solver.is_some())
+            .finish()
+    }
+}
+
+impl PartialEq for ClarabelBoxQp {
+    /// Solver workspaces are not part of a law's identity.
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl ClarabelBoxQp {
+    /// Sets up the solver for Hessian `h`: presolve off (so that `q` and `b` can be updated),
+    /// quiet, tolerances tightened to 1e-12 (the defaults leave ~1e-6 errors on
+    /// badly scaled instances).
+    pub fn build(h: &Matrix2<f64>) -> Result<Self, String> {
+        // Upper triangle of H, column by column: (0,0); (0,1), (1,1). The off-diagonal entry
+        // is kept even when zero, so the pattern never changes.
+        let p = CscMatrix::new(
+            2,
+            2,
+            vec![0, 1, 3],
+            vec![0, 0, 1],
+            vec![h[(0, 0)], h[(0, 1)], h[(1, 1)]],
+        );
+        let a = CscMatrix::new(
+            4,
+            2,
+            vec![0, 2, 4],
+            vec![0, 2, 1, 3],
+            vec![1.0, -1.0, 1.0, -1.0],
+        );
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .presolve_enable(false)
+            .input_sparse_dropzeros(false)
+            .tol_gap_abs(1e-12)
+            .tol_gap_rel(1e-12)
+            .tol_feas(1e-12)
+            .tol_ktratio(1e-10)
+            .build()
+            .map_err(|e| e.to_string())?;
+        let solver = DefaultSolver::new(
+            &p,
+            &[0.0, 0.0],
+            &a,
+            &[1.0; 4],
+            &[NonnegativeConeT(4)],
+            settings,
+        )
+        .map_err(|e| e.to_string())?;
+        Ok(Self {
+            solver: Some(solver),
+        })
+    }
+
+    /// The minimizer for linear term `g` and limits `l`, or `None` when the solver did not
+    /// converge (or was never built).
+    pub fn solve(&mut self, g: &Vec2, l: &Vec2) -> Option<Vec2> {
+        let s = self.solver.as_mut()?;
+        // Index-value pairs over fixed arrays: clarabel's update that needs no Vec.
+        let (q, b) = ([-g[0], -g[1]], [l[0], l[1], l[0], l[1]]);
+        s.update_q(&[0usize, 1].iter().zip(q.iter())).ok()?;
+        s.update_b(&[0usize, 1, 2, 3].iter().zip(b.iter())).ok()?;
+        s.solve();
+        match s.solution.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => {
+                Some(Vec2::new(s.solution.x[0], s.solution.x[1]))
+            }
+            _ => None,
+        }
+    }
+}
