@@ -7,13 +7,18 @@
 #[path = "../tests/support/straight_line.rs"]
 mod straight_line;
 
+use criterion::Throughput;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::time::Duration;
-use wmr::controllers::{Asmdc, Backstepping, Smdc, Switching};
+use wmr::controllers::{
+    Asmdc, Backstepping, ComputedTorque, Inner, LtvMpc, PurePursuit, QpSolver, Smdc, SuperTwisting,
+    Switching, TorqueQp,
+};
 use wmr::core::plant::{rk4_step, StagePerturbations};
 use wmr::plants::DifferentialDrive;
 use wmr::studies::builtin;
+use wmr::studies::montecarlo;
 use wmr::{
     DynamicInput, DynamicLaw, KinematicInput, KinematicLaw, Metrics, Perturbation, Plant,
     PlantState, Pose, PoseError, RefSample, Reference, Setup, Trace, Vec2,
@@ -62,27 +67,56 @@ fn dynamic_laws() -> Vec<(&'static str, Box<dyn DynamicLaw>)> {
             )),
         ),
         ("asmdc", Box::new(Asmdc::default())),
+        ("super_twisting", Box::new(SuperTwisting::default())),
+        ("computed_torque", Box::new(ComputedTorque::default())),
+        (
+            "torque_qp_inactive",
+            Box::new(TorqueQp::new(Inner::Asmdc(Asmdc::default()), 5.0)),
+        ),
+        // A 0.05 N m limit binds at this operating point: the QP is solved every step.
+        ("torque_qp_exact_active", Box::new(limited(QpSolver::Exact))),
+        (
+            "torque_qp_clarabel_active",
+            Box::new(limited(QpSolver::Clarabel)),
+        ),
+    ]
+}
+
+fn limited(solver: QpSolver) -> TorqueQp {
+    let mut q = TorqueQp::new(Inner::Asmdc(Asmdc::default()), 0.05);
+    q.solver = solver;
+    q
+}
+
+fn kinematic_laws() -> Vec<(&'static str, Box<dyn KinematicLaw>)> {
+    vec![
+        ("backstepping", Box::new(Backstepping::default())),
+        ("pure_pursuit", Box::new(PurePursuit::default())),
+        ("ltv_mpc", Box::new(LtvMpc::default())),
     ]
 }
 
 fn laws(c: &mut Criterion) {
     let p = point();
     let mut g = c.benchmark_group("step");
+    for (name, mut law) in kinematic_laws() {
+        law.prepare(1e-3).unwrap();
+        g.bench_function(format!("kinematic/{name}"), |b| {
+            b.iter(|| {
+                let error = PoseError::between(&p.reference.pose, &p.state.pose);
+                let input = KinematicInput {
+                    t: p.t,
+                    pose: p.state.pose,
+                    nu: p.state.nu,
+                    reference: &p.reference,
+                    error,
+                };
+                black_box(law.command(black_box(&input)))
+            })
+        });
+    }
     let mut kin: Box<dyn KinematicLaw> = Box::new(Backstepping::default());
     kin.prepare(1e-3).unwrap();
-    g.bench_function("kinematic/backstepping", |b| {
-        b.iter(|| {
-            let error = PoseError::between(&p.reference.pose, &p.state.pose);
-            let input = KinematicInput {
-                t: p.t,
-                pose: p.state.pose,
-                nu: p.state.nu,
-                reference: &p.reference,
-                error,
-            };
-            black_box(kin.command(black_box(&input)))
-        })
-    });
     let command = {
         let error = PoseError::between(&p.reference.pose, &p.state.pose);
         kin.command(&KinematicInput {
@@ -102,12 +136,17 @@ fn laws(c: &mut Criterion) {
             command,
         };
         g.bench_function(format!("dynamic/{name}"), |b| {
-            b.iter(|| black_box(law.control(black_box(&input))))
+            b.iter(|| {
+                // Reset first, so that integrators do not drift over 10^8 identical samples
+                // (a wound-up law would time a different branch: a saturated QP, say).
+                law.reset();
+                black_box(law.control(black_box(&input)))
+            })
         });
     }
     for (name, mut law) in dynamic_laws()
         .into_iter()
-        .filter(|(n, _)| *n != "smdc_atan")
+        .filter(|(n, _)| *n == "smdc" || *n == "asmdc")
     {
         law.prepare(&setup()).unwrap();
         g.bench_function(format!("pair/backstepping+{name}"), |b| {
@@ -117,6 +156,7 @@ fn laws(c: &mut Criterion) {
                     black_box(p.state.nu),
                     black_box(&p.reference),
                 );
+                law.reset();
                 let error = PoseError::between(&reference.pose, &pose);
                 let k = kin.command(&KinematicInput {
                     t: p.t,
@@ -154,7 +194,10 @@ fn laws(c: &mut Criterion) {
         wr_dot: r.nu_dot[1],
     };
     g.bench_function("pair/hand_inlined_backstepping+asmdc", |b| {
-        b.iter(|| black_box(inlined.control(black_box(p.t), black_box(&sl_ref))))
+        b.iter(|| {
+            (inlined.z, inlined.g) = ([0.0; 2], [0.0; 2]);
+            black_box(inlined.control(black_box(p.t), black_box(&sl_ref)))
+        })
     });
     g.finish();
 }
@@ -200,6 +243,21 @@ fn scenario(c: &mut Criterion) {
     g.finish();
 }
 
+/// Monte Carlo throughput (runs per second) of 32 paper-asmdc runs on 1 and 2 threads.
+fn monte_carlo(c: &mut Criterion) {
+    let s = builtin::builtin("paper-asmdc").unwrap();
+    let spec = montecarlo::spec_with(&s, Some(32), Some(1), None, None);
+    let mut g = c.benchmark_group("montecarlo/paper_asmdc_30s");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(spec.runs));
+    for threads in [1, 2] {
+        g.bench_function(format!("threads_{threads}"), |b| {
+            b.iter(|| black_box(montecarlo::run(&s, &spec, Some(threads), false).unwrap()))
+        });
+    }
+    g.finish();
+}
+
 fn short() -> Criterion {
     Criterion::default()
         .warm_up_time(Duration::from_millis(500))
@@ -209,6 +267,6 @@ fn short() -> Criterion {
 criterion_group! {
     name = benches;
     config = short();
-    targets = laws, plant, scenario
+    targets = laws, plant, scenario, monte_carlo
 }
 criterion_main!(benches);

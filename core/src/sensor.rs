@@ -74,6 +74,9 @@ impl Sensor {
 #[derive(Debug)]
 pub struct SensorState {
     config: Sensor,
+    /// `config.is_ideal()` and `config.noisy()`, decided once.
+    ideal: bool,
+    noisy: bool,
     rng: ChaCha8Rng,
     ring: [PlantState; MAX_DELAY as usize + 1],
     taken: u64,
@@ -83,21 +86,29 @@ impl SensorState {
     pub fn new(config: &Sensor) -> Self {
         Self {
             config: *config,
+            ideal: config.is_ideal(),
+            noisy: config.noisy(),
             rng: ChaCha8Rng::seed_from_u64(config.seed),
             ring: [PlantState::default(); MAX_DELAY as usize + 1],
             taken: 0,
         }
     }
 
+    /// Whether measurements are the true state, immediately.
+    #[inline]
+    pub fn is_ideal(&self) -> bool {
+        self.ideal
+    }
+
     /// Takes the measurement of sample k from the true state `x` and returns what the
     /// controller sees at k.
     #[inline]
     pub fn measure(&mut self, x: &PlantState) -> PlantState {
-        if self.config.is_ideal() {
+        if self.ideal {
             return *x;
         }
         let mut m = *x;
-        if self.config.noisy() {
+        if self.noisy {
             let mut n = || -> f64 { StandardNormal.sample(&mut self.rng) };
             let (p, v) = (self.config.pose_std, self.config.velocity_std);
             m.pose = Pose::new(

@@ -278,7 +278,7 @@ where
                 pose: seen.pose,
                 nu: seen.nu,
                 reference: &reference,
-                error: if settings.sensor.is_ideal() {
+                error: if sensor.is_ideal() {
                     error
                 } else {
                     PoseError::between(&reference.pose, &seen.pose)

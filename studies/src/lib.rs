@@ -5,6 +5,7 @@
 
 pub mod builtin;
 pub mod cli;
+pub mod compare;
 pub mod montecarlo;
 pub mod output;
 

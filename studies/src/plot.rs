@@ -1,5 +1,6 @@
 //! Line plots as SVG (plotters' SVG backend: text stays SVG `<text>`, no font library).
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -158,6 +159,18 @@ pub fn render(panel: &Panel, path: &Path, (width, height): (u32, u32)) -> Result
                 PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(1))
             });
     }
+    finish(&mut chart, &root, path)
+}
+
+type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws the legend (upper right) and writes the file.
+fn finish<'a, 'b: 'a>(
+    chart: &mut Chart<'a, 'b>,
+    root: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+    path: &Path,
+) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
@@ -252,15 +265,7 @@ pub fn render_histogram(
             .label(label)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))
+    finish(&mut chart, &root, path)
 }
 
 #[cfg(test)]

@@ -140,7 +140,9 @@ mod tests {
         let wr: Vec<f64> = (0..n).map(|j| -0.2 + 0.05 * j as f64).collect();
         let e0 = [0.1, -0.2, 0.3];
         c.update(e0, &Horizon { vr: &vr, wr: &wr });
-        let u: Vec<f64> = (0..2 * n).map(|i| ((i * 7 % 5) as f64 - 2.0) * 0.1).collect();
+        let u: Vec<f64> = (0..2 * n)
+            .map(|i| ((i * 7 % 5) as f64 - 2.0) * 0.1)
+            .collect();
         (c, vr, wr, e0, u)
     }
 
@@ -151,7 +153,17 @@ mod tests {
         let mut e = Vector3::from(e0);
         let mut out = Vec::new();
         for j in 0..vr.len() {
-            let a = Matrix3::new(1.0, h * wr[j], 0.0, -h * wr[j], 1.0, h * vr[j], 0.0, 0.0, 1.0);
+            let a = Matrix3::new(
+                1.0,
+                h * wr[j],
+                0.0,
+                -h * wr[j],
+                1.0,
+                h * vr[j],
+                0.0,
+                0.0,
+                1.0,
+            );
             e = a * e + b * Vector2::new(u[2 * j], u[2 * j + 1]);
             out.push(e);
         }
@@ -164,7 +176,10 @@ mod tests {
         let stacked = c.predict(&u);
         for (j, e) in propagate(&vr, &wr, e0, &u).iter().enumerate() {
             for r in 0..3 {
-                assert!((stacked[3 * j + r] - e[r]).abs() < 1e-14, "step {j} row {r}");
+                assert!(
+                    (stacked[3 * j + r] - e[r]).abs() < 1e-14,
+                    "step {j} row {r}"
+                );
             }
         }
     }
@@ -180,7 +195,10 @@ mod tests {
             es.iter()
                 .map(|e| (0..3).map(|i| q[i] * e[i] * e[i]).sum::<f64>())
                 .sum::<f64>()
-                + u.iter().enumerate().map(|(i, x)| r[i % 2] * x * x).sum::<f64>()
+                + u.iter()
+                    .enumerate()
+                    .map(|(i, x)| r[i % 2] * x * x)
+                    .sum::<f64>()
         };
         let qp = |u: &[f64]| -> f64 {
             let n = u.len();

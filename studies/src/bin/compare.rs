@@ -1,0 +1,54 @@
+//! The comparison study: `cargo run --release --bin compare [-- --out DIR]`.
+//!
+//! Runs every kinematic x torque law pair of the library on five scenarios (nominal; the
+//! paper's; 5 N m actuators; noisy sensors; 100 Hz control), prints a markdown table per
+//! scenario, and writes `DIR/compare.csv` and one SVG per scenario and kinematic law
+//! (default `out/compare`). README.md explains how to read it.
+
+use clap::Parser;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use wmr_studies::compare;
+
+#[derive(Parser)]
+#[command(
+    about = "Compare every law pair on nominal, uncertain, torque-limited, noisy and 100 Hz scenarios"
+)]
+struct Args {
+    #[arg(long, default_value = "out/compare")]
+    out: PathBuf,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let cases = compare::cases();
+    let rows = compare::run(&cases);
+    println!(
+        "# wmr comparison: errors after {} s, torques over the whole 30 s run",
+        compare::AFTER
+    );
+    print!("{}", compare::markdown(&cases, &rows));
+    let result = std::fs::create_dir_all(&args.out)
+        .map_err(|e| e.to_string())
+        .and_then(|_| {
+            let f =
+                std::fs::File::create(args.out.join("compare.csv")).map_err(|e| e.to_string())?;
+            compare::write_csv(&rows, std::io::BufWriter::new(f)).map_err(|e| e.to_string())?;
+            compare::plots(&cases, &rows, &args.out)
+        });
+    match result {
+        Ok(files) => {
+            println!(
+                "\nwrote {}/compare.csv and {} plots ({}, ...)",
+                args.out.display(),
+                files.len(),
+                files[0]
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: cannot write to {}: {e}", args.out.display());
+            ExitCode::from(2)
+        }
+    }
+}

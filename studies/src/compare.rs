@@ -1,0 +1,340 @@
+//! The comparison study: every sensible kinematic x dynamic pair of the library on a matrix
+//! of scenarios (nominal; the paper's uncertain and disturbed robot; a 5 N m actuator limit;
+//! noisy sensors; 100 Hz control), on equal terms: same plant, reference, initial state,
+//! disturbance, sample rate and metrics.
+
+use crate::builtin;
+use crate::plot::{self, Panel, Series, PALETTE};
+use rayon::prelude::*;
+use std::fmt::Write as _;
+use std::hint::black_box;
+use std::io::Write;
+use std::path::Path;
+use std::time::Instant;
+use wmr_controllers::{
+    Asmdc, Backstepping, ComputedTorque, Inner, LtvMpc, PurePursuit, Smdc, SuperTwisting,
+    Switching, TorqueQp,
+};
+use wmr_core::{
+    DynamicInput, DynamicLaw, KinematicInput, KinematicLaw, Metrics, Observer, Sample, Scenario,
+    Sensor, Setup, Trace, Window,
+};
+use wmr_plants::{DifferentialDrive, NominalParameters};
+
+/// The post-transient window of the table (s).
+pub const AFTER: f64 = 15.0;
+
+/// The torque limit of the torque-limited scenario and of the QP law (N m).
+pub const TAU_LIMIT: f64 = 5.0;
+
+/// A scenario of the matrix: the paper's setup with one change.
+pub struct Case {
+    pub name: &'static str,
+    pub what: &'static str,
+    pub scenario: Scenario,
+}
+
+/// The five scenarios, each built from `paper-asmdc` (whose laws each pair replaces).
+pub fn cases() -> Vec<Case> {
+    let paper = || {
+        let mut s = builtin::builtin("paper-asmdc").expect("a built-in");
+        s.windows = vec![Window::new("after", AFTER, s.sim.t_end)];
+        s
+    };
+    let mut nominal = paper();
+    nominal.plant = Box::new(DifferentialDrive::exact(NominalParameters::PAPER));
+    nominal.disturbances.clear();
+    let mut limited = paper();
+    limited.plant = Box::new(DifferentialDrive {
+        torque_limit: Some(TAU_LIMIT),
+        ..DifferentialDrive::default()
+    });
+    let mut noisy = paper();
+    noisy.sim.sensor = Sensor {
+        pose_std: [1e-3, 1e-3, 5e-3],
+        velocity_std: [5e-3, 1e-2],
+        delay: 0,
+        seed: 1,
+    };
+    let mut slow = paper();
+    slow.sim.control_every = 10;
+    vec![
+        Case {
+            name: "nominal",
+            what: "exact plant, no disturbance",
+            scenario: nominal,
+        },
+        Case {
+            name: "paper",
+            what: "m 4 -> 6 kg, I 3.75 -> 5, delta = (2 sin 3t, 2 cos 3t) after 10 s",
+            scenario: paper(),
+        },
+        Case {
+            name: "limited",
+            what: "paper + motors saturating at 5 N m",
+            scenario: limited,
+        },
+        Case {
+            name: "noisy",
+            what: "paper + sensor noise (1 mm, 5 mrad, 5 mm/s, 10 mrad/s)",
+            scenario: noisy,
+        },
+        Case {
+            name: "100Hz",
+            what: "paper with the controller at 100 Hz (plant at 1 kHz)",
+            scenario: slow,
+        },
+    ]
+}
+
+/// Kinematic laws of the study.
+pub fn kinematic_laws() -> Vec<(&'static str, Box<dyn KinematicLaw>)> {
+    vec![
+        ("backstepping", Box::new(Backstepping::default())),
+        ("pure_pursuit", Box::new(PurePursuit::default())),
+        ("ltv_mpc", Box::new(LtvMpc::default())),
+    ]
+}
+
+/// Torque laws of the study (paper gains where the paper gives them).
+pub fn dynamic_laws() -> Vec<(&'static str, Box<dyn DynamicLaw>)> {
+    vec![
+        ("smdc", Box::new(Smdc::default())),
+        (
+            "smdc_atan",
+            Box::new(Smdc::new(5.0, [2.0; 2], Switching::Atan { eps: [0.05; 2] })),
+        ),
+        ("asmdc", Box::new(Asmdc::default())),
+        ("super_twisting", Box::new(SuperTwisting::default())),
+        ("computed_torque", Box::new(ComputedTorque::default())),
+        (
+            "torque_qp_asmdc",
+            Box::new(TorqueQp::new(Inner::Asmdc(Asmdc::default()), TAU_LIMIT)),
+        ),
+    ]
+}
+
+/// One cell of the table.
+#[derive(Clone, Debug)]
+pub struct Row {
+    pub case: &'static str,
+    pub kinematic: &'static str,
+    pub dynamic: &'static str,
+    pub diverged: Option<String>,
+    pub rms_after: f64,
+    pub max_after: f64,
+    pub max_e3_after: f64,
+    pub torque_tv: f64,
+    pub peak_torque: f64,
+    pub energy: f64,
+    /// Mean wall time of one controller step (kinematic + dynamic law), ns.
+    pub step_ns: f64,
+    /// `(t, position error)` from 5 s on, for the plots.
+    pub error: (Vec<f64>, Vec<f64>),
+}
+
+/// Records every sample, to replay the controller inputs for timing.
+#[derive(Default)]
+struct Samples(Vec<Sample>);
+
+impl Observer for Samples {
+    fn observe(&mut self, s: &Sample) {
+        self.0.push(*s);
+    }
+}
+
+/// Mean per-step time of the pair over the run's own samples: the laws, prepared afresh, are
+/// fed the recorded states in a tight loop (the plant and observers are not timed).
+fn time_step(s: &Scenario, samples: &[Sample]) -> f64 {
+    let (mut k, mut d) = (s.kinematic.clone(), s.dynamic.clone());
+    let h = s.sim.control_period();
+    let setup = Setup {
+        control_period: h,
+        input: s.plant.input_kind(),
+        nominal: s.plant.nominal_model(),
+    };
+    if k.prepare(h).is_err() || d.prepare(&setup).is_err() || samples.is_empty() {
+        return f64::NAN;
+    }
+    let start = Instant::now();
+    for x in samples {
+        let out = k.command(&KinematicInput {
+            t: x.t,
+            pose: x.state.pose,
+            nu: x.state.nu,
+            reference: &x.reference,
+            error: x.error,
+        });
+        black_box(d.control(&DynamicInput {
+            t: x.t,
+            nu: x.state.nu,
+            command: out.command,
+        }));
+    }
+    start.elapsed().as_secs_f64() * 1e9 / samples.len() as f64
+}
+
+fn run_one(
+    case: &Case,
+    (kname, kin): &(&'static str, Box<dyn KinematicLaw>),
+    (dname, dynamic): &(&'static str, Box<dyn DynamicLaw>),
+) -> Row {
+    let mut s = case.scenario.clone();
+    s.name = format!("{}/{kname}+{dname}", case.name);
+    s.kinematic = kin.clone();
+    s.dynamic = dynamic.clone();
+    let mut obs = (Metrics::new(&s.windows), (Trace::new(), Samples::default()));
+    let result = s.run(&mut obs);
+    let (metrics, (trace, samples)) = obs;
+    let after = metrics.window("after").unwrap_or_default();
+    let all = metrics.window("all").unwrap_or_default();
+    let (t, e1, e2) = (
+        trace.column("t").unwrap_or_default(),
+        trace.column("e1").unwrap_or_default(),
+        trace.column("e2").unwrap_or_default(),
+    );
+    let keep: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= 5.0).collect();
+    Row {
+        case: case.name,
+        kinematic: kname,
+        dynamic: dname,
+        diverged: result.err().map(|e| e.to_string()),
+        rms_after: after.position.rms,
+        max_after: after.position.max,
+        max_e3_after: after.heading.max,
+        torque_tv: all.torque_tv,
+        peak_torque: all.peak_torque,
+        energy: all.energy,
+        step_ns: time_step(&s, &samples.0),
+        error: (
+            keep.iter().map(|&i| t[i]).collect(),
+            keep.iter().map(|&i| e1[i].hypot(e2[i])).collect(),
+        ),
+    }
+}
+
+/// Runs every pair on every case, spread over the cores; rows in (case, kinematic, dynamic)
+/// order.
+pub fn run(cases: &[Case]) -> Vec<Row> {
+    let kin = kinematic_laws();
+    let dynamic = dynamic_laws();
+    let (nk, nd) = (kin.len(), dynamic.len());
+    let jobs: Vec<(usize, usize, usize)> = (0..cases.len())
+        .flat_map(|c| (0..nk).flat_map(move |k| (0..nd).map(move |d| (c, k, d))))
+        .collect();
+    jobs.par_iter()
+        .map(|&(c, k, d)| run_one(&cases[c], &kin[k], &dynamic[d]))
+        .collect()
+}
+
+fn fmt_mm(v: f64) -> String {
+    format!("{:.3}", v * 1e3)
+}
+
+/// The table as markdown, one section per case.
+pub fn markdown(cases: &[Case], rows: &[Row]) -> String {
+    let mut out = String::new();
+    for case in cases {
+        let _ = writeln!(out, "\n### {} ({})\n", case.name, case.what);
+        let _ = writeln!(
+            out,
+            "| kinematic | dynamic | RMS e_p >15 s (mm) | max e_p >15 s (mm) | max abs e3 >15 s (mrad) | torque TV (N m) | peak abs tau (N m) | energy (N^2 m^2 s) | diverged | step (ns) |"
+        );
+        let _ = writeln!(out, "|---|---|---:|---:|---:|---:|---:|---:|---|---:|");
+        for r in rows.iter().filter(|r| r.case == case.name) {
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} | {:.3} | {:.1} | {:.2} | {:.2} | {} | {:.0} |",
+                r.kinematic,
+                r.dynamic,
+                fmt_mm(r.rms_after),
+                fmt_mm(r.max_after),
+                r.max_e3_after * 1e3,
+                r.torque_tv,
+                r.peak_torque,
+                r.energy,
+                if r.diverged.is_some() { "YES" } else { "no" },
+                r.step_ns
+            );
+        }
+    }
+    out
+}
+
+/// The table as CSV (SI units).
+pub fn write_csv<W: Write>(rows: &[Row], out: W) -> std::io::Result<()> {
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record([
+        "scenario",
+        "kinematic",
+        "dynamic",
+        "rms_position_after_15s",
+        "max_position_after_15s",
+        "max_heading_after_15s",
+        "torque_tv",
+        "peak_torque",
+        "energy",
+        "diverged",
+        "step_ns",
+    ])?;
+    for r in rows {
+        w.write_record([
+            r.case.to_string(),
+            r.kinematic.to_string(),
+            r.dynamic.to_string(),
+            r.rms_after.to_string(),
+            r.max_after.to_string(),
+            r.max_e3_after.to_string(),
+            r.torque_tv.to_string(),
+            r.peak_torque.to_string(),
+            r.energy.to_string(),
+            r.diverged.clone().unwrap_or_default(),
+            r.step_ns.to_string(),
+        ])?;
+    }
+    w.flush()
+}
+
+/// One SVG per case and kinematic law: log10 of the position error from 5 s on, one curve
+/// per torque law. Returns the files written.
+pub fn plots(cases: &[Case], rows: &[Row], dir: &Path) -> Result<Vec<String>, String> {
+    let mut files = Vec::new();
+    for case in cases {
+        for (kname, _) in kinematic_laws() {
+            let picked: Vec<&Row> = rows
+                .iter()
+                .filter(|r| r.case == case.name && r.kinematic == kname)
+                .collect();
+            let logs: Vec<Vec<f64>> = picked
+                .iter()
+                .map(|r| r.error.1.iter().map(|e| e.max(1e-9).log10()).collect())
+                .collect();
+            let series = picked
+                .iter()
+                .zip(&logs)
+                .enumerate()
+                .map(|(i, (r, y))| {
+                    Series::solid(r.dynamic, &r.error.0, y, PALETTE[i % PALETTE.len()])
+                })
+                .collect();
+            let file = format!("{}-{kname}.svg", case.name);
+            plot::render(
+                &Panel {
+                    title: format!("{}: {kname} + each torque law", case.name),
+                    x_label: "t (s)".to_string(),
+                    y_label: "log10 position error (m)".to_string(),
+                    series,
+                    markers: if case.name == "nominal" {
+                        vec![]
+                    } else {
+                        vec![(10.0, "disturbance onset".to_string())]
+                    },
+                },
+                &dir.join(&file),
+                (1000, 560),
+            )?;
+            files.push(file);
+        }
+    }
+    Ok(files)
+}
