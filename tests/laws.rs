@@ -334,3 +334,112 @@ fn sensor_noise_is_seeded_and_delay_degrades_tracking() {
         assert!((x[k + 1] - x[k]).abs() <= bound, "row {k}: x jumps");
     }
 }
+
+#[test]
+fn every_new_law_refuses_bad_parameters_by_name_and_round_trips() {
+    // The paper scenario with each new law, as TOML.
+    let dynamic = |d: Box<dyn DynamicLaw>| paper_with(d).to_toml();
+    let kinematic = |k: Box<dyn wmr::KinematicLaw>| {
+        let mut s = paper_with(Box::new(Asmdc::default()));
+        s.kinematic = k;
+        s.to_toml()
+    };
+    let ct = dynamic(Box::<ComputedTorque>::default());
+    let st = dynamic(Box::<SuperTwisting>::default());
+    let qp = dynamic(Box::<TorqueQp>::default());
+    let asmdc = dynamic(Box::<Asmdc>::default());
+    let pp = kinematic(Box::<PurePursuit>::default());
+    let mpc = kinematic(Box::<LtvMpc>::default());
+    // (file, line as written, edited line, the field the error must name)
+    let cases = [
+        (
+            &ct,
+            "kp = [10.0, 10.0]",
+            "kp = [0.0, 10.0]",
+            "`dynamic.kp[0]`",
+        ),
+        (
+            &ct,
+            "ki = [25.0, 25.0]",
+            "ki = [25.0, -1.0]",
+            "`dynamic.ki[1]`",
+        ),
+        (&st, "beta = 5.0", "beta = -5.0", "`dynamic.beta`"),
+        (&qp, "tau_max = 5.0", "tau_max = 0.0", "`dynamic.tau_max`"),
+        (
+            &qp,
+            "rho = [50.0, 50.0]",
+            "rho = [50.0, 0.0]",
+            "`dynamic.law.rho[1]`",
+        ),
+        (&qp, "lambda = 0.0", "lambda = -1.0", "`dynamic.lambda`"),
+        (
+            &qp,
+            "weights = [1.0, 1.0]",
+            "weights = [1.0, 0.0]",
+            "`dynamic.weights[1]`",
+        ),
+        (
+            &qp,
+            "tau_max = 5.0",
+            "tau_max = 5.0\nmotor = { stall_torque = 2.0, free_speed = 0.0 }",
+            "`dynamic.motor.free_speed`",
+        ),
+        (
+            &asmdc,
+            "gamma0 = [0.0, 0.0]",
+            "gamma0 = [0.0, 0.0]\nsigma = [-0.1, 0.0]",
+            "`dynamic.sigma[0]`",
+        ),
+        (
+            &asmdc,
+            "gamma0 = [0.0, 0.0]",
+            "gamma0 = [0.0, 0.0]\ndead_zone = [0.0, nan]",
+            "`dynamic.dead_zone[1]`",
+        ),
+        (
+            &pp,
+            "lookahead = 0.3",
+            "lookahead = 0.0",
+            "`kinematic.lookahead`",
+        ),
+        (&pp, "k_s = 2.0", "k_s = -2.0", "`kinematic.k_s`"),
+        (&mpc, "horizon = 10", "horizon = 0", "`kinematic.horizon`"),
+        (&mpc, "step = 0.1", "step = 0.0", "`kinematic.step`"),
+        (&mpc, "r = [0.1, 0.1]", "r = [0.0, 0.1]", "`kinematic.r[0]`"),
+        (
+            &mpc,
+            "v_range = [-1.0, 1.0]",
+            "v_range = [1.0, -1.0]",
+            "`kinematic.v_range`",
+        ),
+        (
+            &asmdc,
+            "[sim]",
+            "[sim]\nsensor = { delay = 100 }",
+            "`sim.sensor.delay`",
+        ),
+        (
+            &asmdc,
+            "[sim]",
+            "[sim]\nsensor = { pose_std = [0.0, -1.0, 0.0] }",
+            "`sim.sensor.pose_std[1]`",
+        ),
+        (
+            &asmdc,
+            "type = \"differential_drive\"",
+            "type = \"differential_drive\"\ntorque_limit = -5.0",
+            "`plant.torque_limit`",
+        ),
+    ];
+    for (text, from, to, field) in cases {
+        assert!(text.contains(from), "case does not apply: {from}\n{text}");
+        let back = Scenario::from_toml(text, "ok.toml").unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(&back.to_toml(), text, "round trip");
+        let e = Scenario::from_toml(&text.replacen(from, to, 1), "bad.toml")
+            .err()
+            .unwrap_or_else(|| panic!("accepted {to}"))
+            .to_string();
+        assert!(e.contains(field), "expected {field}: {e}");
+    }
+}

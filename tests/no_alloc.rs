@@ -1,6 +1,10 @@
 //! The control step allocates nothing: a counting global allocator shows that a step of
 //! every law, a plant RK4 step, and the simulator's loop (per sample) allocate zero times.
-//! Allocations are counted per thread, so the test harness's other threads do not interfere.
+//! The exception is clarabel's `solve` itself (one allocation per call, inside clarabel:
+//! `torque_qp` with `solver = "clarabel"` and `ltv_mpc`); our side of those laws (condensing
+//! with faer, in-place updates of the solver's data) allocates nothing, which the bound of
+//! one allocation per step checks. Allocations are counted per thread, so the test harness's
+//! other threads do not interfere.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -36,7 +40,10 @@ fn allocations(f: impl FnOnce()) -> u64 {
 }
 
 use std::hint::black_box;
-use wmr::controllers::{Asmdc, Backstepping, Passthrough, Smdc, Switching};
+use wmr::controllers::{
+    Asmdc, Backstepping, ComputedTorque, Inner, LtvMpc, Passthrough, PurePursuit, QpSolver, Smdc,
+    SuperTwisting, Switching, TorqueQp,
+};
 use wmr::core::plant::{rk4_step, StagePerturbations};
 use wmr::plants::{DifferentialDrive, Unicycle};
 use wmr::studies::builtin;
@@ -44,6 +51,24 @@ use wmr::{
     DynamicInput, DynamicLaw, InputKind, KinematicInput, KinematicLaw, Metrics, Perturbation,
     Plant, PlantState, Pose, PoseError, Reference, Setup, Trace, Vec2,
 };
+
+/// Laws whose step calls clarabel's `solve`, which allocates once per call.
+const CALLS_CLARABEL: [&str; 2] = ["ltv_mpc", "torque_qp_clarabel"];
+
+/// Whether `n` allocations in 100 steps of law `name` are what it may make.
+fn allowed(name: &str, n: u64) -> bool {
+    if CALLS_CLARABEL.contains(&name) {
+        n <= 101
+    } else {
+        n == 0
+    }
+}
+
+fn clarabel_qp() -> TorqueQp {
+    let mut q = TorqueQp::new(Inner::Asmdc(Asmdc::default()), 0.05);
+    q.solver = QpSolver::Clarabel;
+    q
+}
 
 fn dynamic_laws() -> Vec<(&'static str, Box<dyn DynamicLaw>, InputKind)> {
     vec![
@@ -54,6 +79,27 @@ fn dynamic_laws() -> Vec<(&'static str, Box<dyn DynamicLaw>, InputKind)> {
             InputKind::Torque,
         ),
         ("asmdc", Box::new(Asmdc::default()), InputKind::Torque),
+        (
+            "super_twisting",
+            Box::new(SuperTwisting::default()),
+            InputKind::Torque,
+        ),
+        (
+            "computed_torque",
+            Box::new(ComputedTorque::default()),
+            InputKind::Torque,
+        ),
+        // A 0.05 N m limit binds here: the exact QP runs every step.
+        (
+            "torque_qp",
+            Box::new(TorqueQp::new(Inner::Asmdc(Asmdc::default()), 0.05)),
+            InputKind::Torque,
+        ),
+        (
+            "torque_qp_clarabel",
+            Box::new(clarabel_qp()),
+            InputKind::Torque,
+        ),
         ("passthrough", Box::new(Passthrough {}), InputKind::Velocity),
     ]
 }
@@ -71,8 +117,6 @@ fn no_step_allocates() {
         pose: Pose::new(r.pose.x + 0.01, r.pose.y - 0.02, r.pose.phi + 0.1),
         nu: r.nu,
     };
-    let mut kin: Box<dyn KinematicLaw> = Box::new(Backstepping::default());
-    kin.prepare(1e-3).unwrap();
     let input = KinematicInput {
         t: 3.0,
         pose: state.pose,
@@ -81,12 +125,23 @@ fn no_step_allocates() {
         error: PoseError::between(&r.pose, &state.pose),
     };
     let mut command = None;
-    let n = allocations(|| {
-        for _ in 0..100 {
-            command = Some(black_box(kin.command(black_box(&input))).command);
+    let mut failures = Vec::new();
+    let kinematic: [(&str, Box<dyn KinematicLaw>); 3] = [
+        ("ltv_mpc", Box::new(LtvMpc::default())),
+        ("pure_pursuit", Box::new(PurePursuit::default())),
+        ("backstepping", Box::new(Backstepping::default())),
+    ];
+    for (name, mut kin) in kinematic {
+        kin.prepare(1e-3).unwrap();
+        let n = allocations(|| {
+            for _ in 0..100 {
+                command = Some(black_box(kin.command(black_box(&input))).command);
+            }
+        });
+        if !allowed(name, n) {
+            failures.push(format!("{name} allocated {n} times in 100 steps"));
         }
-    });
-    assert_eq!(n, 0, "backstepping allocated {n} times in 100 steps");
+    }
     let command = command.unwrap();
 
     let plant = DifferentialDrive::default();
@@ -107,7 +162,9 @@ fn no_step_allocates() {
                 black_box(law.control(black_box(&input)));
             }
         });
-        assert_eq!(n, 0, "{name} allocated {n} times in 100 steps");
+        if !allowed(name, n) {
+            failures.push(format!("{name} allocated {n} times in 100 steps"));
+        }
     }
 
     let disturbances = builtin::builtin("paper-asmdc").unwrap().disturbances;
@@ -129,11 +186,13 @@ fn no_step_allocates() {
             }
             black_box(x);
         });
-        assert_eq!(
-            n, 0,
-            "the {name}'s RK4 step allocated {n} times in 100 steps"
-        );
+        if n != 0 {
+            failures.push(format!(
+                "the {name}'s RK4 step allocated {n} times in 100 steps"
+            ));
+        }
     }
+    assert!(failures.is_empty(), "{failures:#?}");
 }
 
 /// The simulator allocates only while it sets up: a run of 30 s makes exactly as many
