@@ -34,11 +34,16 @@ pub struct Case {
     pub scenario: Scenario,
 }
 
+/// A run whose position error passes this (m) counts as diverged: the path is ~6 m long and
+/// 0.5 m wide, and the initial error is 0.58 m.
+pub const DIVERGED_BEYOND: f64 = 2.0;
+
 /// The five scenarios, each built from `paper-asmdc` (whose laws each pair replaces).
 pub fn cases() -> Vec<Case> {
     let paper = || {
         let mut s = builtin::builtin("paper-asmdc").expect("a built-in");
         s.windows = vec![Window::new("after", AFTER, s.sim.t_end)];
+        s.sim.max_position_error = DIVERGED_BEYOND;
         s
     };
     let mut nominal = paper();
@@ -213,11 +218,18 @@ fn run_one(
     }
 }
 
-/// Runs every pair on every case, spread over the cores; rows in (case, kinematic, dynamic)
-/// order.
+/// Runs every pair of the study on every case, spread over the cores; rows in (case,
+/// kinematic, dynamic) order.
 pub fn run(cases: &[Case]) -> Vec<Row> {
-    let kin = kinematic_laws();
-    let dynamic = dynamic_laws();
+    run_pairs(cases, &kinematic_laws(), &dynamic_laws())
+}
+
+/// Runs every pair of the given laws on every case.
+pub fn run_pairs(
+    cases: &[Case],
+    kin: &[(&'static str, Box<dyn KinematicLaw>)],
+    dynamic: &[(&'static str, Box<dyn DynamicLaw>)],
+) -> Vec<Row> {
     let (nk, nd) = (kin.len(), dynamic.len());
     let jobs: Vec<(usize, usize, usize)> = (0..cases.len())
         .flat_map(|c| (0..nk).flat_map(move |k| (0..nd).map(move |d| (c, k, d))))
@@ -242,6 +254,14 @@ pub fn markdown(cases: &[Case], rows: &[Row]) -> String {
         );
         let _ = writeln!(out, "|---|---|---:|---:|---:|---:|---:|---:|---|---:|");
         for r in rows.iter().filter(|r| r.case == case.name) {
+            if let Some(e) = &r.diverged {
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | - | - | - | - | - | - | YES: {e} | {:.0} |",
+                    r.kinematic, r.dynamic, r.step_ns
+                );
+                continue;
+            }
             let _ = writeln!(
                 out,
                 "| {} | {} | {} | {} | {:.3} | {:.1} | {:.2} | {:.2} | {} | {:.0} |",
@@ -253,7 +273,7 @@ pub fn markdown(cases: &[Case], rows: &[Row]) -> String {
                 r.torque_tv,
                 r.peak_torque,
                 r.energy,
-                if r.diverged.is_some() { "YES" } else { "no" },
+                "no",
                 r.step_ns
             );
         }

@@ -281,7 +281,10 @@ pub fn write(dir: &std::path::Path, study: &Study) -> Result<(), String> {
             x_label: "max position error (mm)".to_string(),
             values: &post,
             bins: 30,
-            markers: vec![(study.spec.threshold * 1e3, "success threshold".to_string())],
+            markers: vec![(
+                study.spec.threshold * 1e3,
+                format!("success threshold ({} mm)", study.spec.threshold * 1e3),
+            )],
         },
         &dir.join("histogram.svg"),
         (900, 500),

@@ -1,0 +1,53 @@
+//! The comparison study on a subset of its laws: every case runs, the table and CSV have a
+//! row per pair and case, and the saturation finding holds (plain ASMDC diverges on the
+//! torque-limited robot; the QP-limited ASMDC does not).
+
+use wmr_controllers::{Asmdc, Backstepping, Inner, TorqueQp};
+use wmr_core::{DynamicLaw, KinematicLaw};
+use wmr_studies::compare::{self, TAU_LIMIT};
+
+#[test]
+fn the_study_flags_the_wound_up_asmdc_and_not_the_limited_one() {
+    let cases = compare::cases();
+    assert_eq!(cases.len(), 5);
+    let kin: Vec<(&'static str, Box<dyn KinematicLaw>)> =
+        vec![("backstepping", Box::new(Backstepping::default()))];
+    let dynamic: Vec<(&'static str, Box<dyn DynamicLaw>)> = vec![
+        ("asmdc", Box::new(Asmdc::default())),
+        (
+            "torque_qp_asmdc",
+            Box::new(TorqueQp::new(Inner::Asmdc(Asmdc::default()), TAU_LIMIT)),
+        ),
+    ];
+    let rows = compare::run_pairs(&cases, &kin, &dynamic);
+    assert_eq!(rows.len(), 10);
+    let row = |case: &str, law: &str| {
+        rows.iter()
+            .find(|r| r.case == case && r.dynamic == law)
+            .unwrap()
+    };
+    let wound = row("limited", "asmdc");
+    assert!(
+        wound
+            .diverged
+            .as_deref()
+            .is_some_and(|e| e.contains("max_position_error")),
+        "{:?}",
+        wound.diverged
+    );
+    let limited = row("limited", "torque_qp_asmdc");
+    assert!(
+        limited.diverged.is_none() && limited.max_after < 2e-3,
+        "{limited:?}"
+    );
+    assert!(limited.peak_torque <= TAU_LIMIT + 1e-9);
+    // On the unlimited paper robot both run the paper's law: the table's numbers are the
+    // paper study's (RMS 0.271 mm after 15 s).
+    assert!((row("paper", "asmdc").rms_after - 0.271e-3).abs() < 0.001e-3);
+    let md = compare::markdown(&cases, &rows);
+    assert_eq!(md.matches("| backstepping |").count(), 10);
+    assert!(md.contains("YES: diverged at t = "));
+    let mut csv = Vec::new();
+    compare::write_csv(&rows, &mut csv).unwrap();
+    assert_eq!(String::from_utf8(csv).unwrap().lines().count(), 11);
+}
