@@ -264,7 +264,7 @@ pub fn markdown(cases: &[Case], rows: &[Row]) -> String {
             }
             let _ = writeln!(
                 out,
-                "| {} | {} | {} | {} | {:.3} | {:.1} | {:.2} | {:.2} | {} | {:.0} |",
+                "| {} | {} | {} | {} | {:.3} | {:.1} | {:.2} | {:.2} | no | {:.0} |",
                 r.kinematic,
                 r.dynamic,
                 fmt_mm(r.rms_after),
@@ -273,7 +273,6 @@ pub fn markdown(cases: &[Case], rows: &[Row]) -> String {
                 r.torque_tv,
                 r.peak_torque,
                 r.energy,
-                "no",
                 r.step_ns
             );
         }
