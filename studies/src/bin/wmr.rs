@@ -26,7 +26,7 @@ enum Command {
     Run {
         /// A built-in name (see `wmr list`) or a path to a TOML scenario file.
         scenario: String,
-        /// Output folder [default: out/<scenario name>].
+        /// Output folder [default: out/NAME, NAME the scenario's name].
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -55,7 +55,7 @@ enum Command {
         /// Start of the post-transient window, s [default: 15].
         #[arg(long)]
         transient: Option<f64>,
-        /// Output folder [default: out/<scenario name>-montecarlo].
+        /// Output folder [default: out/NAME-montecarlo].
         #[arg(long)]
         out: Option<PathBuf>,
     },
