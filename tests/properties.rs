@@ -2,8 +2,11 @@
 //! `wmr::plants::proptest`. Case counts are CI-sized; `PROPTEST_CASES=N` runs N per property.
 //! A failing case prints its scenario as TOML, so `wmr run case.toml` reproduces it.
 
+#[path = "support/proptest_config.rs"]
+mod proptest_config;
+
 use proptest::prelude::*;
-use proptest::test_runner::Config;
+use proptest_config::config;
 use wmr::controllers::{
     Asmdc, Backstepping, ComputedTorque, Inner, Passthrough, PurePursuit, Smdc, SuperTwisting,
     Switching, TorqueQp,
@@ -16,20 +19,6 @@ use wmr::{
     Disturbance, DynamicLaw, KinematicLaw, MonteCarlo, Plant, Reference, RunError, Scenario, Trace,
     Window,
 };
-
-/// `PROPTEST_CASES` if set, else `default`; no regression files (the message carries the
-/// case as TOML instead).
-fn config(default: u32) -> Config {
-    let cases = std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default);
-    Config {
-        cases,
-        failure_persistence: None,
-        ..Config::default()
-    }
-}
 
 /// The paper's scenario (30 s at 1 kHz, backstepping with k = (10, 25, 10)) with the drawn
 /// plant, reference, disturbances and initial error, and the given torque law.

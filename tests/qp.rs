@@ -3,7 +3,11 @@
 //! regularization, desired accelerations and limits).
 
 use nalgebra::Matrix2;
+#[path = "support/proptest_config.rs"]
+mod proptest_config;
+
 use proptest::prelude::*;
+use proptest_config::config;
 use wmr::controllers::{box_qp, ClarabelBoxQp};
 use wmr::plants::proptest::nominal_parameters;
 use wmr::Vec2;
@@ -16,11 +20,7 @@ fn instance(e0: Matrix2<f64>, w: [f64; 2], lambda: f64, a: Vec2) -> (Matrix2<f64
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(256),
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(config(256))]
 
     #[test]
     fn exact_and_clarabel_agree_and_respect_the_limits(

@@ -1,5 +1,8 @@
 //! Scenario files: every built-in round-trips; every bad input gets a message naming the field.
 
+#[path = "support/proptest_config.rs"]
+mod proptest_config;
+
 use wmr::core::catalog::plugins;
 use wmr::studies::builtin;
 use wmr::{Scenario, ScenarioError};
@@ -232,7 +235,7 @@ mod mutated_files {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() })]
+        #![proptest_config(super::proptest_config::config(256))]
 
         /// Whatever the edit, loading returns (never panics); a refusal names the file, and
         /// an accepted file is a scenario that validates and writes itself back.
