@@ -4,6 +4,7 @@
 //! `cargo bench` (all) or `cargo bench -- step/pair` (a group). Targets and measured values:
 //! PERFORMANCE.md.
 
+mod inlined;
 #[path = "../tests/support/straight_line.rs"]
 mod straight_line;
 
@@ -144,33 +145,20 @@ fn laws(c: &mut Criterion) {
             })
         });
     }
+    // The same pair through the traits with static dispatch, as a `Simulator` built from
+    // concrete types runs it.
+    let (mut bs, mut asmdc) = (Backstepping::default(), Asmdc::default());
+    asmdc.prepare(&setup()).unwrap();
+    g.bench_function("pair/static/backstepping+asmdc", |b| {
+        b.iter(|| pair_step(&mut bs, &mut asmdc, &p))
+    });
     for (name, mut law) in dynamic_laws()
         .into_iter()
         .filter(|(n, _)| *n == "smdc" || *n == "asmdc")
     {
         law.prepare(&setup()).unwrap();
         g.bench_function(format!("pair/backstepping+{name}"), |b| {
-            b.iter(|| {
-                let (pose, nu, reference) = (
-                    black_box(p.state.pose),
-                    black_box(p.state.nu),
-                    black_box(&p.reference),
-                );
-                law.reset();
-                let error = PoseError::between(&reference.pose, &pose);
-                let k = kin.command(&KinematicInput {
-                    t: p.t,
-                    pose,
-                    nu,
-                    reference,
-                    error,
-                });
-                black_box(law.control(&DynamicInput {
-                    t: p.t,
-                    nu,
-                    command: k.command,
-                }))
-            })
+            b.iter(|| pair_step(&mut *kin, &mut *law, &p))
         });
     }
     let mut inlined = straight_line::Loop {
@@ -193,6 +181,51 @@ fn laws(c: &mut Criterion) {
         vr_dot: r.nu_dot[0],
         wr_dot: r.nu_dot[1],
     };
+    let q = [
+        p.state.pose.x,
+        p.state.pose.y,
+        p.state.pose.phi,
+        p.state.nu[0],
+        p.state.nu[1],
+    ];
+    let rr = [
+        r.pose.x,
+        r.pose.y,
+        r.pose.phi,
+        r.nu[0],
+        r.nu[1],
+        r.nu_dot[0],
+        r.nu_dot[1],
+    ];
+    let mut fast = inlined::State::default();
+    {
+        // Both compute the same law: check it once before timing.
+        let mut asmdc = Asmdc::default();
+        asmdc.prepare(&setup()).unwrap();
+        let error = PoseError::between(&r.pose, &p.state.pose);
+        let k = kin.command(&KinematicInput {
+            t: p.t,
+            pose: p.state.pose,
+            nu: p.state.nu,
+            reference: r,
+            error,
+        });
+        let framework = asmdc.control(&DynamicInput {
+            t: p.t,
+            nu: p.state.nu,
+            command: k.command,
+        });
+        let by_hand = inlined::step(&mut fast, &q, &rr);
+        for i in 0..2 {
+            assert!((framework.u[i] - by_hand[i]).abs() < 1e-12 * (1.0 + by_hand[i].abs()));
+        }
+    }
+    g.bench_function("pair/fast_inlined_backstepping+asmdc", |b| {
+        b.iter(|| {
+            fast = inlined::State::default();
+            black_box(inlined::step(&mut fast, black_box(&q), black_box(&rr)))
+        })
+    });
     g.bench_function("pair/hand_inlined_backstepping+asmdc", |b| {
         b.iter(|| {
             (inlined.z, inlined.g) = ([0.0; 2], [0.0; 2]);
@@ -200,6 +233,34 @@ fn laws(c: &mut Criterion) {
         })
     });
     g.finish();
+}
+
+/// One controller step of the pair at the operating point, generic over the laws.
+#[inline]
+fn pair_step<K: KinematicLaw + ?Sized, D: DynamicLaw + ?Sized>(
+    kin: &mut K,
+    law: &mut D,
+    p: &Point,
+) -> wmr::DynamicOutput {
+    law.reset();
+    let (pose, nu, reference) = (
+        black_box(p.state.pose),
+        black_box(p.state.nu),
+        black_box(&p.reference),
+    );
+    let error = PoseError::between(&reference.pose, &pose);
+    let k = kin.command(&KinematicInput {
+        t: p.t,
+        pose,
+        nu,
+        reference,
+        error,
+    });
+    black_box(law.control(&DynamicInput {
+        t: p.t,
+        nu,
+        command: k.command,
+    }))
 }
 
 fn plant(c: &mut Criterion) {
