@@ -4,6 +4,7 @@
 //! `cargo bench` (all) or `cargo bench -- step/pair` (a group). Targets and measured values:
 //! PERFORMANCE.md.
 
+#[path = "support/inlined.rs"]
 mod inlined;
 #[path = "../tests/support/straight_line.rs"]
 mod straight_line;
@@ -216,8 +217,8 @@ fn laws(c: &mut Criterion) {
             command: k.command,
         });
         let by_hand = inlined::step(&mut fast, &q, &rr);
-        for i in 0..2 {
-            assert!((framework.u[i] - by_hand[i]).abs() < 1e-12 * (1.0 + by_hand[i].abs()));
+        for (f, h) in framework.u.iter().zip(by_hand) {
+            assert!((f - h).abs() < 1e-12 * (1.0 + h.abs()), "{f} vs {h}");
         }
     }
     g.bench_function("pair/fast_inlined_backstepping+asmdc", |b| {

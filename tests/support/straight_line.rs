@@ -8,20 +8,20 @@
 use std::f64::consts::PI;
 
 // Nominal model (the controller's E0).
-const M0: f64 = 4.0;
-const I0: f64 = 3.75;
-const R: f64 = 0.03;
-const B: f64 = 0.15;
+pub const M0: f64 = 4.0;
+pub const I0: f64 = 3.75;
+pub const R: f64 = 0.03;
+pub const B: f64 = 0.15;
 // Actual plant.
-const M_ACT: f64 = 6.0;
-const I_ACT: f64 = 5.0;
+pub const M_ACT: f64 = 6.0;
+pub const I_ACT: f64 = 5.0;
 // Gains.
-const K1: f64 = 10.0;
-const K2: f64 = 25.0;
-const K3: f64 = 10.0;
-const BETA: f64 = 5.0;
-const EPS: f64 = 0.05;
-const RHO: f64 = 50.0;
+pub const K1: f64 = 10.0;
+pub const K2: f64 = 25.0;
+pub const K3: f64 = 10.0;
+pub const BETA: f64 = 5.0;
+pub const EPS: f64 = 0.05;
+pub const RHO: f64 = 50.0;
 pub const DT: f64 = 1e-3;
 pub const STEPS: usize = 30_000;
 

@@ -3,19 +3,12 @@
 //! bench `step/pair/fast_inlined_backstepping+asmdc` times it beside the framework's pair, so
 //! their ratio is the cost of the abstraction.
 
+use crate::straight_line::{B, BETA, DT as H, EPS, I0, K1, K2, K3, M0, R, RHO};
 use std::f64::consts::{FRAC_2_PI, PI};
 
-const K1: f64 = 10.0;
-const K2: f64 = 25.0;
-const K3: f64 = 10.0;
-const BETA: f64 = 5.0;
-const EPS: f64 = 0.05;
-const RHO: f64 = 50.0;
-const H: f64 = 1e-3;
 /// `E0^-1 = (r / 2b) [[b m, I], [b m, -I]]` for the paper's nominal robot.
-const C: f64 = 0.03 / (2.0 * 0.15);
-const BM: f64 = 0.15 * 4.0;
-const I0: f64 = 3.75;
+const C: f64 = R / (2.0 * B);
+const BM: f64 = B * M0;
 
 /// The law's state: `z = int e_c` and `gamma_hat`.
 #[derive(Clone, Copy, Default)]
