@@ -1,40 +1,19 @@
 //! The torque-limited law's box QP through clarabel's interior-point solver: set up once per
 //! run (the Hessian is constant), then only `q` and `b` are updated each step.
 
+use crate::workspace::Workspace;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
 use nalgebra::Matrix2;
-use std::fmt;
 use wmr_core::Vec2;
 
 /// A clarabel solver of `min 1/2 tau' H tau - g' tau  s.t.  [I; -I] tau <= [l; l]`.
-/// Cloning gives an unbuilt copy: [`ClarabelBoxQp::build`] runs again in the law's `prepare`.
-#[derive(Default)]
+/// A clone is unbuilt: [`ClarabelBoxQp::build`] runs again in the law's `prepare`.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct ClarabelBoxQp {
-    solver: Option<DefaultSolver<f64>>,
-}
-
-impl Clone for ClarabelBoxQp {
-    fn clone(&self) -> Self {
-        Self::default()
-    }
-}
-
-impl fmt::Debug for ClarabelBoxQp {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("ClarabelBoxQp")
-            .field("built", &self.solver.is_some())
-            .finish()
-    }
-}
-
-impl PartialEq for ClarabelBoxQp {
-    /// Solver workspaces are not part of a law's identity.
-    fn eq(&self, _: &Self) -> bool {
-        true
-    }
+    solver: Workspace<DefaultSolver<f64>>,
 }
 
 impl ClarabelBoxQp {
@@ -78,14 +57,14 @@ impl ClarabelBoxQp {
         )
         .map_err(|e| e.to_string())?;
         Ok(Self {
-            solver: Some(solver),
+            solver: Workspace(Some(solver)),
         })
     }
 
     /// The minimizer for linear term `g` and limits `l`, or `None` when the solver did not
     /// converge (or was never built).
     pub fn solve(&mut self, g: &Vec2, l: &Vec2) -> Option<Vec2> {
-        let s = self.solver.as_mut()?;
+        let s = self.solver.0.as_mut()?;
         // Index-value pairs over fixed arrays: clarabel's update that needs no Vec.
         let (q, b) = ([-g[0], -g[1]], [l[0], l[1], l[0], l[1]]);
         s.update_q(&[0usize, 1].iter().zip(q.iter())).ok()?;

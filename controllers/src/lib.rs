@@ -20,6 +20,7 @@ mod sliding;
 mod smdc;
 mod super_twisting;
 mod torque_qp;
+mod workspace;
 
 pub use asmdc::Asmdc;
 pub use backstepping::Backstepping;

@@ -196,21 +196,21 @@ impl KinematicLaw for LtvMpc {
         let Run {
             condensed, qp, b, ..
         } = &mut *run;
-        let plan = qp.solve(&condensed.p, &condensed.lin, b).map(|u| {
-            let u1 = if u.len() > 2 {
-                [u[2], u[3]]
-            } else {
-                [u[0], u[1]]
-            };
-            ([u[0], u[1]], u1)
-        });
-        // Without a solution (infeasible bounds, say) fall back to the feedforward.
-        let (u0, u1) = plan.unwrap_or(([0.0; 2], [0.0; 2]));
-        let nu0 = Vec2::new(run.vr[0] * c3 - u0[0], run.wr[0] - u0[1]);
-        let j1 = 1.min(self.horizon - 1);
-        let nu1 = Vec2::new(run.vr[j1] * c3 - u1[0], run.wr[j1] - u1[1]);
+        // The plan's first two inputs; without a solution (infeasible bounds, say) zeros,
+        // i.e. the feedforward.
+        let mut u = [0.0; 4];
+        let solved = match qp.solve(&condensed.p, &condensed.lin, b) {
+            Some(x) => {
+                let n = x.len().min(4);
+                u[..n].copy_from_slice(&x[..n]);
+                true
+            }
+            None => false,
+        };
+        let nu = |j: usize| Vec2::new(run.vr[j] * c3 - u[2 * j], run.wr[j] - u[2 * j + 1]);
+        let nu0 = nu(0);
         let nu_c_dot = if self.horizon > 1 {
-            (nu1 - nu0) / self.step
+            (nu(1) - nu0) / self.step
         } else {
             Vec2::new(r.nu_dot[0] * c3, r.nu_dot[1])
         };
@@ -223,7 +223,7 @@ impl KinematicLaw for LtvMpc {
             },
             ..Default::default()
         };
-        out.channels[0] = if plan.is_some() { 0.0 } else { 1.0 };
+        out.channels[0] = if solved { 0.0 } else { 1.0 };
         out
     }
 

@@ -2,46 +2,24 @@
 //! triangle of `P` and a constraint matrix `G` whose pattern and values are fixed per run;
 //! each step only `P`'s values, `q` and `b` are updated (no new solver).
 
+use crate::workspace::Workspace;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
 use faer::Mat;
-use std::fmt;
 
+/// A clone is unbuilt (its `solve` answers `None`) until the law's `prepare` builds it.
+#[derive(Clone, Debug)]
 pub struct MpcQp {
-    solver: Option<DefaultSolver<f64>>,
+    solver: Workspace<DefaultSolver<f64>>,
     /// Values of P's upper triangle, column-major, the order clarabel stores them in.
     p_values: Vec<f64>,
     q: Vec<f64>,
     b: Vec<f64>,
 }
 
-impl Clone for MpcQp {
-    /// A fresh, unbuilt copy; the law's `prepare` builds it.
-    fn clone(&self) -> Self {
-        Self::unbuilt()
-    }
-}
-
-impl fmt::Debug for MpcQp {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("MpcQp")
-            .field("built", &self.solver.is_some())
-            .finish()
-    }
-}
-
 impl MpcQp {
-    pub fn unbuilt() -> Self {
-        Self {
-            solver: None,
-            p_values: Vec::new(),
-            q: Vec::new(),
-            b: Vec::new(),
-        }
-    }
-
     /// Sets up the solver for `nv` variables and the constraint rows `g` (each row a list of
     /// `(column, value)`); `p` gives the initial Hessian.
     pub fn build(p: &Mat<f64>, g: &[Vec<(usize, f64)>], b: &[f64]) -> Result<Self, String> {
@@ -79,7 +57,7 @@ impl MpcQp {
         let solver = DefaultSolver::new(&pm, &q, &a, b, &[NonnegativeConeT(g.len())], settings)
             .map_err(|e| e.to_string())?;
         Ok(Self {
-            solver: Some(solver),
+            solver: Workspace(Some(solver)),
             p_values: values,
             q,
             b: b.to_vec(),
@@ -89,7 +67,7 @@ impl MpcQp {
     /// Solves with the Hessian `p`, linear term `lin` (a column) and bounds `b`; the
     /// minimizer, or `None` if the solver did not converge.
     pub fn solve(&mut self, p: &Mat<f64>, lin: &Mat<f64>, b: &[f64]) -> Option<&[f64]> {
-        let s = self.solver.as_mut()?;
+        let s = self.solver.0.as_mut()?;
         let nv = p.nrows();
         let mut k = 0;
         for j in 0..nv {
