@@ -1,195 +1,222 @@
-//! Per-step cost of every law, of the paper pair through the framework's traits against a
-//! hand-inlined version, of one plant RK4 step, and of a whole paper scenario.
+//! Per-step cost of every law, of the paper pair through the framework's traits against two
+//! hand-inlined versions, of one plant RK4 step, of a whole paper scenario and of Monte Carlo.
 //!
 //! `cargo bench` (all) or `cargo bench -- step/pair` (a group). Targets and measured values:
 //! PERFORMANCE.md.
+//!
+//! Controllers are timed over a recorded stretch of the paper run (1000 consecutive samples
+//! from t = 12 s, disturbance on), built afresh for each pass over it: every step sees a
+//! realistic, changing input, and no integrator drifts over millions of identical samples.
+//! Only the steps are timed (building is not).
 
 #[path = "support/inlined.rs"]
 mod inlined;
 #[path = "../tests/support/straight_line.rs"]
 mod straight_line;
 
-use criterion::Throughput;
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, Bencher, Criterion, Throughput};
 use std::hint::black_box;
-use std::time::Duration;
-use wmr::controllers::{
-    Asmdc, Backstepping, ComputedTorque, Inner, LtvMpc, PurePursuit, QpSolver, Smdc, SuperTwisting,
-    Switching, TorqueQp,
-};
+use std::time::{Duration, Instant};
+use wmr::controllers::{Asmdc, Backstepping, Build, Inner, QpSolver, TorqueQp};
+use wmr::core::catalog::{self, Kind};
 use wmr::core::plant::{rk4_step, StagePerturbations};
+use wmr::laws::Law;
 use wmr::plants::DifferentialDrive;
 use wmr::studies::builtin;
 use wmr::studies::montecarlo;
 use wmr::{
-    DynamicInput, DynamicLaw, KinematicInput, KinematicLaw, Metrics, Perturbation, Plant,
-    PlantState, Pose, PoseError, RefSample, Reference, Setup, Trace, Vec2,
+    DynamicController, DynamicInput, DynamicLaw, KinematicController, KinematicInput, KinematicLaw,
+    Metrics, Observer, Perturbation, PoseError, Sample, Setup, Trace, Vec2,
 };
 
-/// A mid-run operating point of the paper scenario (t = 12 s, disturbance on).
-struct Point {
-    t: f64,
-    state: PlantState,
-    reference: RefSample,
+/// A recorded stretch of the paper-asmdc run: the (true) state and reference per sample.
+fn recording() -> Vec<Sample> {
+    struct Keep(Vec<Sample>);
+    impl Observer for Keep {
+        fn observe(&mut self, s: &Sample) {
+            if s.t >= 12.0 && self.0.len() < 1000 {
+                self.0.push(*s);
+            }
+        }
+    }
+    let mut keep = Keep(Vec::with_capacity(1000));
+    builtin::builtin("paper-asmdc")
+        .unwrap()
+        .run(&mut keep)
+        .unwrap();
+    keep.0
 }
 
-fn point() -> Point {
-    let t = 12.0;
-    let reference = wmr::core::reference::Sinusoid::default().sample(t);
-    let p = reference.pose;
-    let state = PlantState {
-        pose: Pose::new(p.x - 0.002, p.y + 0.001, p.phi + 0.01),
-        nu: reference.nu + Vec2::new(0.003, -0.02),
-    };
-    Point {
-        t,
-        state,
-        reference,
+fn kinematic_input(s: &Sample) -> KinematicInput<'_> {
+    KinematicInput {
+        t: s.t,
+        pose: s.state.pose,
+        nu: s.state.nu,
+        reference: &s.reference,
+        error: PoseError::between(&s.reference.pose, &s.state.pose),
     }
+}
+
+/// Times `step` per sample over `samples`, with a state from `fresh()` for each pass.
+fn per_step<S, T>(
+    b: &mut Bencher,
+    samples: &[Sample],
+    fresh: impl Fn() -> S,
+    mut step: impl FnMut(&mut S, &Sample) -> T,
+) {
+    b.iter_custom(|iters| {
+        let (mut total, mut done) = (Duration::ZERO, 0u64);
+        while done < iters {
+            let mut state = fresh();
+            let n = ((iters - done) as usize).min(samples.len());
+            let start = Instant::now();
+            for s in &samples[..n] {
+                black_box(step(&mut state, black_box(s)));
+            }
+            total += start.elapsed();
+            done += n as u64;
+        }
+        total
+    });
 }
 
 fn setup() -> Setup {
-    let plant = DifferentialDrive::default();
-    Setup {
-        control_period: 1e-3,
-        input: plant.input_kind(),
-        nominal: plant.nominal_model(),
-    }
+    builtin::builtin("paper-asmdc").unwrap().setup()
 }
 
+/// Every example of every law of `kind` in the catalog, by name.
+fn catalog_laws<T: serde::de::DeserializeOwned>(kind: Kind) -> Vec<(&'static str, T)> {
+    catalog::of_kind(kind)
+        .into_iter()
+        .flat_map(|p| (p.examples)())
+        .map(|e| (e.name, toml::Value::Table(e.table).try_into().unwrap()))
+        .collect()
+}
+
+/// The catalog's torque laws, plus the QP law with a 0.05 N m limit that binds at every
+/// recorded sample (both solvers).
 fn dynamic_laws() -> Vec<(&'static str, Box<dyn DynamicLaw>)> {
-    vec![
-        ("smdc", Box::new(Smdc::default())),
-        (
-            "smdc_atan",
-            Box::new(Smdc::new(
-                5.0,
-                [2.0, 2.0],
-                Switching::Atan { eps: [0.05, 0.05] },
-            )),
-        ),
-        ("asmdc", Box::new(Asmdc::default())),
-        ("super_twisting", Box::new(SuperTwisting::default())),
-        ("computed_torque", Box::new(ComputedTorque::default())),
-        (
-            "torque_qp_inactive",
-            Box::new(TorqueQp::new(Inner::Asmdc(Asmdc::default()), 5.0)),
-        ),
-        // A 0.05 N m limit binds at this operating point: the QP is solved every step.
-        ("torque_qp_exact_active", Box::new(limited(QpSolver::Exact))),
-        (
-            "torque_qp_clarabel_active",
-            Box::new(limited(QpSolver::Clarabel)),
-        ),
-    ]
-}
-
-fn limited(solver: QpSolver) -> TorqueQp {
-    let mut q = TorqueQp::new(Inner::Asmdc(Asmdc::default()), 0.05);
-    q.solver = solver;
-    q
-}
-
-fn kinematic_laws() -> Vec<(&'static str, Box<dyn KinematicLaw>)> {
-    vec![
-        ("backstepping", Box::new(Backstepping::default())),
-        ("pure_pursuit", Box::new(PurePursuit::default())),
-        ("ltv_mpc", Box::new(LtvMpc::default())),
-    ]
+    let mut laws: Vec<_> = catalog_laws::<Box<dyn DynamicLaw>>(Kind::DynamicLaw)
+        .into_iter()
+        .filter(|(_, l)| l.build(&setup()).is_ok())
+        .collect();
+    for (name, solver) in [
+        ("torque_qp_exact_active", QpSolver::Exact),
+        ("torque_qp_clarabel_active", QpSolver::Clarabel),
+    ] {
+        let mut q = TorqueQp::new(Inner::Asmdc(Asmdc::PAPER), 0.05);
+        q.solver = solver;
+        laws.push((name, Box::new(Law(q))));
+    }
+    laws
 }
 
 fn laws(c: &mut Criterion) {
-    let p = point();
+    let samples = recording();
+    let setup = setup();
     let mut g = c.benchmark_group("step");
-    for (name, mut law) in kinematic_laws() {
-        law.prepare(1e-3).unwrap();
+    for (name, law) in catalog_laws::<Box<dyn KinematicLaw>>(Kind::KinematicLaw) {
         g.bench_function(format!("kinematic/{name}"), |b| {
-            b.iter(|| {
-                let error = PoseError::between(&p.reference.pose, &p.state.pose);
-                let input = KinematicInput {
-                    t: p.t,
-                    pose: p.state.pose,
-                    nu: p.state.nu,
-                    reference: &p.reference,
-                    error,
-                };
-                black_box(law.command(black_box(&input)))
-            })
+            per_step(
+                b,
+                &samples,
+                || law.build(&setup).unwrap(),
+                |k, s| k.command(&kinematic_input(s)),
+            )
         });
     }
-    let mut kin: Box<dyn KinematicLaw> = Box::new(Backstepping::default());
-    kin.prepare(1e-3).unwrap();
-    let command = {
-        let error = PoseError::between(&p.reference.pose, &p.state.pose);
-        kin.command(&KinematicInput {
-            t: p.t,
-            pose: p.state.pose,
-            nu: p.state.nu,
-            reference: &p.reference,
-            error,
-        })
-        .command
-    };
-    for (name, mut law) in dynamic_laws() {
-        law.prepare(&setup()).unwrap();
-        let input = DynamicInput {
-            t: p.t,
-            nu: p.state.nu,
-            command,
-        };
+    // The dynamic laws are fed the paper's backstepping command at each sample.
+    let mut bs = Backstepping::PAPER.build(&setup).unwrap();
+    let commands: Vec<_> = samples
+        .iter()
+        .map(|s| bs.command(&kinematic_input(s)).command)
+        .collect();
+    for (name, law) in dynamic_laws() {
         g.bench_function(format!("dynamic/{name}"), |b| {
-            b.iter(|| {
-                // Reset first, so that integrators do not drift over 10^8 identical samples
-                // (a wound-up law would time a different branch: a saturated QP, say).
-                law.reset();
-                black_box(law.control(black_box(&input)))
-            })
+            per_step(
+                b,
+                &samples,
+                || law.build(&setup).unwrap(),
+                |d, s| {
+                    d.control(&DynamicInput {
+                        t: s.t,
+                        nu: s.state.nu,
+                        command: commands[s.k as usize - samples[0].k as usize],
+                    })
+                },
+            )
         });
     }
-    // The same pair through the traits with static dispatch, as a `Simulator` built from
-    // concrete types runs it.
-    let (mut bs, mut asmdc) = (Backstepping::default(), Asmdc::default());
-    asmdc.prepare(&setup()).unwrap();
-    g.bench_function("pair/static/backstepping+asmdc", |b| {
-        b.iter(|| pair_step(&mut bs, &mut asmdc, &p))
+    // The paper pair: through trait objects (as scenario files run it) and with static
+    // dispatch (as a `Simulator` of concrete controller types runs it).
+    let (kin, dynamic) = (Law(Backstepping::PAPER), Law(Asmdc::PAPER));
+    g.bench_function("pair/backstepping+asmdc", |b| {
+        per_step(
+            b,
+            &samples,
+            || (kin.build(&setup).unwrap(), dynamic.build(&setup).unwrap()),
+            |(k, d), s| pair_step(&mut **k, &mut **d, s),
+        )
     });
-    for (name, mut law) in dynamic_laws()
-        .into_iter()
-        .filter(|(n, _)| *n == "smdc" || *n == "asmdc")
+    g.bench_function("pair/static/backstepping+asmdc", |b| {
+        per_step(
+            b,
+            &samples,
+            || {
+                (
+                    Backstepping::PAPER.build(&setup).unwrap(),
+                    Asmdc::PAPER.build(&setup).unwrap(),
+                )
+            },
+            |(k, d), s| pair_step(k, d, s),
+        )
+    });
     {
-        law.prepare(&setup()).unwrap();
-        g.bench_function(format!("pair/backstepping+{name}"), |b| {
-            b.iter(|| pair_step(&mut *kin, &mut *law, &p))
-        });
+        // Both compute the same law: check it once before timing.
+        let s = &samples[0];
+        let (mut k, mut d) = (kin.build(&setup).unwrap(), dynamic.build(&setup).unwrap());
+        let framework = pair_step(&mut *k, &mut *d, s);
+        let by_hand = inlined::step(&mut inlined::State::default(), &pose(s), &reference(s));
+        for (f, h) in framework.u.iter().zip(by_hand) {
+            assert!((f - h).abs() < 1e-12 * (1.0 + h.abs()), "{f} vs {h}");
+        }
     }
-    let mut inlined = straight_line::Loop {
-        q: [
-            p.state.pose.x,
-            p.state.pose.y,
-            p.state.pose.phi,
-            p.state.nu[0],
-            p.state.nu[1],
-        ],
-        ..Default::default()
-    };
-    let r = &p.reference;
-    let sl_ref = straight_line::Ref {
-        xr: r.pose.x,
-        yr: r.pose.y,
-        phir: r.pose.phi,
-        vr: r.nu[0],
-        wr: r.nu[1],
-        vr_dot: r.nu_dot[0],
-        wr_dot: r.nu_dot[1],
-    };
-    let q = [
-        p.state.pose.x,
-        p.state.pose.y,
-        p.state.pose.phi,
-        p.state.nu[0],
-        p.state.nu[1],
-    ];
-    let rr = [
+    g.bench_function("pair/fast_inlined_backstepping+asmdc", |b| {
+        per_step(b, &samples, inlined::State::default, |st, s| {
+            inlined::step(st, &pose(s), &reference(s))
+        })
+    });
+    g.bench_function("pair/hand_inlined_backstepping+asmdc", |b| {
+        per_step(b, &samples, straight_line::Loop::default, |l, s| {
+            l.q = pose(s);
+            let r = reference(s);
+            l.control(
+                s.t,
+                &straight_line::Ref {
+                    xr: r[0],
+                    yr: r[1],
+                    phir: r[2],
+                    vr: r[3],
+                    wr: r[4],
+                    vr_dot: r[5],
+                    wr_dot: r[6],
+                },
+            )
+        })
+    });
+    g.finish();
+}
+
+/// The plant state `(x, y, phi, v, w)` of a sample.
+fn pose(s: &Sample) -> [f64; 5] {
+    let (p, nu) = (&s.state.pose, &s.state.nu);
+    [p.x, p.y, p.phi, nu[0], nu[1]]
+}
+
+/// The reference `(x_r, y_r, phi_r, v_r, w_r, v_r', w_r')` of a sample.
+fn reference(s: &Sample) -> [f64; 7] {
+    let r = &s.reference;
+    [
         r.pose.x,
         r.pose.y,
         r.pose.phi,
@@ -197,75 +224,27 @@ fn laws(c: &mut Criterion) {
         r.nu[1],
         r.nu_dot[0],
         r.nu_dot[1],
-    ];
-    let mut fast = inlined::State::default();
-    {
-        // Both compute the same law: check it once before timing.
-        let mut asmdc = Asmdc::default();
-        asmdc.prepare(&setup()).unwrap();
-        let error = PoseError::between(&r.pose, &p.state.pose);
-        let k = kin.command(&KinematicInput {
-            t: p.t,
-            pose: p.state.pose,
-            nu: p.state.nu,
-            reference: r,
-            error,
-        });
-        let framework = asmdc.control(&DynamicInput {
-            t: p.t,
-            nu: p.state.nu,
-            command: k.command,
-        });
-        let by_hand = inlined::step(&mut fast, &q, &rr);
-        for (f, h) in framework.u.iter().zip(by_hand) {
-            assert!((f - h).abs() < 1e-12 * (1.0 + h.abs()), "{f} vs {h}");
-        }
-    }
-    g.bench_function("pair/fast_inlined_backstepping+asmdc", |b| {
-        b.iter(|| {
-            fast = inlined::State::default();
-            black_box(inlined::step(&mut fast, black_box(&q), black_box(&rr)))
-        })
-    });
-    g.bench_function("pair/hand_inlined_backstepping+asmdc", |b| {
-        b.iter(|| {
-            (inlined.z, inlined.g) = ([0.0; 2], [0.0; 2]);
-            black_box(inlined.control(black_box(p.t), black_box(&sl_ref)))
-        })
-    });
-    g.finish();
+    ]
 }
 
-/// One controller step of the pair at the operating point, generic over the laws.
+/// One controller step of the pair at a sample, generic over the controllers.
 #[inline]
-fn pair_step<K: KinematicLaw + ?Sized, D: DynamicLaw + ?Sized>(
+fn pair_step<K: KinematicController + ?Sized, D: DynamicController + ?Sized>(
     kin: &mut K,
     law: &mut D,
-    p: &Point,
+    s: &Sample,
 ) -> wmr::DynamicOutput {
-    law.reset();
-    let (pose, nu, reference) = (
-        black_box(p.state.pose),
-        black_box(p.state.nu),
-        black_box(&p.reference),
-    );
-    let error = PoseError::between(&reference.pose, &pose);
-    let k = kin.command(&KinematicInput {
-        t: p.t,
-        pose,
-        nu,
-        reference,
-        error,
-    });
-    black_box(law.control(&DynamicInput {
-        t: p.t,
-        nu,
+    let k = kin.command(&kinematic_input(s));
+    law.control(&DynamicInput {
+        t: s.t,
+        nu: s.state.nu,
         command: k.command,
-    }))
+    })
 }
 
 fn plant(c: &mut Criterion) {
-    let p = point();
+    let samples = recording();
+    let p = &samples[0];
     let plant = DifferentialDrive::default();
     let disturbances = builtin::builtin("paper-asmdc").unwrap().disturbances;
     let u = Vec2::new(0.4, -0.3);

@@ -3,18 +3,27 @@
 //! Design, simulate and compare trajectory-tracking controllers of nonholonomic
 //! differential-drive robots. This facade re-exports the workspace's crates:
 //!
-//! - [`core`] (`wmr-core`): traits, types, references, disturbances, simulator, traces,
-//!   metrics, scenario files;
+//! - [`controllers`] (`wmr-controllers`, `no_std`): every built-in law's parameters and its
+//!   runtime controller, the code that also runs on a robot;
+//! - [`core`] (`wmr-core`): plug-in traits, references, disturbances, the simulator, traces,
+//!   metrics, scenario files, the catalog;
 //! - [`plants`] (`wmr-plants`): the differential-drive robot and the kinematic unicycle;
-//! - [`controllers`] (`wmr-controllers`): backstepping, SMDC, ASMDC;
-//! - [`studies`] (`wmr-studies`): built-in scenarios, output writers, plots, the paper study.
+//! - [`laws`] (`wmr-laws`): the built-in laws as scenario-file plug-ins ([`laws::Law`]),
+//!   LTV-MPC and the clarabel options;
+//! - [`studies`] (`wmr-studies`): built-in scenarios, output writers, plots, the studies.
 //!
 //! Linking this crate links every plug-in of the workspace, so that scenario files can name
 //! any of them.
 
 pub use wmr_controllers as controllers;
 pub use wmr_core as core;
+pub use wmr_laws as laws;
 pub use wmr_plants as plants;
 pub use wmr_studies as studies;
 
 pub use wmr_core::*;
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -3,7 +3,7 @@
 
 use approx::assert_relative_eq;
 use nalgebra::Matrix2;
-use wmr::controllers::{Backstepping, Passthrough};
+use wmr::laws::{Backstepping, Law, Passthrough, PurePursuit};
 use wmr::plants::{DifferentialDrive, NominalParameters, Unicycle};
 use wmr::studies::builtin;
 use wmr::{Observer, Plant, Sample};
@@ -48,7 +48,7 @@ fn command_derivative_matches_finite_differences_along_the_paper_run() {
 #[test]
 fn pure_pursuit_derivative_matches_finite_differences_along_the_paper_run() {
     let mut s = builtin::builtin("paper-asmdc").unwrap();
-    s.kinematic = Box::new(wmr::controllers::PurePursuit::default());
+    s.kinematic = Box::new(Law(PurePursuit::default()));
     check_command_derivative(&s);
 }
 
@@ -85,7 +85,7 @@ fn check_command_derivative(s: &wmr::Scenario) {
 fn kinematic_run(reference: Box<dyn wmr::Reference>, t_end: f64) -> (Vec<Sample>, f64) {
     let mut s = builtin::builtin("paper-asmdc").unwrap();
     s.plant = Box::new(Unicycle::default());
-    s.dynamic = Box::new(Passthrough::default());
+    s.dynamic = Box::new(Law(Passthrough {}));
     s.disturbances.clear();
     s.windows.clear();
     s.reference = reference;
@@ -109,7 +109,7 @@ fn lyapunov_l1_never_increases_with_perfect_velocity_tracking() {
         Box::new(wmr::core::reference::Circle::default()),
         Box::new(wmr::core::reference::Lemniscate::default()),
     ];
-    let Backstepping { k1, k2, k3 } = Backstepping::default();
+    let Backstepping { k1, k2, k3 } = Backstepping::PAPER;
     for r in refs {
         let (samples, h) = kinematic_run(r, 20.0);
         // eq 28, written out here.

@@ -5,11 +5,11 @@
 mod constant_command;
 
 use constant_command::ConstantCommand;
-use wmr::controllers::{
-    Asmdc, ComputedTorque, Inner, LtvMpc, Motor, PurePursuit, QpSolver, Smdc, SuperTwisting,
-    TorqueQp,
-};
 use wmr::core::reference::{Circle, Line};
+use wmr::laws::{
+    Asmdc, ComputedTorque, Inner, Law, LtvMpc, Motor, Passthrough, PurePursuit, QpSolver, Smdc,
+    SuperTwisting, TorqueQp,
+};
 use wmr::plants::{DifferentialDrive, NominalParameters, Unicycle};
 use wmr::studies::builtin;
 use wmr::{DynamicLaw, Metrics, Scenario, Sensor, Trace, Window};
@@ -50,7 +50,7 @@ fn computed_torque_velocity_error_follows_its_closed_form() {
     // Exact plant, no disturbance, constant command nu_c = (0.2, 0.1): per channel
     // e_c' = -Kp e_c - Ki z, z' = e_c, so with Kp = 10, Ki = 25 (double pole at -5) and
     // e_c(0) = nu_c, z(0) = 0: e_c(t) = e_c(0) (1 - 5t) e^(-5t).
-    let mut s = paper_with(Box::new(ComputedTorque::default()));
+    let mut s = paper_with(Box::new(Law(ComputedTorque::default())));
     s.plant = Box::new(DifferentialDrive::exact(NominalParameters::PAPER));
     s.disturbances.clear();
     s.windows.clear();
@@ -80,7 +80,7 @@ fn computed_torque_velocity_error_follows_its_closed_form() {
 
 #[test]
 fn super_twisting_is_continuous_and_exact_on_the_paper_scenario() {
-    let st = paper_with(Box::new(SuperTwisting::default()));
+    let st = paper_with(Box::new(Law(SuperTwisting::default())));
     let t = run(&st);
     // Measured: 6.6e-7 m after 15 s (O(h^2) accuracy of the sampled super-twisting).
     let e = max_error_after(&t, 15.0);
@@ -95,7 +95,7 @@ fn super_twisting_is_continuous_and_exact_on_the_paper_scenario() {
 
 #[test]
 fn super_twisting_refuses_gains_outside_its_condition() {
-    let text = paper_with(Box::new(SuperTwisting::default()))
+    let text = paper_with(Box::new(Law(SuperTwisting::default())))
         .to_toml()
         .replace(
             "k1 = [9.486832980505138, 9.486832980505138]",
@@ -113,14 +113,14 @@ fn super_twisting_refuses_gains_outside_its_condition() {
 #[test]
 fn asmdc_leakage_bounds_the_gain_and_dead_zone_ignores_noise() {
     let gamma_end = |law: Asmdc, sensor: Sensor| {
-        let mut s = paper_with(Box::new(law));
+        let mut s = paper_with(Box::new(Law(law)));
         s.sim.sensor = sensor;
         let t = run(&s);
         let g = col(&t, "gamma1");
         (g[g.len() - 1], max_error_after(&t, 15.0))
     };
-    let plain = gamma_end(Asmdc::default(), Sensor::default());
-    let mut leaky = Asmdc::default();
+    let plain = gamma_end(Asmdc::PAPER, Sensor::default());
+    let mut leaky = Asmdc::PAPER;
     leaky.sigma = [0.2; 2];
     let with_leak = gamma_end(leaky, Sensor::default());
     assert!(
@@ -133,8 +133,8 @@ fn asmdc_leakage_bounds_the_gain_and_dead_zone_ignores_noise() {
         seed: 5,
         ..Sensor::default()
     };
-    let pumped = gamma_end(Asmdc::default(), noisy);
-    let mut dz = Asmdc::default();
+    let pumped = gamma_end(Asmdc::PAPER, noisy);
+    let mut dz = Asmdc::PAPER;
     dz.dead_zone = [0.05; 2];
     let guarded = gamma_end(dz, noisy);
     assert!(
@@ -156,12 +156,12 @@ fn qp(law: Inner, tau_max: f64, solver: QpSolver) -> TorqueQp {
 #[test]
 fn torque_qp_with_inactive_limits_is_the_unconstrained_law_bit_for_bit() {
     for solver in [QpSolver::Exact, QpSolver::Clarabel] {
-        let a = run(&paper_with(Box::new(Asmdc::default())));
-        let b = run(&paper_with(Box::new(qp(
-            Inner::Asmdc(Asmdc::default()),
+        let a = run(&paper_with(Box::new(Law(Asmdc::PAPER))));
+        let b = run(&paper_with(Box::new(Law(qp(
+            Inner::Asmdc(Asmdc::PAPER),
             1e6,
             solver,
-        ))));
+        )))));
         assert_eq!(a.len(), b.len());
         for name in a.columns() {
             let (x, y) = (col(&a, name), col(&b, name));
@@ -177,7 +177,7 @@ fn torque_qp_with_inactive_limits_is_the_unconstrained_law_bit_for_bit() {
 #[test]
 fn torque_qp_respects_its_limits_and_freezes_adaptation_while_saturated() {
     for solver in [QpSolver::Exact, QpSolver::Clarabel] {
-        let s = paper_with(Box::new(qp(Inner::Asmdc(Asmdc::default()), 1.0, solver)));
+        let s = paper_with(Box::new(Law(qp(Inner::Asmdc(Asmdc::PAPER), 1.0, solver))));
         let t = run(&s);
         let (tr, tl, sat) = (col(&t, "tau_r"), col(&t, "tau_l"), col(&t, "saturated"));
         assert!(
@@ -206,9 +206,9 @@ fn torque_qp_motor_limit_follows_the_torque_speed_line() {
         stall_torque: 1.5,
         free_speed: 40.0,
     };
-    let mut law = qp(Inner::Smdc(Smdc::default()), 1.2, QpSolver::Exact);
+    let mut law = qp(Inner::Smdc(Smdc::PAPER), 1.2, QpSolver::Exact);
     law.motor = Some(motor);
-    let t = run(&paper_with(Box::new(law)));
+    let t = run(&paper_with(Box::new(Law(law))));
     let (v, w, tr, tl) = (
         col(&t, "v"),
         col(&t, "w"),
@@ -248,10 +248,10 @@ fn pure_pursuit_converges_on_a_line_and_keeps_its_offset_on_a_circle() {
         (Box::new(circle), offset, 0.2 * offset),
     ];
     for (r, expect, tol) in cases {
-        let mut s = paper_with(Box::new(Asmdc::default()));
+        let mut s = paper_with(Box::new(Law(Asmdc::PAPER)));
         s.plant = Box::new(DifferentialDrive::exact(NominalParameters::PAPER));
         s.disturbances.clear();
-        s.kinematic = Box::new(PurePursuit::default());
+        s.kinematic = Box::new(Law(PurePursuit::default()));
         s.reference = r;
         s.windows = vec![Window::new("late", 20.0, 30.0)];
         let e = max_error_after(&run(&s), 20.0);
@@ -261,7 +261,7 @@ fn pure_pursuit_converges_on_a_line_and_keeps_its_offset_on_a_circle() {
 
 #[test]
 fn ltv_mpc_tracks_within_its_bounds_on_the_kinematic_plant() {
-    let mut s = paper_with(Box::new(wmr::controllers::Passthrough {}));
+    let mut s = paper_with(Box::new(Law(Passthrough {})));
     s.plant = Box::new(Unicycle {});
     s.disturbances.clear();
     s.windows.clear();
@@ -340,15 +340,15 @@ fn every_new_law_refuses_bad_parameters_by_name_and_round_trips() {
     // The paper scenario with each new law, as TOML.
     let dynamic = |d: Box<dyn DynamicLaw>| paper_with(d).to_toml();
     let kinematic = |k: Box<dyn wmr::KinematicLaw>| {
-        let mut s = paper_with(Box::new(Asmdc::default()));
+        let mut s = paper_with(Box::new(Law(Asmdc::PAPER)));
         s.kinematic = k;
         s.to_toml()
     };
-    let ct = dynamic(Box::<ComputedTorque>::default());
-    let st = dynamic(Box::<SuperTwisting>::default());
-    let qp = dynamic(Box::<TorqueQp>::default());
-    let asmdc = dynamic(Box::<Asmdc>::default());
-    let pp = kinematic(Box::<PurePursuit>::default());
+    let ct = dynamic(Box::new(Law(ComputedTorque::default())));
+    let st = dynamic(Box::new(Law(SuperTwisting::default())));
+    let qp = dynamic(Box::new(Law(TorqueQp::default())));
+    let asmdc = dynamic(Box::new(Law(Asmdc::PAPER)));
+    let pp = kinematic(Box::new(Law(PurePursuit::default())));
     let mpc = kinematic(Box::<LtvMpc>::default());
     // (file, line as written, edited line, the field the error must name)
     let cases = [

@@ -40,11 +40,9 @@ fn allocations(f: impl FnOnce()) -> u64 {
 }
 
 use std::hint::black_box;
-use wmr::controllers::{
-    Asmdc, Backstepping, ComputedTorque, Inner, LtvMpc, Passthrough, PurePursuit, QpSolver, Smdc,
-    SuperTwisting, Switching, TorqueQp,
-};
+use wmr::core::catalog::{self, Kind};
 use wmr::core::plant::{rk4_step, StagePerturbations};
+use wmr::laws::{Asmdc, Inner, Law, QpSolver, TorqueQp};
 use wmr::plants::{DifferentialDrive, Unicycle};
 use wmr::studies::builtin;
 use wmr::{
@@ -64,44 +62,28 @@ fn allowed(name: &str, n: u64) -> bool {
     }
 }
 
-fn clarabel_qp() -> TorqueQp {
-    let mut q = TorqueQp::new(Inner::Asmdc(Asmdc::default()), 0.05);
-    q.solver = QpSolver::Clarabel;
-    q
+/// Every example of every law of `kind` in the catalog, by example name.
+fn catalog_laws<T: serde::de::DeserializeOwned>(kind: Kind) -> Vec<(&'static str, T)> {
+    catalog::of_kind(kind)
+        .into_iter()
+        .flat_map(|p| (p.examples)())
+        .map(|e| (e.name, toml::Value::Table(e.table).try_into().unwrap()))
+        .collect()
 }
 
-fn dynamic_laws() -> Vec<(&'static str, Box<dyn DynamicLaw>, InputKind)> {
-    vec![
-        ("smdc", Box::new(Smdc::default()), InputKind::Torque),
-        (
-            "smdc-atan",
-            Box::new(Smdc::new(5.0, [2.0; 2], Switching::Atan { eps: [0.05; 2] })),
-            InputKind::Torque,
-        ),
-        ("asmdc", Box::new(Asmdc::default()), InputKind::Torque),
-        (
-            "super_twisting",
-            Box::new(SuperTwisting::default()),
-            InputKind::Torque,
-        ),
-        (
-            "computed_torque",
-            Box::new(ComputedTorque::default()),
-            InputKind::Torque,
-        ),
-        // A 0.05 N m limit binds here: the exact QP runs every step.
-        (
-            "torque_qp",
-            Box::new(TorqueQp::new(Inner::Asmdc(Asmdc::default()), 0.05)),
-            InputKind::Torque,
-        ),
-        (
-            "torque_qp_clarabel",
-            Box::new(clarabel_qp()),
-            InputKind::Torque,
-        ),
-        ("passthrough", Box::new(Passthrough {}), InputKind::Velocity),
-    ]
+/// Every dynamic law of the catalog, plus the clarabel option of the QP law, with a 0.05 N m
+/// limit that binds here (so the QP runs every step).
+fn dynamic_laws() -> Vec<(&'static str, Box<dyn DynamicLaw>)> {
+    let mut laws = catalog_laws::<Box<dyn DynamicLaw>>(Kind::DynamicLaw);
+    for (name, solver) in [
+        ("torque_qp_binding", QpSolver::Exact),
+        ("torque_qp_clarabel", QpSolver::Clarabel),
+    ] {
+        let mut q = TorqueQp::new(Inner::Asmdc(Asmdc::PAPER), 0.05);
+        q.solver = solver;
+        laws.push((name, Box::new(Law(q))));
+    }
+    laws
 }
 
 #[test]
@@ -126,13 +108,21 @@ fn no_step_allocates() {
     };
     let mut command = None;
     let mut failures = Vec::new();
-    let kinematic: [(&str, Box<dyn KinematicLaw>); 3] = [
-        ("ltv_mpc", Box::new(LtvMpc::default())),
-        ("pure_pursuit", Box::new(PurePursuit::default())),
-        ("backstepping", Box::new(Backstepping::default())),
-    ];
-    for (name, mut kin) in kinematic {
-        kin.prepare(1e-3).unwrap();
+    let plant = DifferentialDrive::default();
+    let torque = Setup {
+        control_period: 1e-3,
+        input: InputKind::Torque,
+        nominal: plant.nominal_model(),
+    };
+    let velocity = Setup {
+        input: InputKind::Velocity,
+        nominal: None,
+        ..torque
+    };
+    let kinematic = catalog_laws::<Box<dyn KinematicLaw>>(Kind::KinematicLaw);
+    assert!(kinematic.len() >= 3, "the catalog lists the kinematic laws");
+    for (name, law) in kinematic {
+        let mut kin = law.build(&torque).unwrap();
         let n = allocations(|| {
             for _ in 0..100 {
                 command = Some(black_box(kin.command(black_box(&input))).command);
@@ -144,14 +134,14 @@ fn no_step_allocates() {
     }
     let command = command.unwrap();
 
-    let plant = DifferentialDrive::default();
-    for (name, mut law, input_kind) in dynamic_laws() {
-        law.prepare(&Setup {
-            control_period: 1e-3,
-            input: input_kind,
-            nominal: plant.nominal_model(),
-        })
-        .unwrap();
+    let laws = dynamic_laws();
+    assert!(laws.len() >= 9, "the catalog lists the dynamic laws");
+    for (name, law) in laws {
+        // A torque law on the torque plant; the passthrough on a velocity plant.
+        let mut law = law
+            .build(&torque)
+            .or_else(|_| law.build(&velocity))
+            .unwrap_or_else(|e| panic!("{name} builds on neither plant: {e}"));
         let input = DynamicInput {
             t: 3.0,
             nu: state.nu,

@@ -7,11 +7,11 @@ mod proptest_config;
 
 use proptest::prelude::*;
 use proptest_config::config;
-use wmr::controllers::{
-    Asmdc, Backstepping, ComputedTorque, Inner, Passthrough, PurePursuit, Smdc, SuperTwisting,
+use wmr::core::proptest as ps;
+use wmr::laws::{
+    Asmdc, Backstepping, ComputedTorque, Inner, Law, Passthrough, PurePursuit, Smdc, SuperTwisting,
     Switching, TorqueQp,
 };
-use wmr::core::proptest as ps;
 use wmr::plants::proptest as pp;
 use wmr::plants::Unicycle;
 use wmr::studies::builtin;
@@ -67,7 +67,7 @@ proptest! {
         disturbances in ps::disturbances(),
         offset in ps::initial_error(),
     ) {
-        let s = tracking(Box::new(plant), reference, disturbances, offset, Box::new(Asmdc::default()));
+        let s = tracking(Box::new(plant), reference, disturbances, offset, Box::new(Law(Asmdc::PAPER)));
         let (t, r) = run(&s);
         prop_assert!(r.is_ok(), "run failed: {:?}\n{}", r.err(), s.to_toml());
         let (time, e1, e2) = (col(&t, "t"), col(&t, "e1"), col(&t, "e2"));
@@ -89,7 +89,7 @@ proptest! {
         offset in ps::initial_error(),
     ) {
         const BAND: f64 = 0.15;
-        let s = tracking(Box::new(plant), reference, disturbances, offset, Box::new(Asmdc::default()));
+        let s = tracking(Box::new(plant), reference, disturbances, offset, Box::new(Law(Asmdc::PAPER)));
         let (t, r) = run(&s);
         prop_assert!(r.is_ok(), "run failed: {:?}\n{}", r.err(), s.to_toml());
         let time = col(&t, "t");
@@ -123,8 +123,8 @@ proptest! {
         k2 in 1.0..50.0f64,
         k3 in 0.5..20.0f64,
     ) {
-        let mut s = tracking(Box::new(Unicycle {}), reference, vec![], offset, Box::new(Passthrough {}));
-        s.kinematic = Box::new(Backstepping { k1, k2, k3 });
+        let mut s = tracking(Box::new(Unicycle {}), reference, vec![], offset, Box::new(Law(Passthrough {})));
+        s.kinematic = Box::new(Law(Backstepping { k1, k2, k3 }));
         s.sim.t_end = 10.0;
         s.windows.clear();
         let (t, r) = run(&s);
@@ -148,9 +148,9 @@ proptest! {
         tau_max in 0.2..5.0f64,
         adaptive in any::<bool>(),
     ) {
-        let inner = if adaptive { Inner::Asmdc(Asmdc::default()) } else { Inner::Smdc(Smdc::default()) };
+        let inner = if adaptive { Inner::Asmdc(Asmdc::PAPER) } else { Inner::Smdc(Smdc::PAPER) };
         let mut s = tracking(Box::new(plant), reference, disturbances, offset,
-            Box::new(TorqueQp::new(inner, tau_max)));
+            Box::new(Law(TorqueQp::new(inner, tau_max))));
         s.sim.t_end = 10.0;
         s.windows.clear();
         let (t, _) = run(&s);
@@ -194,13 +194,13 @@ proptest! {
         base.sim.t_end = 3.0;
         base.windows.clear();
         let spec = MonteCarlo { seed, transient: 1.0, ..MonteCarlo::default() };
-        let (a, b) = (spec.draw(&base, index).unwrap(), spec.draw(&base, index).unwrap());
+        let (a, b) = (base.draw(&spec, index).unwrap(), base.draw(&spec, index).unwrap());
         prop_assert_eq!(a.scenario.to_toml(), b.scenario.to_toml());
         prop_assert_eq!(&a.values, &b.values);
         let (ta, _) = run(&a.scenario);
         let (tb, _) = run(&b.scenario);
         prop_assert!(same_bits(&ta, &tb), "same draw, different traces\n{}", a.scenario.to_toml());
-        let other = spec.draw(&base, index ^ 1).unwrap();
+        let other = base.draw(&spec, index ^ 1).unwrap();
         prop_assert_ne!(&a.values, &other.values, "another run draws other values");
     }
 }
@@ -219,16 +219,14 @@ fn same_bits(a: &Trace, b: &Trace) -> bool {
 /// A kinematic law with gains in backstepping's stable range (all positive).
 fn kinematic() -> impl Strategy<Value = Box<dyn KinematicLaw>> {
     prop_oneof![
-        (0.1..30.0f64, 0.1..60.0f64, 0.1..30.0f64).prop_map(|(k1, k2, k3)| Box::new(Backstepping {
-            k1,
-            k2,
-            k3
-        })
-            as Box<dyn KinematicLaw>),
-        (0.05..1.0f64, 0.0..5.0f64).prop_map(|(lookahead, k_s)| Box::new(PurePursuit {
+        (0.1..30.0f64, 0.1..60.0f64, 0.1..30.0f64)
+            .prop_map(
+                |(k1, k2, k3)| Box::new(Law(Backstepping { k1, k2, k3 })) as Box<dyn KinematicLaw>
+            ),
+        (0.05..1.0f64, 0.0..5.0f64).prop_map(|(lookahead, k_s)| Box::new(Law(PurePursuit {
             lookahead,
             k_s
-        })
+        }))
             as Box<dyn KinematicLaw>),
     ]
 }
@@ -238,13 +236,17 @@ fn torque_law() -> impl Strategy<Value = Box<dyn DynamicLaw>> {
     let gains = [0.1..10.0f64, 0.1..10.0f64];
     let eps = [0.005..0.5f64, 0.005..0.5f64];
     prop_oneof![
-        (0.1..20.0f64, gains.clone()).prop_map(|(beta, k)| Box::new(Smdc::new(
+        (0.1..20.0f64, gains.clone()).prop_map(|(beta, k)| Box::new(Law(Smdc {
             beta,
             k,
-            Switching::Sgn
-        )) as Box<dyn DynamicLaw>),
+            switching: Switching::Sgn
+        })) as Box<dyn DynamicLaw>),
         (0.1..20.0f64, gains.clone(), eps.clone()).prop_map(|(beta, k, eps)| {
-            Box::new(Smdc::new(beta, k, Switching::Atan { eps })) as Box<dyn DynamicLaw>
+            Box::new(Law(Smdc {
+                beta,
+                k,
+                switching: Switching::Atan { eps },
+            })) as Box<dyn DynamicLaw>
         }),
         (
             0.1..20.0f64,
@@ -253,22 +255,31 @@ fn torque_law() -> impl Strategy<Value = Box<dyn DynamicLaw>> {
             gains.clone()
         )
             .prop_map(|(beta, eps, rho, gamma0)| {
-                Box::new(Asmdc::new(beta, eps, rho, gamma0)) as Box<dyn DynamicLaw>
+                Box::new(Law(Asmdc {
+                    beta,
+                    eps,
+                    rho,
+                    gamma0,
+                    ..Asmdc::PAPER
+                })) as Box<dyn DynamicLaw>
             }),
         (gains.clone(), gains.clone())
-            .prop_map(|(kp, ki)| Box::new(ComputedTorque::new(kp, ki)) as Box<dyn DynamicLaw>),
+            .prop_map(|(kp, ki)| Box::new(Law(ComputedTorque { kp, ki })) as Box<dyn DynamicLaw>),
         (0.1..20.0f64, 1.0..100.0f64).prop_map(|(beta, l)| {
             // k1 = 1.5 sqrt(L) > sqrt(k2) = sqrt(1.1 L): the condition holds.
-            Box::new(SuperTwisting::new(beta, [1.5 * l.sqrt(); 2], [1.1 * l; 2]))
-                as Box<dyn DynamicLaw>
+            Box::new(Law(SuperTwisting {
+                beta,
+                k1: [1.5 * l.sqrt(); 2],
+                k2: [1.1 * l; 2],
+            })) as Box<dyn DynamicLaw>
         }),
         (0.1..10.0f64, gains, any::<bool>()).prop_map(|(tau_max, k, adaptive)| {
             let inner = if adaptive {
-                Inner::Asmdc(Asmdc::default())
+                Inner::Asmdc(Asmdc::PAPER)
             } else {
-                Inner::Smdc(Smdc::new(5.0, k, Switching::Sgn))
+                Inner::Smdc(Smdc { k, ..Smdc::PAPER })
             };
-            Box::new(TorqueQp::new(inner, tau_max)) as Box<dyn DynamicLaw>
+            Box::new(Law(TorqueQp::new(inner, tau_max))) as Box<dyn DynamicLaw>
         }),
     ]
 }
@@ -281,7 +292,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
         .prop_map(|(p, d, dist)| (Box::new(p) as Box<dyn Plant>, d, dist));
     let kinematic_case = Just((
         Box::new(Unicycle {}) as Box<dyn Plant>,
-        Box::new(Passthrough {}) as Box<dyn DynamicLaw>,
+        Box::new(Law(Passthrough {})) as Box<dyn DynamicLaw>,
         Vec::new(),
     ));
     (

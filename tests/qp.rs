@@ -8,7 +8,8 @@ mod proptest_config;
 
 use proptest::prelude::*;
 use proptest_config::config;
-use wmr::controllers::{box_qp, ClarabelBoxQp};
+use wmr::controllers::box_qp;
+use wmr::laws::ClarabelBoxQp;
 use wmr::plants::proptest::nominal_parameters;
 use wmr::Vec2;
 
@@ -30,7 +31,7 @@ proptest! {
         a in [-60.0..60.0f64, -60.0..60.0f64],
         l in [0.01..5.0f64, 0.01..5.0f64],
     ) {
-        let (h, g) = instance(p.input_matrix(), w, lambda, Vec2::from(a));
+        let (h, g) = instance(p.model().e, w, lambda, Vec2::from(a));
         let l = Vec2::from(l);
         let exact = box_qp::solve(&h, &g, &l);
         prop_assert!(box_qp::inside(&exact, &l), "{exact} outside {l}");
@@ -47,13 +48,13 @@ proptest! {
                 prop_assert!(grad[i] >= -1e-9 * scale, "lower bound {i}: gradient {grad}");
             }
         }
-        let mut solver = ClarabelBoxQp::build(&h).unwrap();
-        let ipm = solver.solve(&g, &l).expect("clarabel converges on a strictly convex box QP");
+        let mut solver = ClarabelBoxQp::new(&h).unwrap();
+        let ipm = solver.try_solve(&g, &l).expect("clarabel converges on a strictly convex box QP");
         prop_assert!((ipm - exact).abs().max() <= 1e-6, "clarabel {ipm} vs exact {exact}");
         prop_assert!(ipm[0].abs() <= l[0] + 1e-9 && ipm[1].abs() <= l[1] + 1e-9);
         // The same solver, updated in place for another instance, still agrees.
         let (g2, l2) = (-g * 0.5, l * 0.7);
-        let again = solver.solve(&g2, &l2).unwrap();
+        let again = solver.try_solve(&g2, &l2).unwrap();
         let exact2 = box_qp::solve(&h, &g2, &l2);
         prop_assert!((again - exact2).abs().max() <= 1e-6, "updated clarabel {again} vs exact {exact2}");
     }

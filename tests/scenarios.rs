@@ -43,18 +43,22 @@ fn every_catalog_entry_loads_back_from_its_example() {
         list.len()
     );
     for p in list {
-        let mut doc = base.clone();
-        let example = toml::Value::Table((p.example)());
-        let section = p.kind.section();
-        if section == "disturbances" {
-            doc.insert(section.into(), toml::Value::Array(vec![example]));
-        } else {
-            doc.insert(section.into(), example);
-        }
-        let text = toml::to_string(&doc).unwrap();
-        // Parsing must succeed; validation may refuse a pairing (e.g. a unicycle under a torque law).
-        if let Err(ScenarioError::Parse { message, .. }) = Scenario::from_toml(&text, "example") {
-            panic!("`{}` does not load back: {message}", p.tag());
+        let doc = base.clone();
+        for e in (p.examples)() {
+            let mut doc = doc.clone();
+            let example = toml::Value::Table(e.table);
+            let section = p.kind.section();
+            if section == "disturbances" {
+                doc.insert(section.into(), toml::Value::Array(vec![example]));
+            } else {
+                doc.insert(section.into(), example);
+            }
+            let text = toml::to_string(&doc).unwrap();
+            // Parsing must succeed; validation may refuse a pairing (e.g. a unicycle under a
+            // torque law).
+            if let Err(e @ ScenarioError::Parse { .. }) = Scenario::from_toml(&text, "example") {
+                panic!("`{}` example `{}` does not load back: {e}", p.tag(), e);
+            }
         }
     }
 }
@@ -186,7 +190,7 @@ fn a_law_refuses_a_plant_it_cannot_drive() {
         e.contains("`dynamic`") && e.contains("asmdc") && e.contains("velocity input"),
         "{e}"
     );
-    s.dynamic = Box::new(wmr::controllers::Passthrough::default());
+    s.dynamic = Box::new(wmr::laws::Law(wmr::laws::Passthrough {}));
     s.validate().unwrap();
     s.plant = Box::new(wmr::plants::DifferentialDrive::default());
     let e = s.validate().unwrap_err().to_string();

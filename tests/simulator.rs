@@ -6,8 +6,8 @@ use wmr::controllers::Asmdc;
 use wmr::error::ConfigError;
 use wmr::studies::builtin;
 use wmr::{
-    DynamicInput, DynamicLaw, DynamicOutput, Harmonic, Level, RunError, Scenario, Setup, SimError,
-    Trace, Vec2,
+    Channels, DynamicController, DynamicInput, DynamicLaw, DynamicOutput, Harmonic, Level,
+    RunError, Scenario, Setup, SimError, Trace, Vec2,
 };
 
 #[path = "support/constant_command.rs"]
@@ -20,8 +20,7 @@ struct ConstantTorque {
     nan_after: f64,
 }
 
-#[typetag::serde(name = "constant_torque")]
-impl DynamicLaw for ConstantTorque {
+impl DynamicController for ConstantTorque {
     fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
         let k = if input.t >= self.nan_after {
             f64::NAN
@@ -30,11 +29,40 @@ impl DynamicLaw for ConstantTorque {
         };
         DynamicOutput {
             u: Vec2::from(self.tau) * k,
-            ..Default::default()
+            channels: Channels::NONE,
         }
     }
-    fn prepare(&mut self, _setup: &Setup) -> Result<(), ConfigError> {
-        Ok(())
+}
+
+#[typetag::serde(name = "constant_torque")]
+impl DynamicLaw for ConstantTorque {
+    fn build(&self, _setup: &Setup) -> Result<Box<dyn DynamicController>, ConfigError> {
+        Ok(Box::new(self.clone()))
+    }
+}
+
+/// A faulty user law: its number of diagnostic channels changes during the run.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Fickle {}
+
+impl DynamicController for Fickle {
+    fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
+        let channels = if input.t < 0.5 {
+            Channels::new(&["a"], [1.0])
+        } else {
+            Channels::new(&["a", "b"], [1.0, 2.0])
+        };
+        DynamicOutput {
+            u: Vec2::zeros(),
+            channels,
+        }
+    }
+}
+
+#[typetag::serde(name = "fickle")]
+impl DynamicLaw for Fickle {
+    fn build(&self, _setup: &Setup) -> Result<Box<dyn DynamicController>, ConfigError> {
+        Ok(Box::new(self.clone()))
     }
 }
 
@@ -213,7 +241,7 @@ fn law_states_advance_by_forward_euler_after_the_output_at_the_control_period() 
     // gamma_{k+1} = gamma_k + h rho s_k o(s_k), with h = 10 ms, read back from the trace.
     let mut s = builtin::builtin("paper-asmdc").unwrap();
     s.sim.control_every = 10;
-    let law = Asmdc::default();
+    let law = Asmdc::PAPER;
     let (t, r) = trace(&s);
     r.unwrap();
     assert_eq!(t.len(), 3001);
@@ -261,4 +289,24 @@ fn same_scenario_same_trace() {
     let s = builtin::builtin("paper-smdc").unwrap();
     let (a, b) = (trace(&s).0, trace(&s).0);
     assert!(a == b);
+}
+
+#[test]
+fn a_controller_whose_channels_change_stops_the_run_naming_it() {
+    let mut s = builtin::builtin("paper-asmdc").unwrap();
+    s.dynamic = Box::new(Fickle {});
+    let (t, r) = trace(&s);
+    match r {
+        Err(RunError::Diverged(SimError::Channels {
+            t: at,
+            side,
+            expected,
+            got,
+        })) => {
+            assert_eq!((at, side, expected, got), (0.5, "dynamic", 1, 2));
+        }
+        other => panic!("expected a channel error, got {other:?}"),
+    }
+    assert_eq!(t.len(), 500, "rows up to the sample before the change");
+    assert_eq!(&t.columns()[16..], &["a", "L1"]);
 }

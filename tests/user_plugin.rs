@@ -2,35 +2,42 @@
 //! registered with typetag and the catalog, loaded from a scenario file and run.
 
 use serde::{Deserialize, Serialize};
-use wmr::error::{positive, ConfigError};
-use wmr::{DynamicInput, DynamicLaw, DynamicOutput, Setup};
+use wmr::error::{positive, ConfigError, Field};
+use wmr::{Channels, DynamicController, DynamicInput, DynamicLaw, DynamicOutput, Mat2, Setup};
 
-/// tau = E0^-1 (nu_c' + kp e_c): a computed-torque law without integral action.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+/// tau = E0^-1 (nu_c' + kp e_c): computed torque without integral action.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Proportional {
     pub kp: f64,
-    #[serde(skip)]
-    e0_inv: nalgebra::Matrix2<f64>,
+}
+
+/// The running law: the gain and the nominal E0^-1.
+pub struct ProportionalController {
+    kp: f64,
+    e0_inv: Mat2,
+}
+
+impl DynamicController for ProportionalController {
+    fn control(&mut self, x: &DynamicInput) -> DynamicOutput {
+        let e_c = x.command.nu_c - x.nu;
+        let u = self.e0_inv * (x.command.nu_c_dot + e_c * self.kp);
+        DynamicOutput {
+            u,
+            channels: Channels::new(&["ec1", "ec2"], [e_c[0], e_c[1]]),
+        }
+    }
 }
 
 #[typetag::serde(name = "proportional")]
 impl DynamicLaw for Proportional {
-    fn control(&mut self, x: &DynamicInput) -> DynamicOutput {
-        let e_c = x.command.nu_c - x.nu;
-        DynamicOutput {
-            u: self.e0_inv * (x.command.nu_c_dot + e_c * self.kp),
-            ..Default::default()
-        }
-    }
-    fn prepare(&mut self, setup: &Setup) -> Result<(), ConfigError> {
-        self.e0_inv = wmr::dynamic::require_nominal(setup, "proportional")?.e_inv;
-        Ok(())
-    }
-    fn validate(&self) -> Result<(), ConfigError> {
-        positive("kp", self.kp, "the gain kp").map(|_| ())
+    fn build(&self, setup: &Setup) -> Result<Box<dyn DynamicController>, ConfigError> {
+        let kp = positive(Field::key("kp"), self.kp, "the gain kp")?;
+        let e0_inv = setup.torque_model("proportional")?.e_inv;
+        Ok(Box::new(ProportionalController { kp, e0_inv }))
     }
 }
-wmr::register_plugin!(DynamicLaw, Proportional, "tau = E0^-1 (nu_c' + kp e_c)"); // for `wmr list`
+wmr::register_plugin!(DynamicLaw, "tau = E0^-1 (nu_c' + kp e_c)",
+    "proportional" => Proportional { kp: 20.0 });
 
 #[test]
 fn a_user_law_runs_from_a_scenario_file_and_is_listed() {

@@ -1,10 +1,14 @@
-use crate::sliding::{atan_switch, validate_beta, Desired, SlidingLaw, Surface};
-use nalgebra::Matrix2;
-use serde::{Deserialize, Serialize};
-use wmr_core::error::{non_negative_each, positive_each, ConfigError};
-use wmr_core::{DynamicInput, DynamicLaw, DynamicOutput, Setup, Vec2};
+//! Adaptive sliding-mode dynamic control, eqs 24-25: the paper's proposal.
 
-/// Adaptive sliding-mode dynamic control, eqs 24-25:
+use crate::controller::{Build, Channels, DynamicController, DynamicInput, DynamicOutput};
+use crate::error::{non_negative_each, positive_each, BuildError};
+use crate::setup::Setup;
+use crate::signal::{Mat2, Vec2};
+use crate::sliding::{atan_switch, check_beta, Desired, SlidingLaw, Surface};
+#[cfg(feature = "serde")]
+use serde::{Deserialize, Serialize};
+
+/// Parameters of adaptive sliding-mode dynamic control, eqs 24-25:
 ///
 /// ```text
 /// e_c = nu_c - nu,  s = e_c + beta int e_c,  o_i = (2/pi) atan(s_i / eps_i)
@@ -23,130 +27,50 @@ use wmr_core::{DynamicInput, DynamicLaw, DynamicOutput, Setup, Vec2};
 ///   which bounds `gamma_hat` at the cost of a residual error;
 /// - dead zone: no adaptation while `|s_i| <= dead_zone_i`, so that noise inside the band
 ///   does not pump the gain.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(deny_unknown_fields)
+)]
+#[repr(C)]
 pub struct Asmdc {
     /// Sliding-surface gain `beta` of eq 14 (1/s), > 0.
     pub beta: f64,
-    /// Boundary-layer width `eps_i` of `o(s, eps)`, > 0.
+    /// Boundary-layer width `eps_i` of `o(s, eps)` (m/s, rad/s), > 0.
     pub eps: [f64; 2],
     /// Adaptation gain `rho_i` of eq 24, > 0.
     pub rho: [f64; 2],
-    /// `gamma_hat(0)`, >= 0.
+    /// `gamma_hat(0)` (m/s^2, rad/s^2), >= 0.
     pub gamma0: [f64; 2],
     /// Leakage rate `sigma_i` (1/s), >= 0; 0 (the paper) disables it.
-    #[serde(default, skip_serializing_if = "is_zero")]
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_zero"))]
     pub sigma: [f64; 2],
     /// Dead-zone half-width on `|s_i|`, >= 0; 0 (the paper) disables it.
-    #[serde(default, skip_serializing_if = "is_zero")]
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_zero"))]
     pub dead_zone: [f64; 2],
-    #[serde(skip)]
-    surface: Surface,
-    #[serde(skip)]
-    gamma_hat: Vec2,
 }
 
-impl Default for Asmdc {
-    /// The paper's Fig. 4 as pinned by MODEL.md: beta = 5, eps = 0.05, rho = 50, gamma(0) = 0.
-    fn default() -> Self {
-        Self::new(5.0, [0.05, 0.05], [50.0, 50.0], [0.0, 0.0])
-    }
-}
-
-impl Asmdc {
-    pub fn new(beta: f64, eps: [f64; 2], rho: [f64; 2], gamma0: [f64; 2]) -> Self {
-        Self {
-            beta,
-            eps,
-            rho,
-            gamma0,
-            sigma: [0.0; 2],
-            dead_zone: [0.0; 2],
-            surface: Surface::default(),
-            gamma_hat: Vec2::from(gamma0),
-        }
-    }
-
-    /// The current adaptive gains `gamma_hat`.
-    pub fn gamma_hat(&self) -> Vec2 {
-        self.gamma_hat
-    }
-}
-
+#[cfg(feature = "serde")]
 fn is_zero(v: &[f64; 2]) -> bool {
     *v == [0.0; 2]
 }
 
-impl SlidingLaw for Asmdc {
-    #[inline]
-    fn desired(&self, input: &DynamicInput) -> Desired {
-        let sl = self.surface.sliding(self.beta, input);
-        let o = Vec2::new(
-            atan_switch(sl.s[0], self.eps[0]),
-            atan_switch(sl.s[1], self.eps[1]),
-        );
-        self.surface
-            .desired(self.beta, input, &sl, o, &self.gamma_hat.component_mul(&o))
-    }
+impl Asmdc {
+    /// The paper's Fig. 4: beta = 5, eps = 0.05, rho = 50, gamma_hat(0) = 0, no leakage, no
+    /// dead zone.
+    pub const PAPER: Self = Self {
+        beta: 5.0,
+        eps: [0.05, 0.05],
+        rho: [50.0, 50.0],
+        gamma0: [0.0, 0.0],
+        sigma: [0.0, 0.0],
+        dead_zone: [0.0, 0.0],
+    };
 
-    #[inline]
-    fn advance(&mut self, d: &Desired, adapt: bool) {
-        if !adapt {
-            return;
-        }
-        self.surface.advance(&d.e_c);
-        let h = self.surface.period();
-        for i in 0..2 {
-            if d.s[i].abs() > self.dead_zone[i] {
-                self.gamma_hat[i] += self.rho[i] * d.s[i] * d.o[i] * h;
-            }
-            if self.sigma[i] != 0.0 {
-                self.gamma_hat[i] -= self.sigma[i] * self.gamma_hat[i] * h;
-            }
-        }
-    }
-
-    fn channel_values(&self, d: &Desired) -> [f64; 4] {
-        [d.s[0], d.s[1], self.gamma_hat[0], self.gamma_hat[1]]
-    }
-
-    fn e0_inv(&self) -> &Matrix2<f64> {
-        self.surface.e0_inv()
-    }
-}
-
-#[typetag::serde(name = "asmdc")]
-impl DynamicLaw for Asmdc {
-    #[inline]
-    fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
-        let d = self.desired(input);
-        let u = self.surface.e0_inv() * d.a;
-        let mut out = DynamicOutput {
-            u,
-            ..Default::default()
-        };
-        out.channels[..4].copy_from_slice(&self.channel_values(&d));
-        self.advance(&d, true);
-        out
-    }
-
-    fn prepare(&mut self, setup: &Setup) -> Result<(), ConfigError> {
-        self.surface.prepare(setup, "asmdc")?;
-        self.reset();
-        Ok(())
-    }
-
-    fn channels(&self) -> &'static [&'static str] {
-        &["s1", "s2", "gamma1", "gamma2"]
-    }
-
-    fn reset(&mut self) {
-        self.surface.reset();
-        self.gamma_hat = Vec2::from(self.gamma0);
-    }
-
-    fn validate(&self) -> Result<(), ConfigError> {
-        validate_beta(self.beta)?;
+    /// Checks every parameter; the error names the field.
+    pub fn check(&self) -> Result<(), BuildError> {
+        check_beta(self.beta)?;
         positive_each("eps", &self.eps, "the boundary-layer width eps of eq 23")?;
         positive_each("rho", &self.rho, "the adaptation gain rho of eq 24")?;
         non_negative_each(
@@ -160,5 +84,90 @@ impl DynamicLaw for Asmdc {
             &self.dead_zone,
             "the dead-zone half-width on |s|",
         )
+    }
+}
+
+impl Default for Asmdc {
+    fn default() -> Self {
+        Self::PAPER
+    }
+}
+
+impl Build for Asmdc {
+    type Controller = AsmdcController;
+
+    fn build(&self, setup: &Setup) -> Result<AsmdcController, BuildError> {
+        self.check()?;
+        Ok(AsmdcController {
+            params: *self,
+            surface: Surface::new(setup, "asmdc")?,
+            gamma_hat: Vec2::from(self.gamma0),
+        })
+    }
+}
+
+/// The running ASMDC: its parameters, the integral `z` and the adaptive gains `gamma_hat`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AsmdcController {
+    params: Asmdc,
+    surface: Surface,
+    gamma_hat: Vec2,
+}
+
+impl AsmdcController {
+    /// The current adaptive gains `gamma_hat`.
+    pub fn gamma_hat(&self) -> Vec2 {
+        self.gamma_hat
+    }
+}
+
+const CHANNELS: [&str; 4] = ["s1", "s2", "gamma1", "gamma2"];
+
+impl SlidingLaw for AsmdcController {
+    #[inline]
+    fn desired(&self, input: &DynamicInput) -> Desired {
+        let p = &self.params;
+        let sl = self.surface.sliding(p.beta, input);
+        let o = Vec2::new(
+            atan_switch(sl.s[0], p.eps[0]),
+            atan_switch(sl.s[1], p.eps[1]),
+        );
+        self.surface
+            .desired(p.beta, input, &sl, o, &self.gamma_hat.component_mul(&o))
+    }
+
+    #[inline]
+    fn advance(&mut self, d: &Desired, adapt: bool) {
+        if !adapt {
+            return;
+        }
+        self.surface.advance(&d.e_c);
+        let (p, h) = (&self.params, self.surface.period());
+        for i in 0..2 {
+            if d.s[i].abs() > p.dead_zone[i] {
+                self.gamma_hat[i] += p.rho[i] * d.s[i] * d.o[i] * h;
+            }
+            if p.sigma[i] != 0.0 {
+                self.gamma_hat[i] -= p.sigma[i] * self.gamma_hat[i] * h;
+            }
+        }
+    }
+
+    fn e0_inv(&self) -> &Mat2 {
+        self.surface.e0_inv()
+    }
+}
+
+impl DynamicController for AsmdcController {
+    #[inline]
+    fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
+        let d = self.desired(input);
+        let u = self.surface.e0_inv() * d.a;
+        let g = self.gamma_hat;
+        self.advance(&d, true);
+        DynamicOutput {
+            u,
+            channels: Channels::new(&CHANNELS, [d.s[0], d.s[1], g[0], g[1]]),
+        }
     }
 }

@@ -1,18 +1,17 @@
 //! The exact solver of the two-variable box QP of the torque-limited law:
 //! `min 1/2 tau' H tau - g' tau  s.t.  |tau_i| <= l_i`, `H` symmetric positive definite.
 
-use nalgebra::Matrix2;
-use wmr_core::Vec2;
+use crate::signal::{Mat2, Vec2};
 
 /// The objective `1/2 tau' H tau - g' tau`.
 #[inline]
-pub fn objective(h: &Matrix2<f64>, g: &Vec2, tau: &Vec2) -> f64 {
+pub fn objective(h: &Mat2, g: &Vec2, tau: &Vec2) -> f64 {
     0.5 * tau.dot(&(h * tau)) - g.dot(tau)
 }
 
 /// The unconstrained minimizer `H^-1 g`, in closed form.
 #[inline]
-pub fn unconstrained(h: &Matrix2<f64>, g: &Vec2) -> Vec2 {
+pub fn unconstrained(h: &Mat2, g: &Vec2) -> Vec2 {
     let det = h[(0, 0)] * h[(1, 1)] - h[(0, 1)] * h[(1, 0)];
     Vec2::new(
         (h[(1, 1)] * g[0] - h[(0, 1)] * g[1]) / det,
@@ -31,7 +30,7 @@ pub fn inside(tau: &Vec2, l: &Vec2) -> bool {
 /// restriction is a convex parabola in `tau_j`, minimized by its stationary point clamped to
 /// `[-l_j, l_j]`. The best of the four edge minimizers is the answer (corners included).
 #[inline]
-pub fn solve(h: &Matrix2<f64>, g: &Vec2, l: &Vec2) -> Vec2 {
+pub fn solve(h: &Mat2, g: &Vec2, l: &Vec2) -> Vec2 {
     let free = unconstrained(h, g);
     if inside(&free, l) {
         return free;
@@ -56,13 +55,33 @@ pub fn solve(h: &Matrix2<f64>, g: &Vec2, l: &Vec2) -> Vec2 {
     best
 }
 
+/// A solver of the torque-limited law's box QP for one Hessian `H`, fixed per run.
+pub trait BoxQpSolver {
+    /// The minimizer of `1/2 tau' H tau - g' tau` over `|tau_i| <= l_i`.
+    fn solve(&mut self, g: &Vec2, l: &Vec2) -> Vec2;
+}
+
+/// [`solve`] for a fixed `H`: exact, allocation-free, tens of nanoseconds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExactBoxQp {
+    /// The Hessian `H`.
+    pub h: Mat2,
+}
+
+impl BoxQpSolver for ExactBoxQp {
+    #[inline]
+    fn solve(&mut self, g: &Vec2, l: &Vec2) -> Vec2 {
+        solve(&self.h, g, l)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn inactive_limits_give_the_unconstrained_minimizer() {
-        let h = Matrix2::new(4.0, 1.0, 1.0, 3.0);
+        let h = Mat2::new(4.0, 1.0, 1.0, 3.0);
         let g = Vec2::new(1.0, 2.0);
         let t = solve(&h, &g, &Vec2::new(10.0, 10.0));
         // H t = g by hand: t = (1/11) (3 - 2, 8 - 1).
@@ -72,7 +91,7 @@ mod tests {
     #[test]
     fn diagonal_hessian_clamps_each_variable() {
         // Separable: the box minimizer is the clamped unconstrained one.
-        let h = Matrix2::new(2.0, 0.0, 0.0, 5.0);
+        let h = Mat2::new(2.0, 0.0, 0.0, 5.0);
         let g = Vec2::new(10.0, -1.0);
         let t = solve(&h, &g, &Vec2::new(1.0, 1.0));
         assert_eq!(t, Vec2::new(1.0, -0.2));
@@ -80,7 +99,7 @@ mod tests {
 
     #[test]
     fn coupled_case_matches_a_fine_grid_search() {
-        let h = Matrix2::new(3.0, 2.5, 2.5, 3.0);
+        let h = Mat2::new(3.0, 2.5, 2.5, 3.0);
         let g = Vec2::new(8.0, -1.0);
         let l = Vec2::new(1.0, 0.5);
         let t = solve(&h, &g, &l);

@@ -1,49 +1,87 @@
 //! # wmr-controllers
 //!
-//! Control laws for `wmr`, as in Koubaa et al. (2015):
+//! The controllers of `wmr` as they run on a robot. Each built-in law has two parts here:
+//! its **parameters**, plain validated data (what a scenario file or a C caller gives), and
+//! its **controller**, which the parameters [`Build`] for a [`Setup`] (control period, plant
+//! input, nominal model) and which owns every runtime state (integrals, `gamma_hat`). The
+//! simulator of `wmr-core` runs exactly these controllers; `wmr-capi` exposes them to C.
 //!
-//! - kinematic: [`Backstepping`] (eq 7), with its closed-form command derivative and the
-//!   Lyapunov value `L1` of eq 28;
-//! - dynamic: [`Smdc`] (eq 22 with `sgn`, eq 23 with the `atan` boundary layer) and [`Asmdc`]
-//!   (eqs 24-25), both on the PI sliding surface of eq 14 with the NOMINAL model's `E0^-1`;
-//!   [`Passthrough`] hands the velocity command to a velocity-input plant (kinematic studies).
+//! `#![no_std]` without the `std` feature, and no allocator in any case: every controller is
+//! a fixed-size value, and a step neither allocates nor locks. Transcendentals go through std
+//! with the `std` feature (the default, and the simulator's build) and through `libm`
+//! otherwise. The `serde` feature derives `Serialize` and `Deserialize` on every parameter
+//! type (the scenario-file format).
+//!
+//! Kinematic laws ([`KinematicController`]: tracking error -> velocity command `nu_c`, `nu_c'`):
+//! - [`Backstepping`]: the paper's law, eq 7 (Kanayama et al.), with `L1` of eq 28;
+//! - [`PurePursuit`]: the geometric baseline, steering toward a look-ahead point.
+//!
+//! Dynamic laws ([`DynamicController`]: velocity command -> wheel torques, all through the
+//! NOMINAL `E0^-1` of eq 17):
+//! - [`Smdc`]: sliding-mode control on the PI surface of eq 14, `sgn` (eq 22) or the `atan`
+//!   boundary layer (eq 23);
+//! - [`Asmdc`]: the paper's adaptive sliding-mode control, eqs 24-25 (optional leakage and
+//!   dead zone against gain drift);
+//! - [`SuperTwisting`]: a continuous second-order sliding mode on the same surface;
+//! - [`ComputedTorque`]: feedback linearization with PI velocity feedback;
+//! - [`TorqueQp`]: an SMDC or ASMDC whose torque a box QP keeps within motor limits, with
+//!   anti-windup;
+//! - [`Passthrough`]: `u = nu_c`, for a velocity-input plant (kinematic studies).
+//!
+//! ```
+//! use wmr_controllers::*;
+//! // The paper's robot at 1 kHz, and its ASMDC.
+//! let setup = Setup {
+//!     control_period: 1e-3,
+//!     input: InputKind::Torque,
+//!     nominal: Some(NominalModel::differential_drive(4.0, 3.75, 0.03, 0.15)),
+//! };
+//! let mut asmdc = Asmdc::PAPER.build(&setup)?;
+//! let out = asmdc.control(&DynamicInput {
+//!     t: 0.0,
+//!     nu: Vec2::zeros(),
+//!     command: VelocityCommand { nu_c: Vec2::new(0.2, 0.0), nu_c_dot: Vec2::zeros() },
+//! });
+//! assert_eq!(out.channels.names(), &["s1", "s2", "gamma1", "gamma2"]);
+//! // A refused parameter names its field and the fix.
+//! let bad = Asmdc { rho: [50.0, -1.0], ..Asmdc::PAPER };
+//! let e = bad.build(&setup).unwrap_err();
+//! assert!(e.to_string().starts_with("`rho[1]`: the adaptation gain rho of eq 24 must be > 0"));
+//! # Ok::<(), BuildError>(())
+//! ```
+
+#![cfg_attr(not(feature = "std"), no_std)]
+#![forbid(unsafe_code)]
 
 mod asmdc;
 mod backstepping;
 pub mod box_qp;
-mod clarabel_qp;
 mod computed_torque;
-pub mod mpc;
+mod controller;
+pub mod error;
+pub mod math;
 mod passthrough;
 mod pure_pursuit;
+mod setup;
+mod signal;
 mod sliding;
 mod smdc;
 mod super_twisting;
 mod torque_qp;
-mod workspace;
 
-pub use asmdc::Asmdc;
-pub use backstepping::Backstepping;
-pub use clarabel_qp::ClarabelBoxQp;
-pub use computed_torque::ComputedTorque;
-pub use mpc::LtvMpc;
-pub use passthrough::Passthrough;
-pub use pure_pursuit::PurePursuit;
+pub use asmdc::{Asmdc, AsmdcController};
+pub use backstepping::{Backstepping, BacksteppingController};
+pub use computed_torque::{ComputedTorque, ComputedTorqueController};
+pub use controller::{
+    Build, Channels, DynamicController, DynamicInput, DynamicOutput, KinematicController,
+    KinematicInput, KinematicOutput, MAX_CHANNELS,
+};
+pub use error::{BuildError, Field, PlantOffer, Rule};
+pub use passthrough::{Passthrough, PassthroughController};
+pub use pure_pursuit::{PurePursuit, PurePursuitController};
+pub use setup::{InputKind, NominalModel, Setup};
+pub use signal::{wrap_angle, CurvePoint, Mat2, Pose, PoseError, RefSample, Vec2, VelocityCommand};
 pub use sliding::{atan_switch, sgn, Desired, SlidingLaw, Switching};
-pub use smdc::Smdc;
-pub use super_twisting::SuperTwisting;
-pub use torque_qp::{Inner, Motor, QpSolver, TorqueQp};
-
-wmr_core::register_plugin!(KinematicLaw, Backstepping, "backstepping v_c = v_r cos e3 + k1 e1, w_c = w_r + k2 v_r e2 + k3 v_r sin e3 (eq 7); channel L1 (eq 28)");
-wmr_core::register_plugin!(KinematicLaw, PurePursuit, "pure pursuit: w_c = v_c kappa toward a goal L ahead of the reference, v_c = v_r cos e3 + k_s e1; closed-form derivative; channel kappa");
-wmr_core::register_plugin!(KinematicLaw, LtvMpc, "LTV model-predictive control of the tracking error (Klancar and Skrjanc 2007): horizon N, weights Q, R, bounds on v, w and their rates; condensed with faer, solved by clarabel; channel mpc_fallback");
-wmr_core::register_plugin!(DynamicLaw, Smdc, "sliding-mode torque law tau = E0^-1 [nu_c' + beta e_c + K o(s)], o = sgn (eq 22) or atan (eq 23); channels s1, s2");
-wmr_core::register_plugin!(DynamicLaw, Asmdc, "adaptive sliding-mode torque law tau = E0^-1 [nu_c' + beta e_c + gamma_hat o(s)], gamma_hat' = rho s o(s) (eqs 24-25); options sigma = [..] (leakage) and dead_zone = [..], off by default; channels s1, s2, gamma1, gamma2");
-wmr_core::register_plugin!(DynamicLaw, ComputedTorque, "computed torque tau = E0^-1 (nu_c' + Kp e_c + Ki int e_c), the classic baseline; channels ec1, ec2");
-wmr_core::register_plugin!(DynamicLaw, SuperTwisting, "super-twisting tau = E0^-1 [nu_c' + beta e_c + k1 |s|^1/2 sgn s + v], v' = k2 sgn s: continuous second-order sliding mode; channels s1, s2");
-wmr_core::register_plugin!(DynamicLaw, TorqueQp, "torque-limited law: min ||E0 tau - a_des||_W^2 + lambda ||tau||^2 s.t. |tau_i| <= limit, a_des of an inner SMDC or ASMDC; exact or clarabel solver, anti-windup by freezing; channels of the inner law + saturated");
-wmr_core::register_plugin!(
-    DynamicLaw,
-    Passthrough,
-    "u = nu_c for a velocity-input plant (perfect velocity tracking)"
-);
+pub use smdc::{Smdc, SmdcController};
+pub use super_twisting::{SuperTwisting, SuperTwistingController};
+pub use torque_qp::{Inner, Motor, QpSolver, TorqueQp, TorqueQpController};

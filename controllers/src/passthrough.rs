@@ -1,32 +1,40 @@
-use serde::{Deserialize, Serialize};
-use wmr_core::error::ConfigError;
-use wmr_core::{DynamicInput, DynamicLaw, DynamicOutput, InputKind, Setup};
+//! The dynamic "law" of a kinematic study: hand the velocity command to a velocity-input plant.
 
-/// `u = nu_c`: hands the kinematic law's command to a velocity-input plant (the
-/// [`Unicycle`](../wmr_plants/struct.Unicycle.html)), i.e. perfect velocity tracking.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+use crate::controller::{Build, Channels, DynamicController, DynamicInput, DynamicOutput};
+use crate::error::BuildError;
+use crate::setup::Setup;
+#[cfg(feature = "serde")]
+use serde::{Deserialize, Serialize};
+
+/// `u = nu_c`: hands the kinematic law's command to a velocity-input plant (the unicycle),
+/// i.e. perfect velocity tracking. No parameters; refuses a torque plant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Passthrough {}
 
-#[typetag::serde(name = "passthrough")]
-impl DynamicLaw for Passthrough {
+impl Build for Passthrough {
+    type Controller = PassthroughController;
+
+    fn build(&self, setup: &Setup) -> Result<PassthroughController, BuildError> {
+        setup.velocity_input("passthrough")?;
+        Ok(PassthroughController)
+    }
+}
+
+/// The running passthrough: `u = nu_c`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PassthroughController;
+
+impl DynamicController for PassthroughController {
     #[inline]
     fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
         DynamicOutput {
             u: input.command.nu_c,
-            ..Default::default()
-        }
-    }
-
-    fn prepare(&mut self, setup: &Setup) -> Result<(), ConfigError> {
-        if setup.input == InputKind::Velocity {
-            Ok(())
-        } else {
-            Err(ConfigError::new(
-                "",
-                "law `passthrough` outputs a velocity, but the plant takes wheel torques; use a \
-                 torque law (`smdc`, `asmdc`) or a velocity-input plant (`unicycle`)",
-            ))
+            channels: Channels::NONE,
         }
     }
 }

@@ -1,9 +1,15 @@
-use serde::{Deserialize, Serialize};
-use wmr_core::error::{non_negative, positive, ConfigError};
-use wmr_core::{KinematicInput, KinematicLaw, KinematicOutput, PoseError, Vec2, VelocityCommand};
+//! Pure pursuit, the geometric baseline of path tracking.
 
-/// Pure pursuit, the geometric baseline of path tracking: steer along the circular arc
-/// through a goal point `lookahead` ahead of the reference robot on its tangent.
+use crate::controller::{Build, Channels, KinematicController, KinematicInput, KinematicOutput};
+use crate::error::{non_negative, positive, BuildError, Field};
+use crate::math;
+use crate::setup::Setup;
+use crate::signal::{PoseError, Vec2, VelocityCommand};
+#[cfg(feature = "serde")]
+use serde::{Deserialize, Serialize};
+
+/// Parameters of pure pursuit: steer along the circular arc through a goal point `lookahead`
+/// ahead of the reference robot on its tangent.
 ///
 /// In the robot frame the goal is `d = (e1 + L cos e3, e2 + L sin e3)` (eq 5's errors), and
 ///
@@ -17,8 +23,13 @@ use wmr_core::{KinematicInput, KinematicLaw, KinematicOutput, PoseError, Vec2, V
 /// e2' + L cos(e3) e3')`, `kappa' = 2 (d_y' |d|^2 - d_y (|d|^2)') / |d|^4`,
 /// `v_c' = v_r' cos e3 - v_r sin(e3) e3' + k_s e1'`, `w_c' = v_c' kappa + v_c kappa'`.
 /// Channel: `kappa` (1/m).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(deny_unknown_fields)
+)]
+#[repr(C)]
 pub struct PurePursuit {
     /// Look-ahead distance `L` (m), > 0.
     pub lookahead: f64,
@@ -36,16 +47,37 @@ impl Default for PurePursuit {
     }
 }
 
-#[typetag::serde(name = "pure_pursuit")]
-impl KinematicLaw for PurePursuit {
+impl Build for PurePursuit {
+    type Controller = PurePursuitController;
+
+    fn build(&self, _setup: &Setup) -> Result<PurePursuitController, BuildError> {
+        positive(
+            Field::key("lookahead"),
+            self.lookahead,
+            "the look-ahead distance (m)",
+        )?;
+        non_negative(Field::key("k_s"), self.k_s, "the along-track gain (1/s)")?;
+        Ok(PurePursuitController { params: *self })
+    }
+}
+
+/// The running pure-pursuit law: stateless, it holds its parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PurePursuitController {
+    params: PurePursuit,
+}
+
+const CHANNELS: [&str; 1] = ["kappa"];
+
+impl KinematicController for PurePursuitController {
     #[inline]
     fn command(&mut self, input: &KinematicInput) -> KinematicOutput {
         let PoseError { e1, e2, e3 } = input.error;
-        let (l, ks) = (self.lookahead, self.k_s);
+        let (l, ks) = (self.params.lookahead, self.params.k_s);
         let r = input.reference;
         let (vr, wr, vr_dot) = (r.nu[0], r.nu[1], r.nu_dot[0]);
         let (v, w) = (input.nu[0], input.nu[1]);
-        let (s3, c3) = e3.sin_cos();
+        let (s3, c3) = math::sin_cos(e3);
         let e1_dot = -v + w * e2 + vr * c3;
         let e2_dot = -w * e1 + vr * s3;
         let e3_dot = wr - w;
@@ -58,23 +90,12 @@ impl KinematicLaw for PurePursuit {
         let kappa_dot = 2.0 * (dy_dot * n - dy * n_dot) / (n * n);
         let vc = vr * c3 + ks * e1;
         let vc_dot = vr_dot * c3 - vr * s3 * e3_dot + ks * e1_dot;
-        let mut out = KinematicOutput {
+        KinematicOutput {
             command: VelocityCommand {
                 nu_c: Vec2::new(vc, vc * kappa),
                 nu_c_dot: Vec2::new(vc_dot, vc_dot * kappa + vc * kappa_dot),
             },
-            ..Default::default()
-        };
-        out.channels[0] = kappa;
-        out
-    }
-
-    fn channels(&self) -> &'static [&'static str] {
-        &["kappa"]
-    }
-
-    fn validate(&self) -> Result<(), ConfigError> {
-        positive("lookahead", self.lookahead, "the look-ahead distance (m)")?;
-        non_negative("k_s", self.k_s, "the along-track gain (1/s)").map(|_| ())
+            channels: Channels::new(&CHANNELS, [kappa]),
+        }
     }
 }

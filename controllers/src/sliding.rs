@@ -1,12 +1,14 @@
 //! The PI sliding surface of eq 14 and the torque structure shared by SMDC and ASMDC
 //! (eqs 17-25): `s = e_c + beta z`, `z = int e_c`, `tau = E0^-1 [nu_c' + beta e_c + G o(s)]`.
 
-use nalgebra::Matrix2;
+use crate::controller::DynamicInput;
+use crate::error::{positive, positive_each, BuildError, Field};
+use crate::math;
+use crate::setup::Setup;
+use crate::signal::{Mat2, Vec2};
+use core::f64::consts::FRAC_2_PI;
+#[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
-use std::f64::consts::FRAC_2_PI;
-use wmr_core::dynamic::require_nominal;
-use wmr_core::error::{positive_each, ConfigError};
-use wmr_core::{DynamicInput, Setup, Vec2};
 
 /// `sgn(x)`: 1, -1, or 0 at 0 (unlike `f64::signum`, which gives 1 at +0).
 #[inline]
@@ -23,20 +25,25 @@ pub fn sgn(x: f64) -> f64 {
 /// The boundary-layer switching function of eq 23: `o(s, eps) = (2/pi) atan(s / eps)`.
 #[inline]
 pub fn atan_switch(s: f64, eps: f64) -> f64 {
-    FRAC_2_PI * (s / eps).atan()
+    FRAC_2_PI * math::atan(s / eps)
 }
 
 /// The switching function `o(s)` of a sliding law.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)
+)]
 pub enum Switching {
     /// `sgn(s)` (eq 22): exact sliding, chattering under sampling.
     Sgn,
-    /// `(2/pi) atan(s / eps)` (eq 23), with a boundary-layer width per channel.
+    /// `(2/pi) atan(s / eps)` (eq 23), with a boundary-layer width per channel (m/s, rad/s).
     Atan { eps: [f64; 2] },
 }
 
 impl Switching {
+    /// `o(s)`, per channel.
     #[inline]
     pub fn apply(&self, s: &Vec2) -> Vec2 {
         match self {
@@ -47,33 +54,26 @@ impl Switching {
         }
     }
 
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    /// Refuses a non-positive boundary layer, naming `eps[i]` (within `switching`).
+    pub fn check(&self) -> Result<(), BuildError> {
         match self {
             Switching::Sgn => Ok(()),
             Switching::Atan { eps } => {
                 positive_each("eps", eps, "the boundary-layer width eps of eq 23")
+                    .map_err(|e| e.within("switching"))
             }
         }
     }
 }
 
-/// The run-time part of a sliding law: `E0^-1`, the control period and the integral `z`.
+/// The running part shared by the sliding laws: `E0^-1`, the control period and the
+/// integral `z`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Surface {
-    e0_inv: Matrix2<f64>,
+    e0_inv: Mat2,
     h: f64,
     /// `z = int e_c dt`, advanced by forward Euler.
     z: Vec2,
-}
-
-impl Default for Surface {
-    fn default() -> Self {
-        Self {
-            e0_inv: Matrix2::zeros(),
-            h: 0.0,
-            z: Vec2::zeros(),
-        }
-    }
 }
 
 /// One sample of the surface: `e_c = nu_c - nu` (eq 12) and `s = e_c + beta z` (eq 14).
@@ -96,30 +96,27 @@ pub struct Desired {
     pub a: Vec2,
 }
 
-/// A sliding law split at acceleration level, so that another law can shape its torque (the
-/// torque-limited QP law): `desired` computes the sample, `advance` steps the law's state.
+/// A running sliding law split at acceleration level, so that another law can shape its
+/// torque (the torque-limited QP law): `desired` computes the sample, `advance` steps the
+/// law's state.
 pub trait SlidingLaw {
     /// The sample at `input`, from the current state; changes nothing.
     fn desired(&self, input: &DynamicInput) -> Desired;
     /// One forward-Euler step of the law's state after the sample. `adapt = false` freezes
     /// every integrator (`z` and any adaptive gain): the anti-windup of a saturated torque.
     fn advance(&mut self, d: &Desired, adapt: bool);
-    /// Diagnostic channel values of the sample, in [`wmr_core::DynamicLaw::channels`] order.
-    fn channel_values(&self, d: &Desired) -> [f64; 4];
-    /// `E0^-1`, once prepared.
-    fn e0_inv(&self) -> &Matrix2<f64>;
+    /// `E0^-1`.
+    fn e0_inv(&self) -> &Mat2;
 }
 
 impl Surface {
-    pub fn prepare(&mut self, setup: &Setup, law: &str) -> Result<(), ConfigError> {
-        self.e0_inv = require_nominal(setup, law)?.e_inv;
-        self.h = setup.control_period;
-        self.z = Vec2::zeros();
-        Ok(())
-    }
-
-    pub fn reset(&mut self) {
-        self.z = Vec2::zeros();
+    /// The surface of a torque law `law` on the setup's plant, with `z = 0`.
+    pub fn new(setup: &Setup, law: &'static str) -> Result<Self, BuildError> {
+        Ok(Self {
+            e0_inv: setup.torque_model(law)?.e_inv,
+            h: setup.control_period,
+            z: Vec2::zeros(),
+        })
     }
 
     #[inline]
@@ -151,12 +148,14 @@ impl Surface {
     }
 
     /// `z = int e_c dt`.
+    #[inline]
     pub fn z(&self) -> Vec2 {
         self.z
     }
 
     /// `E0^-1`.
-    pub fn e0_inv(&self) -> &Matrix2<f64> {
+    #[inline]
+    pub fn e0_inv(&self) -> &Mat2 {
         &self.e0_inv
     }
 
@@ -167,12 +166,18 @@ impl Surface {
     }
 
     /// The control period `h` (s).
+    #[inline]
     pub fn period(&self) -> f64 {
         self.h
     }
 }
 
 /// A sliding surface gain `beta` must be positive (eq 14).
-pub(crate) fn validate_beta(beta: f64) -> Result<(), ConfigError> {
-    wmr_core::error::positive("beta", beta, "the sliding-surface gain beta of eq 14").map(|_| ())
+pub(crate) fn check_beta(beta: f64) -> Result<(), BuildError> {
+    positive(
+        Field::key("beta"),
+        beta,
+        "the sliding-surface gain beta of eq 14",
+    )
+    .map(|_| ())
 }

@@ -1,19 +1,29 @@
-use crate::sliding::{validate_beta, Desired, SlidingLaw, Surface, Switching};
-use nalgebra::Matrix2;
-use serde::{Deserialize, Serialize};
-use wmr_core::error::{positive_each, ConfigError};
-use wmr_core::{DynamicInput, DynamicLaw, DynamicOutput, Setup, Vec2};
+//! Sliding-mode dynamic control, eqs 22 and 23.
 
-/// Sliding-mode dynamic control, eq 22 (`o = sgn`) or eq 23 (`o = (2/pi) atan(s/eps)`):
+use crate::controller::{Build, Channels, DynamicController, DynamicInput, DynamicOutput};
+use crate::error::{positive_each, BuildError};
+use crate::setup::Setup;
+use crate::signal::{Mat2, Vec2};
+use crate::sliding::{check_beta, Desired, SlidingLaw, Surface, Switching};
+#[cfg(feature = "serde")]
+use serde::{Deserialize, Serialize};
+
+/// Parameters of sliding-mode dynamic control, eq 22 (`o = sgn`) or eq 23
+/// (`o = (2/pi) atan(s/eps)`):
 ///
 /// ```text
 /// e_c = nu_c - nu,  s = e_c + beta int e_c,  tau = E0^-1 [nu_c' + beta e_c + K o(s)]
 /// ```
 ///
-/// `E0^-1` is the plant's NOMINAL model. State: `z = int e_c`, forward Euler per sample.
-/// Channels: `s1`, `s2`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// `E0^-1` is the plant's NOMINAL model. `K` must dominate the lumped uncertainty (model
+/// error and disturbance) reaching `nu'`, which is unknown and so cannot be checked here.
+/// State: `z = int e_c`, forward Euler per sample. Channels: `s1`, `s2`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Smdc {
     /// Sliding-surface gain `beta` of eq 14 (1/s), > 0.
     pub beta: f64,
@@ -21,35 +31,66 @@ pub struct Smdc {
     pub k: [f64; 2],
     /// `o(s)`: `{ kind = "sgn" }` or `{ kind = "atan", eps = [..] }`.
     pub switching: Switching,
-    #[serde(skip)]
-    surface: Surface,
-}
-
-impl Default for Smdc {
-    /// The paper's Fig. 3: beta = 5, K = diag(2, 2), `sgn`.
-    fn default() -> Self {
-        Self::new(5.0, [2.0, 2.0], Switching::Sgn)
-    }
 }
 
 impl Smdc {
-    pub fn new(beta: f64, k: [f64; 2], switching: Switching) -> Self {
-        Self {
-            beta,
-            k,
-            switching,
-            surface: Surface::default(),
-        }
+    /// The paper's Fig. 3: beta = 5, K = diag(2, 2), `sgn`.
+    pub const PAPER: Self = Self {
+        beta: 5.0,
+        k: [2.0, 2.0],
+        switching: Switching::Sgn,
+    };
+
+    /// The paper's SMDC with the boundary layer of eq 23, eps = 0.05 per channel.
+    pub const PAPER_ATAN: Self = Self {
+        beta: 5.0,
+        k: [2.0, 2.0],
+        switching: Switching::Atan { eps: [0.05, 0.05] },
+    };
+
+    /// Checks every parameter; the error names the field.
+    pub fn check(&self) -> Result<(), BuildError> {
+        check_beta(self.beta)?;
+        positive_each("k", &self.k, "the switching gain K of eq 22")?;
+        self.switching.check()
     }
 }
 
-impl SlidingLaw for Smdc {
+impl Default for Smdc {
+    fn default() -> Self {
+        Self::PAPER
+    }
+}
+
+impl Build for Smdc {
+    type Controller = SmdcController;
+
+    fn build(&self, setup: &Setup) -> Result<SmdcController, BuildError> {
+        self.check()?;
+        Ok(SmdcController {
+            params: *self,
+            surface: Surface::new(setup, "smdc")?,
+        })
+    }
+}
+
+/// The running SMDC: its parameters and the integral `z`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SmdcController {
+    params: Smdc,
+    surface: Surface,
+}
+
+const CHANNELS: [&str; 2] = ["s1", "s2"];
+
+impl SlidingLaw for SmdcController {
     #[inline]
     fn desired(&self, input: &DynamicInput) -> Desired {
-        let sl = self.surface.sliding(self.beta, input);
-        let o = self.switching.apply(&sl.s);
-        let g_o = Vec2::new(self.k[0] * o[0], self.k[1] * o[1]);
-        self.surface.desired(self.beta, input, &sl, o, &g_o)
+        let p = &self.params;
+        let sl = self.surface.sliding(p.beta, input);
+        let o = p.switching.apply(&sl.s);
+        let g_o = Vec2::new(p.k[0] * o[0], p.k[1] * o[1]);
+        self.surface.desired(p.beta, input, &sl, o, &g_o)
     }
 
     #[inline]
@@ -59,45 +100,20 @@ impl SlidingLaw for Smdc {
         }
     }
 
-    fn channel_values(&self, d: &Desired) -> [f64; 4] {
-        [d.s[0], d.s[1], 0.0, 0.0]
-    }
-
-    fn e0_inv(&self) -> &Matrix2<f64> {
+    fn e0_inv(&self) -> &Mat2 {
         self.surface.e0_inv()
     }
 }
 
-#[typetag::serde(name = "smdc")]
-impl DynamicLaw for Smdc {
+impl DynamicController for SmdcController {
     #[inline]
     fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
         let d = self.desired(input);
         let u = self.surface.e0_inv() * d.a;
         self.advance(&d, true);
-        let mut out = DynamicOutput {
+        DynamicOutput {
             u,
-            ..Default::default()
-        };
-        out.channels[..2].copy_from_slice(d.s.as_slice());
-        out
-    }
-
-    fn prepare(&mut self, setup: &Setup) -> Result<(), ConfigError> {
-        self.surface.prepare(setup, "smdc")
-    }
-
-    fn channels(&self) -> &'static [&'static str] {
-        &["s1", "s2"]
-    }
-
-    fn reset(&mut self) {
-        self.surface.reset();
-    }
-
-    fn validate(&self) -> Result<(), ConfigError> {
-        validate_beta(self.beta)?;
-        positive_each("k", &self.k, "the switching gain K of eq 22")?;
-        self.switching.validate().map_err(|e| e.within("switching"))
+            channels: Channels::new(&CHANNELS, [d.s[0], d.s[1]]),
+        }
     }
 }

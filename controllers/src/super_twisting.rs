@@ -1,9 +1,15 @@
-use crate::sliding::{sgn, validate_beta, Surface};
-use serde::{Deserialize, Serialize};
-use wmr_core::error::{positive_each, ConfigError};
-use wmr_core::{DynamicInput, DynamicLaw, DynamicOutput, Setup, Vec2};
+//! Super-twisting (second-order sliding-mode) control on the PI surface of eq 14.
 
-/// Super-twisting (second-order sliding-mode) control on the PI surface of eq 14:
+use crate::controller::{Build, Channels, DynamicController, DynamicInput, DynamicOutput};
+use crate::error::{positive_each, BuildError, Field, Rule};
+use crate::math;
+use crate::setup::Setup;
+use crate::signal::Vec2;
+use crate::sliding::{check_beta, sgn, Surface};
+#[cfg(feature = "serde")]
+use serde::{Deserialize, Serialize};
+
+/// Parameters of super-twisting control:
 ///
 /// ```text
 /// e_c = nu_c - nu,  s = e_c + beta int e_c
@@ -15,22 +21,24 @@ use wmr_core::{DynamicInput, DynamicLaw, DynamicOutput, Setup, Vec2};
 /// `w = -v`: the super-twisting algorithm, whose torque is continuous (the discontinuity is
 /// integrated) and which reaches `s = s' = 0` in finite time when `|Delta'| <= L` and, e.g.,
 /// `k2 > L`, `k1 > sqrt(k2)` (a common choice is `k1 = 1.5 sqrt(L)`, `k2 = 1.1 L`; Levant
-/// 1993, Moreno and Osorio 2012). Under sampling at `h`, `|s|` settles at O(h^2).
+/// 1993, Moreno and Osorio 2012). `k1 > sqrt(k2)` is checked; `k2 > L` depends on the
+/// unknown bound `L`. Under sampling at `h`, `|s|` settles at O(h^2).
 ///
 /// State: `int e_c` and `v`, forward Euler per sample. Channels: `s1`, `s2`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(deny_unknown_fields)
+)]
+#[repr(C)]
 pub struct SuperTwisting {
     /// Sliding-surface gain `beta` of eq 14 (1/s), > 0.
     pub beta: f64,
-    /// Gain `k1` of the square-root term per channel, > 0.
+    /// Gain `k1` of the square-root term per channel, > sqrt(k2).
     pub k1: [f64; 2],
     /// Gain `k2` of the integrated sign per channel, > 0.
     pub k2: [f64; 2],
-    #[serde(skip)]
-    surface: Surface,
-    #[serde(skip)]
-    v: Vec2,
 }
 
 impl Default for SuperTwisting {
@@ -39,75 +47,71 @@ impl Default for SuperTwisting {
     /// `(E - E0) tau` term whose rate the measured runs put well under 40.
     fn default() -> Self {
         let l: f64 = 40.0;
-        Self::new(5.0, [1.5 * l.sqrt(); 2], [1.1 * l; 2])
-    }
-}
-
-impl SuperTwisting {
-    pub fn new(beta: f64, k1: [f64; 2], k2: [f64; 2]) -> Self {
+        let k1 = 1.5 * math::sqrt(l);
         Self {
-            beta,
-            k1,
-            k2,
-            surface: Surface::default(),
-            v: Vec2::zeros(),
+            beta: 5.0,
+            k1: [k1; 2],
+            k2: [1.1 * l; 2],
         }
     }
 }
 
-#[typetag::serde(name = "super_twisting")]
-impl DynamicLaw for SuperTwisting {
-    #[inline]
-    fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
-        let sl = self.surface.sliding(self.beta, input);
-        let (s, v) = (sl.s, self.v);
-        let twist = Vec2::new(
-            self.k1[0] * s[0].abs().sqrt() * sgn(s[0]) + v[0],
-            self.k1[1] * s[1].abs().sqrt() * sgn(s[1]) + v[1],
-        );
-        let u = self.surface.e0_inv() * (input.command.nu_c_dot + sl.e_c * self.beta + twist);
-        self.surface.advance(&sl.e_c);
-        let h = self.surface.period();
-        self.v += Vec2::new(self.k2[0] * sgn(s[0]), self.k2[1] * sgn(s[1])) * h;
-        let mut out = DynamicOutput {
-            u,
-            ..Default::default()
-        };
-        out.channels[..2].copy_from_slice(s.as_slice());
-        out
-    }
+impl Build for SuperTwisting {
+    type Controller = SuperTwistingController;
 
-    fn prepare(&mut self, setup: &Setup) -> Result<(), ConfigError> {
-        self.surface.prepare(setup, "super_twisting")?;
-        self.reset();
-        Ok(())
-    }
-
-    fn channels(&self) -> &'static [&'static str] {
-        &["s1", "s2"]
-    }
-
-    fn reset(&mut self) {
-        self.surface.reset();
-        self.v = Vec2::zeros();
-    }
-
-    fn validate(&self) -> Result<(), ConfigError> {
-        validate_beta(self.beta)?;
+    fn build(&self, setup: &Setup) -> Result<SuperTwistingController, BuildError> {
+        check_beta(self.beta)?;
         positive_each("k1", &self.k1, "the super-twisting gain k1")?;
         positive_each("k2", &self.k2, "the super-twisting gain k2")?;
         for i in 0..2 {
-            if self.k1[i] <= self.k2[i].sqrt() {
-                return Err(ConfigError::new(
-                    format!("k1[{i}]"),
-                    format!(
-                        "the super-twisting condition k1 > sqrt(k2) fails: k1 = {}, sqrt(k2) = {:.4}; raise k1 or lower k2",
-                        self.k1[i],
-                        self.k2[i].sqrt()
-                    ),
-                ));
+            let bound = math::sqrt(self.k2[i]);
+            if self.k1[i] <= bound {
+                return Err(BuildError::Parameter {
+                    field: Field::element("k1", i),
+                    rule: Rule::Exceeds {
+                        condition: "k1 > sqrt(k2) of the super-twisting algorithm",
+                        value: self.k1[i],
+                        bound,
+                        fix: "raise k1 or lower k2",
+                    },
+                });
             }
         }
-        Ok(())
+        Ok(SuperTwistingController {
+            params: *self,
+            surface: Surface::new(setup, "super_twisting")?,
+            v: Vec2::zeros(),
+        })
+    }
+}
+
+/// The running super-twisting law: its parameters, `int e_c` and the integrated sign `v`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SuperTwistingController {
+    params: SuperTwisting,
+    surface: Surface,
+    v: Vec2,
+}
+
+const CHANNELS: [&str; 2] = ["s1", "s2"];
+
+impl DynamicController for SuperTwistingController {
+    #[inline]
+    fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
+        let p = &self.params;
+        let sl = self.surface.sliding(p.beta, input);
+        let (s, v) = (sl.s, self.v);
+        let twist = Vec2::new(
+            p.k1[0] * math::sqrt(s[0].abs()) * sgn(s[0]) + v[0],
+            p.k1[1] * math::sqrt(s[1].abs()) * sgn(s[1]) + v[1],
+        );
+        let u = self.surface.e0_inv() * (input.command.nu_c_dot + sl.e_c * p.beta + twist);
+        let h = self.surface.period();
+        self.v += Vec2::new(p.k2[0] * sgn(s[0]), p.k2[1] * sgn(s[1])) * h;
+        self.surface.advance(&sl.e_c);
+        DynamicOutput {
+            u,
+            channels: Channels::new(&CHANNELS, [s[0], s[1]]),
+        }
     }
 }

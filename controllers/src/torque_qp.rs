@@ -1,36 +1,55 @@
-use crate::box_qp;
-use crate::clarabel_qp::ClarabelBoxQp;
-use crate::sliding::SlidingLaw;
-use crate::{Asmdc, Smdc};
-use nalgebra::Matrix2;
+//! The torque-limited sliding law: a sliding law's desired acceleration, shaped by a box QP
+//! into torques the motors can give, with anti-windup.
+
+use crate::asmdc::{Asmdc, AsmdcController};
+use crate::box_qp::{self, BoxQpSolver, ExactBoxQp};
+use crate::controller::{Build, Channels, DynamicController, DynamicInput, DynamicOutput};
+use crate::error::{non_negative, positive, positive_each, BuildError, Field};
+use crate::setup::{NominalModel, Setup};
+use crate::signal::{Mat2, Vec2};
+use crate::sliding::{Desired, SlidingLaw};
+use crate::smdc::{Smdc, SmdcController};
+#[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
-use wmr_core::dynamic::require_nominal;
-use wmr_core::error::{non_negative, positive, positive_each, ConfigError};
-use wmr_core::{DynamicInput, DynamicLaw, DynamicOutput, NominalModel, Setup, Vec2};
 
 /// The sliding law whose desired acceleration the QP shapes.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(tag = "type", rename_all = "snake_case")
+)]
 pub enum Inner {
     Smdc(Smdc),
     Asmdc(Asmdc),
 }
 
 /// Which solver finds the constrained torque.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum QpSolver {
     /// The closed-form edge search of [`box_qp::solve`] (exact, ~tens of ns).
     #[default]
     Exact,
-    /// clarabel's interior-point method, set up once and updated per step.
+    /// clarabel's interior-point method, set up once and updated per step: a reference
+    /// solver that needs std, provided by the `wmr-laws` plug-in (this crate's [`Build`]
+    /// refuses it).
     Clarabel,
 }
 
 /// A DC motor's torque-speed line: `|tau_i| <= stall_torque (1 - |omega_i| / free_speed)`,
 /// `omega_i` the wheel's speed from the measured body velocity and the nominal `r`, `b`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(deny_unknown_fields)
+)]
+#[repr(C)]
 pub struct Motor {
     /// Torque at zero speed (N m), > 0.
     pub stall_torque: f64,
@@ -38,8 +57,8 @@ pub struct Motor {
     pub free_speed: f64,
 }
 
-/// A torque-limited sliding law. Each sample it takes the inner law's desired acceleration
-/// `a_des = nu_c' + beta e_c + G o(s)` (eqs 22-25) and applies
+/// Parameters of a torque-limited sliding law. Each sample it takes the inner law's desired
+/// acceleration `a_des = nu_c' + beta e_c + G o(s)` (eqs 22-25) and applies
 ///
 /// ```text
 /// tau = argmin ||E0 tau - a_des||^2_W + lambda ||tau||^2   s.t.  |tau_i| <= l_i
@@ -55,186 +74,209 @@ pub struct Motor {
 /// ASMDC's `gamma_hat`) are FROZEN (conditional integration); otherwise the adaptive gain
 /// would keep growing against an error the saturated torque cannot remove. Channel
 /// `saturated` is 1 on such samples.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct TorqueQp {
     /// The sliding law, e.g. `[dynamic.law] type = "asmdc" ...`.
     pub law: Inner,
     /// Torque limit per wheel (N m), > 0.
     pub tau_max: f64,
     /// Optional speed-dependent motor limit.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub motor: Option<Motor>,
     /// `W = diag(weights)` on the acceleration error, > 0.
-    #[serde(default = "ones")]
+    #[cfg_attr(feature = "serde", serde(default = "ones"))]
     pub weights: [f64; 2],
     /// Torque regularization `lambda` (>= 0; 0 keeps the unconstrained law exact).
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub lambda: f64,
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub solver: QpSolver,
-    #[serde(skip)]
-    qp: Qp,
 }
 
+#[cfg(feature = "serde")]
 fn ones() -> [f64; 2] {
     [1.0; 2]
 }
 
-/// What `prepare` builds: the nominal model, `H = 2 (E0' W E0 + lambda I)`, `2 E0' W`, and
-/// the clarabel workspace when that solver is chosen.
-#[derive(Clone, Debug, Default, PartialEq)]
-struct Qp {
-    nominal: Option<NominalModel>,
-    h: Matrix2<f64>,
-    two_e0t_w: Matrix2<f64>,
-    clarabel: ClarabelBoxQp,
-}
-
-impl Default for TorqueQp {
-    /// The paper's ASMDC limited to 5 N m per wheel, exact solver.
-    fn default() -> Self {
-        Self::new(Inner::Asmdc(Asmdc::default()), 5.0)
-    }
-}
-
 impl TorqueQp {
-    pub fn new(law: Inner, tau_max: f64) -> Self {
+    /// `law` limited to `tau_max` per wheel, no motor line, unit weights, no
+    /// regularization, the exact solver.
+    pub const fn new(law: Inner, tau_max: f64) -> Self {
         Self {
             law,
             tau_max,
             motor: None,
-            weights: ones(),
+            weights: [1.0; 2],
             lambda: 0.0,
             solver: QpSolver::Exact,
-            qp: Qp::default(),
         }
     }
 
-    /// The per-wheel limits `l` at body velocity `nu`.
-    #[inline]
-    pub fn limits(&self, nu: &Vec2) -> Vec2 {
-        match (self.motor, &self.qp.nominal) {
-            (Some(m), Some(n)) => {
-                let w = n.wheel_speeds(nu);
-                let l = |wi: f64| {
-                    (m.stall_torque * (1.0 - wi.abs() / m.free_speed)).clamp(0.0, self.tau_max)
-                };
-                Vec2::new(l(w[0]), l(w[1]))
-            }
-            _ => Vec2::new(self.tau_max, self.tau_max),
-        }
-    }
-}
-
-#[typetag::serde(name = "torque_qp")]
-impl DynamicLaw for TorqueQp {
-    #[inline]
-    fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
-        // Static dispatch on the inner law: one match, no trait object in the hot path.
-        let d = match &self.law {
-            Inner::Smdc(l) => l.desired(input),
-            Inner::Asmdc(l) => l.desired(input),
-        };
-        let l = self.limits(&input.nu);
-        let free = if self.lambda == 0.0 {
-            match &self.law {
-                Inner::Smdc(law) => law.e0_inv() * d.a,
-                Inner::Asmdc(law) => law.e0_inv() * d.a,
-            }
-        } else {
-            box_qp::unconstrained(&self.qp.h, &(self.qp.two_e0t_w * d.a))
-        };
-        let (u, saturated) = if box_qp::inside(&free, &l) {
-            (free, false)
-        } else {
-            let g = self.qp.two_e0t_w * d.a;
-            let u = match self.solver {
-                QpSolver::Exact => box_qp::solve(&self.qp.h, &g, &l),
-                QpSolver::Clarabel => self
-                    .qp
-                    .clarabel
-                    .solve(&g, &l)
-                    // Should the interior point fail, the exact answer is still at hand.
-                    .unwrap_or_else(|| box_qp::solve(&self.qp.h, &g, &l)),
-            };
-            (u, true)
-        };
-        let mut out = DynamicOutput {
-            u,
-            ..Default::default()
-        };
-        let n = self.channels().len() - 1;
-        let values = match &self.law {
-            Inner::Smdc(l) => l.channel_values(&d),
-            Inner::Asmdc(l) => l.channel_values(&d),
-        };
-        out.channels[..n].copy_from_slice(&values[..n]);
-        out.channels[n] = if saturated { 1.0 } else { 0.0 };
-        match &mut self.law {
-            Inner::Smdc(l) => l.advance(&d, !saturated),
-            Inner::Asmdc(l) => l.advance(&d, !saturated),
-        }
-        out
-    }
-
-    fn prepare(&mut self, setup: &Setup) -> Result<(), ConfigError> {
-        let nominal = require_nominal(setup, "torque_qp")?;
-        match &mut self.law {
-            Inner::Smdc(l) => l.prepare(setup),
-            Inner::Asmdc(l) => l.prepare(setup),
-        }
-        .map_err(|e| e.within("law"))?;
-        let w = Matrix2::from_diagonal(&Vec2::from(self.weights));
-        let e0t_w = nominal.e.transpose() * w;
-        let h = (e0t_w * nominal.e + Matrix2::identity() * self.lambda) * 2.0;
-        self.qp = Qp {
-            nominal: Some(nominal),
-            h,
-            two_e0t_w: e0t_w * 2.0,
-            clarabel: ClarabelBoxQp::default(),
-        };
-        if self.solver == QpSolver::Clarabel {
-            self.qp.clarabel = ClarabelBoxQp::build(&h)
-                .map_err(|e| ConfigError::new("solver", format!("clarabel setup failed: {e}")))?;
-        }
-        Ok(())
-    }
-
-    fn channels(&self) -> &'static [&'static str] {
-        match self.law {
-            Inner::Smdc(_) => &["s1", "s2", "saturated"],
-            Inner::Asmdc(_) => &["s1", "s2", "gamma1", "gamma2", "saturated"],
-        }
-    }
-
-    fn reset(&mut self) {
-        match &mut self.law {
-            Inner::Smdc(l) => l.reset(),
-            Inner::Asmdc(l) => l.reset(),
-        }
-    }
-
-    fn validate(&self) -> Result<(), ConfigError> {
+    /// Checks every parameter (the inner law's under `law`); the error names the field.
+    pub fn check(&self) -> Result<(), BuildError> {
         match &self.law {
-            Inner::Smdc(l) => l.validate(),
-            Inner::Asmdc(l) => l.validate(),
+            Inner::Smdc(l) => l.check(),
+            Inner::Asmdc(l) => l.check(),
         }
         .map_err(|e| e.within("law"))?;
-        positive("tau_max", self.tau_max, "the torque limit (N m)")?;
+        positive(
+            Field::key("tau_max"),
+            self.tau_max,
+            "the torque limit (N m)",
+        )?;
         if let Some(m) = self.motor {
             positive(
-                "motor.stall_torque",
+                Field::key("stall_torque").within("motor"),
                 m.stall_torque,
                 "the stall torque (N m)",
             )?;
             positive(
-                "motor.free_speed",
+                Field::key("free_speed").within("motor"),
                 m.free_speed,
                 "the no-load wheel speed (rad/s)",
             )?;
         }
         positive_each("weights", &self.weights, "an acceleration weight")?;
-        non_negative("lambda", self.lambda, "the torque regularization").map(|_| ())
+        non_negative(
+            Field::key("lambda"),
+            self.lambda,
+            "the torque regularization",
+        )
+        .map(|_| ())
+    }
+
+    /// The controller with the QP solver that `solver` builds for the Hessian
+    /// `H = 2 (E0' W E0 + lambda I)`.
+    pub fn build_with<S>(
+        &self,
+        setup: &Setup,
+        solver: impl FnOnce(&Mat2) -> Result<S, BuildError>,
+    ) -> Result<TorqueQpController<S>, BuildError> {
+        self.check()?;
+        let nominal = setup.torque_model("torque_qp")?;
+        let law = match &self.law {
+            Inner::Smdc(l) => InnerController::Smdc(l.build(setup)?),
+            Inner::Asmdc(l) => InnerController::Asmdc(l.build(setup)?),
+        };
+        let w = Mat2::from_diagonal(&Vec2::from(self.weights));
+        let e0t_w = nominal.e.transpose() * w;
+        let h = (e0t_w * nominal.e + Mat2::identity() * self.lambda) * 2.0;
+        Ok(TorqueQpController {
+            law,
+            tau_max: self.tau_max,
+            motor: self.motor,
+            lambda: self.lambda,
+            nominal,
+            h,
+            two_e0t_w: e0t_w * 2.0,
+            solver: solver(&h)?,
+        })
+    }
+}
+
+impl Default for TorqueQp {
+    /// The paper's ASMDC limited to 5 N m per wheel, exact solver.
+    fn default() -> Self {
+        Self::new(Inner::Asmdc(Asmdc::PAPER), 5.0)
+    }
+}
+
+impl Build for TorqueQp {
+    type Controller = TorqueQpController<ExactBoxQp>;
+
+    fn build(&self, setup: &Setup) -> Result<Self::Controller, BuildError> {
+        if self.solver != QpSolver::Exact {
+            return Err(BuildError::Unsupported {
+                field: Field::key("solver"),
+                reason: "only the exact solver is built without std; clarabel is built by the \
+                         wmr-laws plug-in",
+            });
+        }
+        self.build_with(setup, |h| Ok(ExactBoxQp { h: *h }))
+    }
+}
+
+/// The running inner law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum InnerController {
+    Smdc(SmdcController),
+    Asmdc(AsmdcController),
+}
+
+/// The running torque-limited law, generic over its QP solver (static dispatch).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TorqueQpController<S = ExactBoxQp> {
+    law: InnerController,
+    tau_max: f64,
+    motor: Option<Motor>,
+    lambda: f64,
+    nominal: NominalModel,
+    /// `H = 2 (E0' W E0 + lambda I)`.
+    h: Mat2,
+    /// `2 E0' W`, so that the QP's linear term is `g = 2 E0' W a_des`.
+    two_e0t_w: Mat2,
+    solver: S,
+}
+
+const SMDC_CHANNELS: [&str; 3] = ["s1", "s2", "saturated"];
+const ASMDC_CHANNELS: [&str; 5] = ["s1", "s2", "gamma1", "gamma2", "saturated"];
+
+impl<S> TorqueQpController<S> {
+    /// The per-wheel limits `l` at body velocity `nu`.
+    #[inline]
+    pub fn limits(&self, nu: &Vec2) -> Vec2 {
+        match self.motor {
+            Some(m) => {
+                let w = self.nominal.wheel_speeds(nu);
+                let l = |wi: f64| {
+                    (m.stall_torque * (1.0 - wi.abs() / m.free_speed)).clamp(0.0, self.tau_max)
+                };
+                Vec2::new(l(w[0]), l(w[1]))
+            }
+            None => Vec2::new(self.tau_max, self.tau_max),
+        }
+    }
+}
+
+impl<S: BoxQpSolver> DynamicController for TorqueQpController<S> {
+    #[inline]
+    fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
+        // Static dispatch on the inner law: one match, no trait object in the hot path.
+        let (d, e0_inv): (Desired, &Mat2) = match &self.law {
+            InnerController::Smdc(l) => (l.desired(input), l.e0_inv()),
+            InnerController::Asmdc(l) => (l.desired(input), l.e0_inv()),
+        };
+        let l = self.limits(&input.nu);
+        let free = if self.lambda == 0.0 {
+            e0_inv * d.a
+        } else {
+            box_qp::unconstrained(&self.h, &(self.two_e0t_w * d.a))
+        };
+        let (u, saturated) = if box_qp::inside(&free, &l) {
+            (free, false)
+        } else {
+            (self.solver.solve(&(self.two_e0t_w * d.a), &l), true)
+        };
+        let flag = if saturated { 1.0 } else { 0.0 };
+        let channels = match &mut self.law {
+            InnerController::Smdc(law) => {
+                law.advance(&d, !saturated);
+                Channels::new(&SMDC_CHANNELS, [d.s[0], d.s[1], flag])
+            }
+            InnerController::Asmdc(law) => {
+                let g = law.gamma_hat();
+                law.advance(&d, !saturated);
+                Channels::new(&ASMDC_CHANNELS, [d.s[0], d.s[1], g[0], g[1], flag])
+            }
+        };
+        DynamicOutput { u, channels }
     }
 }

@@ -1,11 +1,9 @@
-//! The catalog of plug-ins, for `wmr list`: every registered type with a summary and its
-//! parameters with their defaults.
+//! The catalog of plug-ins, for `wmr list`, the compare study and checks: every registered
+//! type with its kind, a summary and named examples (the first is its default).
 //!
-//! typetag makes a type loadable from a file; [`register_plugin!`](crate::register_plugin)
-//! also lists it here. Both registrations live in the plug-in's crate; a program sees them
-//! only if it links that crate (reference it, e.g. `use my_laws as _;`).
-
-use serde::Serialize;
+//! typetag makes a type loadable from a file; [`register_plugin!`](crate::register_plugin),
+//! at the foot of the plug-in's own file, also lists it here. A program sees both only if it
+//! links the crate (reference it, e.g. `use my_laws as _;`).
 
 /// Which trait a plug-in implements.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -30,23 +28,36 @@ impl Kind {
     }
 }
 
+/// One named example of a plug-in: its configuration with its `type` tag.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Example {
+    /// A short name (`smdc`, `smdc_atan`): the compare study's row label.
+    pub name: &'static str,
+    /// The configuration as a TOML table, `type` included.
+    pub table: toml::Table,
+}
+
 /// One registered plug-in.
 pub struct PluginInfo {
     pub kind: Kind,
     /// One line: what it is, with the paper's equation numbers where it has them.
     pub summary: &'static str,
-    /// Its default instance, serialized with its `type` tag.
-    pub example: fn() -> toml::Table,
+    /// Its examples, the default first.
+    pub examples: fn() -> Vec<Example>,
 }
 
 impl PluginInfo {
     /// The `type` tag that names it in scenario files.
     pub fn tag(&self) -> String {
-        (self.example)()
-            .get("type")
-            .and_then(|v| v.as_str())
-            .unwrap_or("?")
-            .to_string()
+        (self.examples)()
+            .first()
+            .and_then(|e| {
+                e.table
+                    .get("type")
+                    .and_then(|v| v.as_str())
+                    .map(str::to_string)
+            })
+            .unwrap_or_default()
     }
 }
 
@@ -59,24 +70,44 @@ pub fn plugins() -> Vec<&'static PluginInfo> {
     v
 }
 
-/// Serializes a default plug-in instance (behind its trait object) to a TOML table.
-pub fn example_table<T: Serialize + ?Sized>(value: &T) -> toml::Table {
-    toml::Table::try_from(value).expect("a plug-in's default instance serializes to a TOML table")
+/// Every registered plug-in of one kind, sorted by tag.
+pub fn of_kind(kind: Kind) -> Vec<&'static PluginInfo> {
+    plugins().into_iter().filter(|p| p.kind == kind).collect()
 }
 
-/// Lists a plug-in type in the catalog: `register_plugin!(DynamicLaw, Asmdc, "summary")`.
-/// The type must implement `Default` (its defaults are what `wmr list` shows) and be
-/// registered with typetag under the trait named.
+/// Serializes an example (behind its trait object, so with its `type` tag) to a TOML table.
+pub fn example_table<T: serde::Serialize + ?Sized>(value: &T) -> toml::Table {
+    toml::Table::try_from(value).expect("a plug-in's example serializes to a TOML table")
+}
+
+/// Lists a plug-in type in the catalog, at the foot of the file that implements it:
+///
+/// ```ignore
+/// register_plugin!(DynamicLaw, "tau = E0^-1 (nu_c' + kp e_c)",
+///     "proportional" => Proportional { kp: 20.0 });
+/// ```
+///
+/// The kind is the trait the type implements (`Plant`, `Reference`, `KinematicLaw`,
+/// `DynamicLaw`, `Disturbance`); then a one-line summary; then one or more named examples,
+/// the first of which is what `wmr list` shows.
 #[macro_export]
 macro_rules! register_plugin {
-    ($kind:ident, $ty:ty, $summary:expr) => {
+    ($kind:ident, $summary:expr $(, $name:literal => $example:expr)+ $(,)?) => {
         const _: () = {
-            fn example() -> $crate::toml::Table {
-                let boxed: Box<dyn $crate::$kind> = Box::new(<$ty as ::core::default::Default>::default());
-                $crate::catalog::example_table(&boxed)
+            fn examples() -> ::std::vec::Vec<$crate::catalog::Example> {
+                ::std::vec![$($crate::catalog::Example {
+                    name: $name,
+                    table: $crate::catalog::example_table(
+                        &(::std::boxed::Box::new($example) as ::std::boxed::Box<dyn $crate::$kind>),
+                    ),
+                }),+]
             }
             $crate::inventory::submit! {
-                $crate::catalog::PluginInfo { kind: $crate::catalog::Kind::$kind, summary: $summary, example }
+                $crate::catalog::PluginInfo {
+                    kind: $crate::catalog::Kind::$kind,
+                    summary: $summary,
+                    examples,
+                }
             }
         };
     };

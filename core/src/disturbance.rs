@@ -1,11 +1,11 @@
 //! Disturbances, at either entry point of MODEL.md: the lumped acceleration `delta` of eq 19
 //! (`nu' = E tau + delta`) or a wheel torque `tau_d` (`nu' = E (tau + tau_d)`).
 
-use crate::error::{finite, finite_each, ConfigError};
-use crate::types::Vec2;
+use crate::error::{finite, finite_each, ConfigError, Field};
 use dyn_clone::DynClone;
 use serde::{Deserialize, Serialize};
 use std::fmt::Debug;
+use wmr_controllers::Vec2;
 
 /// Where a disturbance enters the plant.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -66,18 +66,22 @@ pub trait Disturbance: DynClone + Debug + Send + Sync {
         Ok(())
     }
 
-    /// Applies a Monte Carlo variation (amplitude and frequency factors, onset shift). The
-    /// default refuses: a disturbance must say how it varies.
-    fn vary(&mut self, variation: &Variation) -> Result<(), ConfigError> {
-        let _ = variation;
-        Err(ConfigError::new(
-            "disturbance",
-            "this disturbance cannot be varied by a Monte Carlo study",
-        ))
+    /// Opt-in capability for uncertainty studies: how a Monte Carlo study varies this
+    /// signal. `None` (the default): the disturbance cannot be varied, and a study that
+    /// asks to vary it is refused.
+    fn variable(&mut self) -> Option<&mut dyn Variable> {
+        None
     }
 }
 
 dyn_clone::clone_trait_object!(Disturbance);
+
+/// A disturbance whose amplitude, frequency and onset an uncertainty study may vary. See
+/// [`Disturbance::variable`].
+pub trait Variable {
+    /// Applies one variation to the signal's parameters.
+    fn vary(&mut self, variation: &Variation);
+}
 
 /// One Monte Carlo variation of a disturbance.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -151,14 +155,23 @@ impl Disturbance for Harmonic {
     }
 
     fn validate(&self) -> Result<(), ConfigError> {
-        finite("onset", self.onset)?;
+        finite(Field::key("onset"), self.onset)?;
         finite_each("omega", &self.omega)?;
         finite_each("sin", &self.sin)?;
         finite_each("cos", &self.cos)?;
-        finite_each("bias", &self.bias)
+        finite_each("bias", &self.bias)?;
+        Ok(())
     }
 
-    fn vary(&mut self, v: &Variation) -> Result<(), ConfigError> {
+    fn variable(&mut self) -> Option<&mut dyn Variable> {
+        Some(self)
+    }
+}
+
+impl Variable for Harmonic {
+    /// Amplitudes and bias times `amplitude`, frequencies times `frequency`, onset moved by
+    /// `onset_shift`.
+    fn vary(&mut self, v: &Variation) {
         for i in 0..2 {
             self.sin[i] *= v.amplitude;
             self.cos[i] *= v.amplitude;
@@ -166,9 +179,11 @@ impl Disturbance for Harmonic {
             self.omega[i] *= v.frequency;
         }
         self.onset += v.onset_shift;
-        Ok(())
     }
 }
+
+crate::register_plugin!(Disturbance, "per channel bias + sin sin(omega t) + cos cos(omega t) after an onset, at acceleration (eq 19) or torque level",
+    "harmonic" => Harmonic::default());
 
 #[cfg(test)]
 mod tests {

@@ -1,89 +1,70 @@
-//! Dynamic laws: from the velocity command to the plant input (wheel torques, eqs 12-25).
+//! Dynamic laws as plug-ins: the configuration in a scenario file's `[dynamic]` section,
+//! which builds the running [`DynamicController`] for a setup.
 
 use crate::error::ConfigError;
-use crate::kinematic::VelocityCommand;
-use crate::plant::{InputKind, NominalModel};
-use crate::types::{Channels, Vec2};
 use dyn_clone::DynClone;
 use std::fmt::Debug;
+pub use wmr_controllers::{DynamicController, DynamicInput, DynamicOutput, Setup};
 
-/// What a dynamic law reads at a sample.
-#[derive(Clone, Copy, Debug)]
-pub struct DynamicInput {
-    /// Sample time `t_k` (s).
-    pub t: f64,
-    /// Measured body velocity `nu = (v, w)`.
-    pub nu: Vec2,
-    /// The kinematic law's command and its derivative.
-    pub command: VelocityCommand,
-}
-
-/// A dynamic law's answer at one sample: the plant input `u` (wheel torques for a torque plant)
-/// and its diagnostic channels (named by [`DynamicLaw::channels`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct DynamicOutput {
-    pub u: Vec2,
-    pub channels: Channels,
-}
-
-/// What the simulator tells a dynamic law once before a run.
-#[derive(Clone, Copy, Debug)]
-pub struct Setup {
-    /// Control period (s): the step of the law's own forward-Euler state updates.
-    pub control_period: f64,
-    /// What the plant's input means.
-    pub input: InputKind,
-    /// The plant's nominal model `E0`, `E0^-1`, if it has one.
-    pub nominal: Option<NominalModel>,
-}
-
-/// A dynamic (inner-loop) law. Only [`DynamicLaw::control`] and [`DynamicLaw::prepare`] are
-/// required.
+/// A dynamic (inner-loop) law's configuration: plain, serializable, validated data, named in
+/// scenario files by its `type` tag. Its one method builds the controller that runs it: the
+/// controller owns every runtime state, so the configuration never changes and runs repeat.
 ///
-/// Sampled, as on a real robot: `control` computes the output from the state at `t_k`, then
-/// advances the law's own state (integral of `e_c`, `gamma_hat`) by one forward-Euler step of
-/// the control period. The state lives in the law's fields, is restored by
-/// [`DynamicLaw::reset`] and is not serialized. `control` must not allocate.
+/// A complete plug-in, everything an author writes:
+///
+/// ```
+/// use serde::{Deserialize, Serialize};
+/// use wmr_core::error::{positive, ConfigError, Field};
+/// use wmr_core::{
+///     Channels, DynamicController, DynamicInput, DynamicLaw, DynamicOutput, Mat2, Setup,
+/// };
+///
+/// /// tau = E0^-1 (nu_c' + kp e_c): computed torque without integral action.
+/// #[derive(Clone, Debug, Serialize, Deserialize)]
+/// pub struct Proportional {
+///     pub kp: f64,
+/// }
+///
+/// /// The running law: the gain and the nominal E0^-1.
+/// pub struct ProportionalController {
+///     kp: f64,
+///     e0_inv: Mat2,
+/// }
+///
+/// impl DynamicController for ProportionalController {
+///     fn control(&mut self, x: &DynamicInput) -> DynamicOutput {
+///         let e_c = x.command.nu_c - x.nu;
+///         let u = self.e0_inv * (x.command.nu_c_dot + e_c * self.kp);
+///         DynamicOutput { u, channels: Channels::new(&["ec1", "ec2"], [e_c[0], e_c[1]]) }
+///     }
+/// }
+///
+/// #[typetag::serde(name = "proportional")]
+/// impl DynamicLaw for Proportional {
+///     fn build(&self, setup: &Setup) -> Result<Box<dyn DynamicController>, ConfigError> {
+///         let kp = positive(Field::key("kp"), self.kp, "the gain kp")?;
+///         let e0_inv = setup.torque_model("proportional")?.e_inv;
+///         Ok(Box::new(ProportionalController { kp, e0_inv }))
+///     }
+/// }
+/// wmr_core::register_plugin!(DynamicLaw, "tau = E0^-1 (nu_c' + kp e_c)",
+///     "proportional" => Proportional { kp: 20.0 });
+///
+/// // A refused value names its field; a torque law refuses a velocity plant.
+/// let setup = Setup {
+///     control_period: 1e-3,
+///     input: wmr_core::InputKind::Torque,
+///     nominal: Some(wmr_core::NominalModel::differential_drive(4.0, 3.75, 0.03, 0.15)),
+/// };
+/// let e = Proportional { kp: -1.0 }.build(&setup).err().unwrap();
+/// assert_eq!(e.field(), "kp");
+/// assert!(Proportional { kp: 20.0 }.build(&setup).is_ok());
+/// ```
 #[typetag::serde(tag = "type")]
 pub trait DynamicLaw: DynClone + Debug + Send + Sync {
-    /// The plant input at sample `t_k`; then one forward-Euler step of the law's state.
-    fn control(&mut self, input: &DynamicInput) -> DynamicOutput;
-
-    /// Called once before a run: takes what it needs from the setup (the nominal model, the
-    /// control period), refuses a plant it cannot drive, and resets its state.
-    fn prepare(&mut self, setup: &Setup) -> Result<(), ConfigError>;
-
-    /// Names of the diagnostic channels this law fills, in order.
-    fn channels(&self) -> &'static [&'static str] {
-        &[]
-    }
-
-    /// Restores the initial internal state.
-    fn reset(&mut self) {}
-
-    /// Checks every parameter; the error names the field.
-    fn validate(&self) -> Result<(), ConfigError> {
-        Ok(())
-    }
+    /// Checks every parameter (the error names the field) and that the law can drive the
+    /// setup's plant, precomputes, and returns the controller in its initial state.
+    fn build(&self, setup: &Setup) -> Result<Box<dyn DynamicController>, ConfigError>;
 }
 
 dyn_clone::clone_trait_object!(DynamicLaw);
-
-/// The nominal model from a setup, or the error a torque law gives when there is none.
-pub fn require_nominal(setup: &Setup, law: &str) -> Result<NominalModel, ConfigError> {
-    match (setup.input, setup.nominal) {
-        (InputKind::Torque, Some(m)) => Ok(m),
-        _ => Err(ConfigError::new(
-            "",
-            format!(
-                "law `{law}` computes wheel torques from the plant's nominal model E0, but the \
-                 plant has {}; use a torque plant such as `differential_drive`",
-                if setup.input == InputKind::Velocity {
-                    "velocity input"
-                } else {
-                    "no nominal model"
-                }
-            ),
-        )),
-    }
-}

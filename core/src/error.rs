@@ -1,97 +1,126 @@
 //! Errors: a bad configuration names its field and the fix; a failed run names the time and
 //! the quantity.
 
+use std::fmt;
 use thiserror::Error;
+pub use wmr_controllers::error::{
+    finite, finite_each, non_negative, non_negative_each, positive, positive_each, BuildError,
+    Field, Rule,
+};
 
-/// A value that a plug-in, a scenario or a setting refuses, with the dotted path of the field
-/// (`dynamic.rho[1]`) and what would be accepted.
-#[derive(Clone, Debug, Error, PartialEq)]
-#[error("`{field}`: {message}")]
+/// A value that a plug-in, a scenario or a setting refuses: the path of the field in the
+/// scenario file (`dynamic.rho[1]`, or the section `dynamic` when the section as a whole is
+/// refused) and what is wrong, with the fix.
+#[derive(Clone, Debug, PartialEq)]
 pub struct ConfigError {
-    pub field: String,
-    pub message: String,
+    /// Keys and `[i]` indices, outermost first; empty until the error is placed in a section.
+    path: Vec<String>,
+    problem: Problem,
+}
+
+/// What a [`ConfigError`] says is wrong.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Problem {
+    /// A law's parameters or its setup, refused by the law itself (typed, from
+    /// `wmr-controllers`).
+    Build(BuildError),
+    /// Anything else, in words.
+    Message(String),
 }
 
 impl ConfigError {
-    pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
+    /// `message` about the field `field` (a key, or a dotted path such as `nominal.mass`).
+    pub fn at(field: &str, message: impl Into<String>) -> Self {
         Self {
-            field: field.into(),
-            message: message.into(),
+            path: field.split('.').map(str::to_string).collect(),
+            problem: Problem::Message(message.into()),
         }
     }
 
-    /// Prefixes the field path with the section that holds it: `k1` within `kinematic`
-    /// becomes `kinematic.k1`.
+    /// `message` about element `i` of the array field `field`.
+    pub fn at_element(field: &str, i: usize, message: impl Into<String>) -> Self {
+        let mut e = Self::at(field, message);
+        e.path.push(format!("[{i}]"));
+        e
+    }
+
+    /// `message` about a whole section, which [`ConfigError::within`] then names.
+    pub fn whole(message: impl Into<String>) -> Self {
+        Self {
+            path: Vec::new(),
+            problem: Problem::Message(message.into()),
+        }
+    }
+
+    /// The same error one level out: `k1` within `kinematic` becomes `kinematic.k1`.
     pub fn within(mut self, section: &str) -> Self {
-        self.field = if self.field.is_empty() {
-            section.to_string()
-        } else {
-            format!("{section}.{}", self.field)
-        };
+        self.path.insert(0, section.to_string());
         self
     }
-}
 
-/// Refuses a non-finite value.
-pub fn finite(field: &str, value: f64) -> Result<f64, ConfigError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(ConfigError::new(
-            field,
-            format!("must be a finite number, got {value}"),
-        ))
+    /// The dotted path of the field (`dynamic.rho[1]`), or of the refused section.
+    pub fn field(&self) -> String {
+        let mut s = String::new();
+        for p in &self.path {
+            if !s.is_empty() && !p.starts_with('[') {
+                s.push('.');
+            }
+            s.push_str(p);
+        }
+        s
+    }
+
+    /// What is wrong, without the field.
+    pub fn problem(&self) -> &Problem {
+        &self.problem
+    }
+
+    /// What is wrong and the fix, in words, without the field.
+    pub fn message(&self) -> String {
+        match &self.problem {
+            Problem::Message(m) => m.clone(),
+            Problem::Build(e) => {
+                let mut s = String::new();
+                let _ = e.describe(&mut s);
+                s
+            }
+        }
     }
 }
 
-/// Refuses a value that is not finite and strictly positive; `what` says what the value is.
-pub fn positive(field: &str, value: f64, what: &str) -> Result<f64, ConfigError> {
-    finite(field, value)?;
-    if value > 0.0 {
-        Ok(value)
-    } else {
-        Err(ConfigError::new(
-            field,
-            format!("{what} must be > 0, got {value}; give a positive value"),
-        ))
+impl From<BuildError> for ConfigError {
+    fn from(e: BuildError) -> Self {
+        let mut path = Vec::new();
+        if let Some(f) = e.field() {
+            path.extend(f.keys().iter().map(|k| k.to_string()));
+            if let Some(i) = f.index() {
+                path.push(format!("[{i}]"));
+            }
+        }
+        Self {
+            path,
+            problem: Problem::Build(e),
+        }
     }
 }
 
-/// Refuses a value that is not finite and at least zero; `what` says what the value is.
-pub fn non_negative(field: &str, value: f64, what: &str) -> Result<f64, ConfigError> {
-    finite(field, value)?;
-    if value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(ConfigError::new(
-            field,
-            format!("{what} must be >= 0, got {value}; give zero or a positive value"),
-        ))
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.path.is_empty() {
+            write!(f, "{}", self.message())
+        } else {
+            write!(f, "`{}`: {}", self.field(), self.message())
+        }
     }
 }
 
-/// [`positive`] for each channel of a per-channel gain, naming `field[i]`.
-pub fn positive_each(field: &str, values: &[f64], what: &str) -> Result<(), ConfigError> {
-    for (i, v) in values.iter().enumerate() {
-        positive(&format!("{field}[{i}]"), *v, what)?;
+impl std::error::Error for ConfigError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match &self.problem {
+            Problem::Build(e) => Some(e),
+            Problem::Message(_) => None,
+        }
     }
-    Ok(())
-}
-
-/// [`non_negative`] for each channel, naming `field[i]`.
-pub fn non_negative_each(field: &str, values: &[f64], what: &str) -> Result<(), ConfigError> {
-    for (i, v) in values.iter().enumerate() {
-        non_negative(&format!("{field}[{i}]"), *v, what)?;
-    }
-    Ok(())
-}
-
-/// [`finite`] for each channel, naming `field[i]`.
-pub fn finite_each(field: &str, values: &[f64]) -> Result<(), ConfigError> {
-    for (i, v) in values.iter().enumerate() {
-        finite(&format!("{field}[{i}]"), *v)?;
-    }
-    Ok(())
 }
 
 /// Why a simulation stopped before `t_end`. The observers keep what they saw up to `t`.
@@ -109,13 +138,24 @@ pub enum SimError {
         "diverged at t = {t} s: position error {value} m exceeds sim.max_position_error = {bound} m"
     )]
     ErrorBound { t: f64, value: f64, bound: f64 },
+    /// A controller reported a different number of diagnostic channels than at the first
+    /// sample (a plug-in bug: a controller's channels are fixed for a run).
+    #[error("at t = {t} s the {side} controller reported {got} diagnostic channels, {expected} at t = 0; a controller's channels must not change during a run")]
+    Channels {
+        t: f64,
+        side: &'static str,
+        expected: usize,
+        got: usize,
+    },
 }
 
 impl SimError {
     /// Time of the sample at which the run stopped (s).
     pub fn time(&self) -> f64 {
         match self {
-            SimError::NonFinite { t, .. } | SimError::ErrorBound { t, .. } => *t,
+            SimError::NonFinite { t, .. }
+            | SimError::ErrorBound { t, .. }
+            | SimError::Channels { t, .. } => *t,
         }
     }
 }

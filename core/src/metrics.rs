@@ -6,10 +6,10 @@
 //! channels (pairs of consecutive samples inside the window); control energy `sum |u|^2 h`;
 //! peak `max |u_i|`.
 
-use crate::error::{non_negative, ConfigError};
+use crate::error::{non_negative, ConfigError, Field};
 use crate::sim::{Observer, RunInfo, Sample};
-use crate::types::Vec2;
 use serde::{Deserialize, Serialize};
+use wmr_controllers::Vec2;
 
 /// A named time window `[start, end]` (s) over which metrics are also reported.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -31,9 +31,9 @@ impl Window {
 
     /// Checks the bounds against the run's final time.
     pub fn validate(&self, t_end: f64) -> Result<(), ConfigError> {
-        non_negative("start", self.start, "the window start")?;
+        non_negative(Field::key("start"), self.start, "the window start")?;
         if !(self.end > self.start && self.end <= t_end * (1.0 + 1e-12)) {
-            return Err(ConfigError::new(
+            return Err(ConfigError::at(
                 "end",
                 format!(
                     "window `{}` needs start < end <= t_end = {t_end}, got [{}, {}]",

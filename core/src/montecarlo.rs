@@ -1,6 +1,7 @@
-//! A Monte Carlo study's specification: what varies between runs (the plant's actual
-//! parameters, the disturbances, the initial state), how a run is judged a success, and one
-//! seeded draw of a scenario from it. The runner that spreads runs over cores lives in
+//! A Monte Carlo study's specification, plain data: what varies between runs (the plant's
+//! actual parameters, the disturbances, the initial state), how a run is judged a success,
+//! and the seeded values of one run. Applying them to a scenario is
+//! [`Scenario::draw`](crate::Scenario::draw); the runner that spreads runs over cores lives in
 //! `wmr-studies`.
 //!
 //! In a scenario file, the `[montecarlo]` table:
@@ -21,9 +22,9 @@
 //! onset = { uniform = [-5.0, 5.0] }
 //! ```
 
-use crate::disturbance::Variation;
-use crate::error::{finite, positive, ConfigError};
-use crate::scenario::Scenario;
+use crate::disturbance::{Disturbance, Variation};
+use crate::error::{finite, positive, ConfigError, Field};
+use crate::plant::Plant;
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, StandardNormal};
@@ -67,12 +68,16 @@ impl Spread {
 
     fn validate(&self, field: &str) -> Result<(), ConfigError> {
         match *self {
-            Spread::Fixed(v) => finite(field, v).map(|_| ()),
+            Spread::Fixed(v) if !v.is_finite() => Err(ConfigError::at(
+                field,
+                format!("must be a finite number, got {v}"),
+            )),
+            Spread::Fixed(_) => Ok(()),
             Spread::Uniform([lo, hi]) => {
-                finite(&format!("{field}.uniform[0]"), lo)?;
-                finite(&format!("{field}.uniform[1]"), hi)?;
+                finite_at(field, "uniform", 0, lo)?;
+                finite_at(field, "uniform", 1, hi)?;
                 if lo > hi {
-                    return Err(ConfigError::new(
+                    return Err(ConfigError::at(
                         field,
                         format!("uniform = [low, high] needs low <= high, got [{lo}, {hi}]"),
                     ));
@@ -80,10 +85,10 @@ impl Spread {
                 Ok(())
             }
             Spread::Normal([mean, std]) => {
-                finite(&format!("{field}.normal[0]"), mean)?;
-                finite(&format!("{field}.normal[1]"), std)?;
+                finite_at(field, "normal", 0, mean)?;
+                finite_at(field, "normal", 1, std)?;
                 if std < 0.0 {
-                    return Err(ConfigError::new(
+                    return Err(ConfigError::at(
                         field,
                         format!("normal = [mean, std] needs std >= 0, got {std}"),
                     ));
@@ -97,7 +102,7 @@ impl Spread {
     fn validate_factor(&self, field: &str) -> Result<(), ConfigError> {
         self.validate(field)?;
         if self.practical_min() <= 0.0 {
-            return Err(ConfigError::new(
+            return Err(ConfigError::at(
                 field,
                 format!(
                     "a factor must stay > 0, but this spread reaches {} (narrow it)",
@@ -106,6 +111,18 @@ impl Spread {
             ));
         }
         Ok(())
+    }
+}
+
+/// Refuses a non-finite bound of a spread, naming `field.kind[i]`.
+fn finite_at(field: &str, kind: &str, i: usize, v: f64) -> Result<(), ConfigError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(
+            ConfigError::at_element(kind, i, format!("must be a finite number, got {v}"))
+                .within(field),
+        )
     }
 }
 
@@ -187,7 +204,7 @@ pub struct MonteCarlo {
     #[serde(default = "MonteCarlo::default_transient")]
     pub transient: f64,
     /// Factors on the plant's actual parameters, by name (the plant's
-    /// `uncertain_parameters`: `mass`, `inertia`, `wheel_radius`, `half_track` for the
+    /// [`crate::UncertainParameters::names`]: `mass`, `inertia`, `wheel_radius`, `half_track` for the
     /// differential drive).
     #[serde(default)]
     pub parameters: BTreeMap<String, Spread>,
@@ -227,11 +244,30 @@ impl Default for MonteCarlo {
     }
 }
 
-/// One run's draw: the drawn scenario and the drawn values, in [`MonteCarlo::columns`] order.
-#[derive(Clone, Debug)]
-pub struct Draw {
-    pub scenario: Scenario,
-    pub values: Vec<f64>,
+/// The values drawn for one run, before they are applied to a scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Drawn {
+    /// A factor per actual parameter, in [`MonteCarlo::parameters`] order.
+    pub factors: Vec<(String, f64)>,
+    /// Offsets `(x, y, phi)` added to the initial pose (m, m, rad).
+    pub initial: [f64; 3],
+    /// The variation applied to every disturbance.
+    pub variation: Variation,
+    /// Seed of the run's own sensor noise.
+    pub sensor_seed: u64,
+}
+
+impl Drawn {
+    /// The drawn values in [`MonteCarlo::columns`] order.
+    pub fn values(&self) -> Vec<f64> {
+        let v = &self.variation;
+        self.factors
+            .iter()
+            .map(|(_, f)| *f)
+            .chain(self.initial)
+            .chain([v.amplitude, v.frequency, v.onset_shift])
+            .collect()
+    }
 }
 
 impl MonteCarlo {
@@ -255,30 +291,37 @@ impl MonteCarlo {
             .collect()
     }
 
-    /// Checks the spreads against `base` (names the plant knows, positive factors, a
-    /// transient inside the run); the error names the field.
-    pub fn validate(&self, base: &Scenario) -> Result<(), ConfigError> {
+    /// Checks the spreads against the scenario they apply to (its final time `t_end`, its
+    /// plant's uncertain parameters, its disturbances); the error names the field.
+    pub fn validate(
+        &self,
+        t_end: f64,
+        plant: &dyn Plant,
+        disturbances: &[Box<dyn Disturbance>],
+    ) -> Result<(), ConfigError> {
         if self.runs == 0 {
-            return Err(ConfigError::new("runs", "must be >= 1"));
+            return Err(ConfigError::at("runs", "must be >= 1"));
         }
-        positive("threshold", self.threshold, "the success threshold (m)")?;
-        finite("transient", self.transient)?;
-        if !(self.transient >= 0.0 && self.transient < base.sim.t_end) {
-            return Err(ConfigError::new(
+        positive(
+            Field::key("threshold"),
+            self.threshold,
+            "the success threshold (m)",
+        )?;
+        finite(Field::key("transient"), self.transient)?;
+        if !(self.transient >= 0.0 && self.transient < t_end) {
+            return Err(ConfigError::at(
                 "transient",
-                format!(
-                    "must lie in [0, t_end = {}), got {}",
-                    base.sim.t_end, self.transient
-                ),
+                format!("must lie in [0, t_end = {t_end}), got {}", self.transient),
             ));
         }
-        let mut plant = base.plant.clone();
+        let mut plant = dyn_clone::clone_box(plant);
         for (name, spread) in &self.parameters {
             let field = format!("parameters.{name}");
             spread.validate_factor(&field)?;
-            plant
-                .scale_actual(name, 1.0)
-                .map_err(|e| e.within("parameters"))?;
+            match plant.uncertain() {
+                Some(u) => u.scale(name, 1.0).map_err(|e| e.within("parameters"))?,
+                None => return Err(crate::plant::unknown_parameter(name, &[]).within("parameters")),
+            }
         }
         self.initial.x.validate("initial.x")?;
         self.initial.y.validate("initial.y")?;
@@ -286,70 +329,59 @@ impl MonteCarlo {
         let d = &self.disturbance;
         d.amplitude.validate("disturbance.amplitude")?;
         if d.amplitude.practical_min() < 0.0 {
-            return Err(ConfigError::new(
+            return Err(ConfigError::at(
                 "disturbance.amplitude",
                 "an amplitude factor must stay >= 0",
             ));
         }
         d.frequency.validate("disturbance.frequency")?;
         d.onset.validate("disturbance.onset")?;
-        let varies = *d != DisturbanceSpread::default();
-        if varies {
-            let unit = Variation {
-                amplitude: 1.0,
-                frequency: 1.0,
-                onset_shift: 0.0,
-            };
-            for (i, dist) in base.disturbances.iter().enumerate() {
-                dist.clone()
-                    .vary(&unit)
-                    .map_err(|e| e.within(&format!("disturbances[{i}]")))?;
+        if self.varies_disturbances() {
+            for (i, dist) in disturbances.iter().enumerate() {
+                if dyn_clone::clone_box(&**dist).variable().is_none() {
+                    return Err(ConfigError::at(
+                        "disturbance",
+                        format!(
+                            "disturbances[{i}] cannot be varied by a Monte Carlo study;                              remove [montecarlo.disturbance] or that disturbance"
+                        ),
+                    ));
+                }
             }
         }
         Ok(())
     }
 
-    /// The scenario of run `run`: `base` with one draw applied, validated. The same
-    /// `(seed, run)` always gives the same draw.
-    pub fn draw(&self, base: &Scenario, run: u64) -> Result<Draw, ConfigError> {
+    /// Whether the study varies the disturbances at all.
+    pub fn varies_disturbances(&self) -> bool {
+        self.disturbance != DisturbanceSpread::default()
+    }
+
+    /// The values of run `run`, drawn from ChaCha8 seeded with [`MonteCarlo::seed`] on stream
+    /// `run`: the same `(seed, run)` always gives the same values.
+    pub fn sample(&self, run: u64) -> Drawn {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         rng.set_stream(run);
-        let mut s = base.clone();
-        s.montecarlo = None;
-        s.name = format!("{}#{run}", base.name);
-        let mut values = Vec::with_capacity(self.parameters.len() + 6);
-        for (name, spread) in &self.parameters {
-            let f = spread.sample(&mut rng);
-            s.plant.scale_actual(name, f)?;
-            values.push(f);
-        }
-        let (dx, dy, dphi) = (
+        let factors = self
+            .parameters
+            .iter()
+            .map(|(name, spread)| (name.clone(), spread.sample(&mut rng)))
+            .collect();
+        let initial = [
             self.initial.x.sample(&mut rng),
             self.initial.y.sample(&mut rng),
             self.initial.phi.sample(&mut rng),
-        );
-        s.initial.x += dx;
-        s.initial.y += dy;
-        s.initial.phi += dphi;
+        ];
         let d = &self.disturbance;
-        let v = Variation {
+        let variation = Variation {
             amplitude: d.amplitude.sample(&mut rng),
             frequency: d.frequency.sample(&mut rng),
             onset_shift: d.onset.sample(&mut rng),
         };
-        if *d != DisturbanceSpread::default() {
-            for dist in &mut s.disturbances {
-                dist.vary(&v)?;
-            }
+        Drawn {
+            factors,
+            initial,
+            variation,
+            sensor_seed: rng.random(),
         }
-        values.extend([dx, dy, dphi, v.amplitude, v.frequency, v.onset_shift]);
-        // Each run's sensor noise is its own, drawn from the run's stream.
-        s.sim.sensor.seed = rng.random();
-        s.validate()
-            .map_err(|e| ConfigError::new(e.field, format!("{} (in run {run})", e.message)))?;
-        Ok(Draw {
-            scenario: s,
-            values,
-        })
     }
 }

@@ -2,11 +2,11 @@
 
 use crate::disturbance::{Level, Perturbation};
 use crate::error::ConfigError;
-use crate::types::{Pose, Vec2};
 use dyn_clone::DynClone;
-use nalgebra::Matrix2;
 use serde::{Deserialize, Serialize};
 use std::fmt::Debug;
+pub use wmr_controllers::{InputKind, NominalModel};
+use wmr_controllers::{Pose, Vec2};
 
 /// The state of a wheeled robot: pose `q` (eq 2) and body velocity `nu = (v, w)` (eq 1).
 /// Also used for its time derivative `(x', y', phi', v', w')`.
@@ -44,48 +44,6 @@ impl PlantState {
     }
 }
 
-/// What the plant's input `u` means.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum InputKind {
-    /// Wheel torques `tau = (tau_r, tau_l)` (N m): the dynamic model, eq 10.
-    Torque,
-    /// Body velocity `(v, w)`, applied exactly (kinematic model, eq 1).
-    Velocity,
-}
-
-impl InputKind {
-    /// Trace column names of the input.
-    pub fn columns(self) -> [&'static str; 2] {
-        match self {
-            InputKind::Torque => ["tau_r", "tau_l"],
-            InputKind::Velocity => ["u_v", "u_w"],
-        }
-    }
-}
-
-/// The controller's model of a torque-driven plant: `nu' = E0 tau` (eqs 10, 11) built from the
-/// NOMINAL parameters, and its inverse, which the dynamic laws of eqs 17-25 use.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct NominalModel {
-    /// `E0`.
-    pub e: Matrix2<f64>,
-    /// `E0^-1`.
-    pub e_inv: Matrix2<f64>,
-    /// Nominal wheel radius `r` (m) and half-track `b` (m), which map the body velocity to
-    /// wheel speeds `omega_{r,l} = (v +- b w) / r` (for speed-dependent motor limits).
-    pub wheel_radius: f64,
-    pub half_track: f64,
-}
-
-impl NominalModel {
-    /// Wheel angular speeds `(omega_r, omega_l)` (rad/s) at body velocity `nu`.
-    #[inline]
-    pub fn wheel_speeds(&self, nu: &Vec2) -> Vec2 {
-        let (r, b) = (self.wheel_radius, self.half_track);
-        Vec2::new((nu[0] + b * nu[1]) / r, (nu[0] - b * nu[1]) / r)
-    }
-}
-
 /// A continuous-time plant `x' = f(t, x, u, d)` with the state [`PlantState`]. Only
 /// [`Plant::derivative`] is required.
 ///
@@ -110,45 +68,51 @@ pub trait Plant: DynClone + Debug + Send + Sync {
         None
     }
 
-    /// Whether a disturbance of this level acts on the plant.
-    fn accepts(&self, level: Level) -> bool {
-        let _ = level;
-        true
-    }
-
-    /// Names of the actual (true) parameters that [`Plant::scale_actual`] can vary, for
-    /// Monte Carlo studies; none unless the plant says otherwise.
-    fn uncertain_parameters(&self) -> &'static [&'static str] {
-        &[]
-    }
-
-    /// Multiplies the actual parameter `name` by `factor` (the controller's nominal model is
-    /// left alone). The default refuses every name.
-    fn scale_actual(&mut self, name: &str, factor: f64) -> Result<(), ConfigError> {
-        let _ = factor;
-        Err(unknown_parameter(name, self.uncertain_parameters()))
+    /// Where exogenous signals enter this plant's equations: the disturbance levels its
+    /// `derivative` uses (both, unless the plant says otherwise). A scenario that puts a
+    /// disturbance elsewhere is refused rather than silently ignored.
+    fn disturbance_levels(&self) -> &'static [Level] {
+        &[Level::Acceleration, Level::Torque]
     }
 
     /// Checks every parameter; the error names the field.
     fn validate(&self) -> Result<(), ConfigError> {
         Ok(())
     }
+
+    /// Opt-in capability for uncertainty studies: the plant's actual parameters that a Monte
+    /// Carlo study may scale. `None` (the default) for a plant that has none; a plant author
+    /// who does not care about Monte Carlo ignores it.
+    fn uncertain(&mut self) -> Option<&mut dyn UncertainParameters> {
+        None
+    }
 }
 
-/// The error of [`Plant::scale_actual`] for a name the plant does not know.
+dyn_clone::clone_trait_object!(Plant);
+
+/// A plant's actual (true) parameters that an uncertainty study may scale by a factor,
+/// leaving the controller's nominal model alone. See [`Plant::uncertain`].
+pub trait UncertainParameters {
+    /// The names a study may scale (`mass`, `inertia`, ... for the differential drive).
+    fn names(&self) -> &'static [&'static str];
+
+    /// Multiplies the actual parameter `name` by `factor`; refuses an unknown name, listing
+    /// the known ones.
+    fn scale(&mut self, name: &str, factor: f64) -> Result<(), ConfigError>;
+}
+
+/// The error of [`UncertainParameters::scale`] for a name the plant does not know.
 pub fn unknown_parameter(name: &str, known: &[&str]) -> ConfigError {
     let known = if known.is_empty() {
         "this plant has no uncertain parameters".to_string()
     } else {
         format!("known: {}", known.join(", "))
     };
-    ConfigError::new(
+    ConfigError::at(
         name,
         format!("not an uncertain parameter of the plant ({known})"),
     )
 }
-
-dyn_clone::clone_trait_object!(Plant);
 
 /// The disturbances at the three distinct RK4 stage times of one step: `t`, `t + h/2`, `t + h`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -208,7 +172,7 @@ impl Initial {
     pub fn validate(&self) -> Result<(), ConfigError> {
         match self.state().first_non_finite() {
             None => Ok(()),
-            Some((name, v)) => Err(ConfigError::new(
+            Some((name, v)) => Err(ConfigError::at(
                 name,
                 format!("must be a finite number, got {v}"),
             )),

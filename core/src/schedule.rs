@@ -1,6 +1,6 @@
 //! Time schedules of a plant's actual parameters: constant, a step at a time, or a ramp.
 
-use crate::error::{finite, ConfigError};
+use crate::error::{finite, ConfigError, Field};
 use serde::de::{self, Deserializer, MapAccess, Visitor};
 use serde::{Deserialize, Serialize, Serializer};
 use std::fmt;
@@ -92,15 +92,20 @@ impl Schedule {
     }
 
     /// Checks that every number is finite, the times are ordered, and (through the caller's
-    /// check on [`Schedule::min`]) the values are physical.
-    pub fn validate(&self, field: &str) -> Result<(), ConfigError> {
-        let f = |name: &str, v: f64| finite(&format!("{field}.{name}"), v).map(|_| ());
+    /// check on [`Schedule::min`]) the values are physical. Errors name the schedule's own
+    /// keys (`end`), or none for a constant: the caller places them `within` its field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let f = |name: &'static str, v: f64| finite(Field::key(name), v).map(|_| ());
         match *self {
-            Schedule::Constant(v) => finite(field, v).map(|_| ()),
+            Schedule::Constant(v) if !v.is_finite() => Err(ConfigError::whole(format!(
+                "must be a finite number, got {v}"
+            ))),
+            Schedule::Constant(_) => Ok(()),
             Schedule::Step { before, after, at } => {
                 f("before", before)?;
                 f("after", after)?;
-                f("at", at)
+                f("at", at)?;
+                Ok(())
             }
             Schedule::Ramp {
                 from,
@@ -115,8 +120,8 @@ impl Schedule {
                 if end > start {
                     Ok(())
                 } else {
-                    Err(ConfigError::new(
-                        format!("{field}.end"),
+                    Err(ConfigError::at(
+                        "end",
                         format!(
                             "a ramp must end after it starts, got start = {start}, end = {end}"
                         ),
@@ -266,9 +271,6 @@ mod tests {
             start: 3.0,
             end: 3.0,
         };
-        assert_eq!(
-            r.validate("plant.actual.mass").unwrap_err().field,
-            "plant.actual.mass.end"
-        );
+        assert_eq!(r.validate().unwrap_err().within("mass").field(), "mass.end");
     }
 }

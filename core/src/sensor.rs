@@ -11,11 +11,11 @@
 
 use crate::error::{non_negative_each, ConfigError};
 use crate::plant::PlantState;
-use crate::types::{Pose, Vec2};
 use rand::rngs::ChaCha8Rng;
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
+use wmr_controllers::{Pose, Vec2};
 
 /// The longest measurement delay, in control samples.
 pub const MAX_DELAY: u32 = 64;
@@ -60,7 +60,7 @@ impl Sensor {
             "a noise standard deviation",
         )?;
         if self.delay > MAX_DELAY {
-            return Err(ConfigError::new(
+            return Err(ConfigError::at(
                 "delay",
                 format!("at most {MAX_DELAY} samples, got {}", self.delay),
             ));

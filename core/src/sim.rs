@@ -1,20 +1,21 @@
-//! The sampled-control simulator of MODEL.md and the observers it feeds.
+//! The sampled-control simulator and the observers it feeds.
 //!
-//! At each sample `t_k = k h` (`h = control_every * dt`, `k = 0..N`) the controller reads the
-//! state, the kinematic law computes `nu_c, nu_c'`, the dynamic law computes `u_k` and advances
-//! its own state by forward Euler; observers see the sample; then `u_k` is held while the plant
-//! takes `control_every` classic RK4 steps of `dt`, with disturbances evaluated at every stage.
+//! At each sample `t_k = k h` (`h = control_every * dt`, `k = 0..N`) the controllers read the
+//! (measured) state: the kinematic controller computes `nu_c, nu_c'`, the dynamic controller
+//! computes `u_k` and advances its own state by forward Euler; observers see the sample; then
+//! `u_k` is held while the plant takes `control_every` classic RK4 steps of `dt`, with
+//! disturbances evaluated at every stage (docs/model.md, "Sampled control").
 
-use crate::disturbance::Disturbance;
-use crate::disturbance::Perturbation;
-use crate::dynamic::{DynamicInput, DynamicLaw, Setup};
-use crate::error::{positive, ConfigError, SimError};
-use crate::kinematic::{KinematicInput, KinematicLaw, VelocityCommand};
-use crate::plant::{rk4_step, InputKind, Plant, PlantState, StagePerturbations};
-use crate::reference::{RefSample, Reference};
+use crate::disturbance::{Disturbance, Perturbation};
+use crate::error::{positive, ConfigError, Field, SimError};
+use crate::plant::{rk4_step, Plant, PlantState, StagePerturbations};
+use crate::reference::Reference;
 use crate::sensor::{Sensor, SensorState};
-use crate::types::{Channels, PoseError, Vec2, MAX_CHANNELS};
 use serde::{Deserialize, Serialize};
+use wmr_controllers::{
+    DynamicController, DynamicInput, InputKind, KinematicController, KinematicInput, PoseError,
+    RefSample, Setup, Vec2, VelocityCommand, MAX_CHANNELS,
+};
 
 /// Time stepping and stop conditions of a run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -59,16 +60,16 @@ impl SimSettings {
 
     /// Checks the settings; the error names the field.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        positive("t_end", self.t_end, "the final time")?;
-        positive("dt", self.dt, "the integration step")?;
+        positive(Field::key("t_end"), self.t_end, "the final time")?;
+        positive(Field::key("dt"), self.dt, "the integration step")?;
         positive(
-            "max_position_error",
+            Field::key("max_position_error"),
             self.max_position_error,
             "the divergence bound",
         )?;
         self.sensor.validate().map_err(|e| e.within("sensor"))?;
         if self.control_every == 0 {
-            return Err(ConfigError::new(
+            return Err(ConfigError::at(
                 "control_every",
                 "must be a whole number >= 1",
             ));
@@ -76,7 +77,7 @@ impl SimSettings {
         let h = self.control_period();
         let n = self.t_end / h;
         if (n - n.round()).abs() > 1e-6 * n.max(1.0) {
-            return Err(ConfigError::new(
+            return Err(ConfigError::at(
                 "t_end",
                 format!(
                     "t_end = {} is not a whole number of control periods ({h} s); \
@@ -86,7 +87,7 @@ impl SimSettings {
             ));
         }
         if n.round() as u64 + 1 > MAX_SAMPLES {
-            return Err(ConfigError::new(
+            return Err(ConfigError::at(
                 "t_end",
                 format!(
                     "t_end / (control_every * dt) gives {} samples, more than the {MAX_SAMPLES} a \
@@ -108,9 +109,12 @@ pub struct RunInfo {
     pub control_period: f64,
     /// What the plant input means (names its trace columns).
     pub input: InputKind,
-    /// Diagnostic channel names: the dynamic law's, then the kinematic law's.
+    /// Diagnostic channel names: the dynamic controller's, then the kinematic controller's.
     pub channels: Vec<&'static str>,
 }
+
+/// Diagnostic channels of both controllers at one sample.
+pub type SampleChannels = [f64; 2 * MAX_CHANNELS];
 
 /// Everything known at one sample `t_k`.
 #[derive(Clone, Copy, Debug)]
@@ -125,14 +129,14 @@ pub struct Sample {
     /// The input `u_k` held over `[t_k, t_k + h)`.
     pub u: Vec2,
     /// Diagnostic channels, as named by [`RunInfo::channels`]; `n_channels` are meaningful.
-    pub channels: Channels,
+    pub channels: SampleChannels,
     pub n_channels: usize,
 }
 
 /// Sees every sample of a run, like an argmin observer. Only [`Observer::observe`] is
 /// required; `observe` is on the hot path and must not allocate (allocate in `start`).
 pub trait Observer {
-    /// Called once before the first sample.
+    /// Called once before the first sample is observed.
     fn start(&mut self, info: &RunInfo) {
         let _ = info;
     }
@@ -170,9 +174,48 @@ pub enum RunError {
     Diverged(#[from] SimError),
 }
 
-/// One closed loop: a plant, a reference, a kinematic and a dynamic law, and disturbances.
-/// Generic so that concrete types run without dynamic dispatch, and `dyn` plug-ins loaded from
-/// a scenario file run through the same code.
+/// What a law's controller is built for in this loop: the control period, the plant's input
+/// kind and its nominal model.
+pub fn setup<P: Plant + ?Sized>(plant: &P, settings: &SimSettings) -> Setup {
+    Setup {
+        control_period: settings.control_period(),
+        input: plant.input_kind(),
+        nominal: plant.nominal_model(),
+    }
+}
+
+/// Checks the parts of a loop other than its controllers (which their laws check when they
+/// build them): settings, plant, reference and disturbances, each error within its section.
+pub fn check<P: Plant + ?Sized, R: Reference + ?Sized>(
+    settings: &SimSettings,
+    plant: &P,
+    reference: &R,
+    disturbances: &[Box<dyn Disturbance>],
+) -> Result<(), ConfigError> {
+    settings.validate().map_err(|e| e.within("sim"))?;
+    plant.validate().map_err(|e| e.within("plant"))?;
+    reference.validate().map_err(|e| e.within("reference"))?;
+    let levels = plant.disturbance_levels();
+    for (i, d) in disturbances.iter().enumerate() {
+        let section = format!("disturbances[{i}]");
+        d.validate().map_err(|e| e.within(&section))?;
+        if !levels.contains(&d.level()) {
+            return Err(ConfigError::at(
+                "level",
+                format!(
+                    "this plant takes no disturbance at level `{}`; remove it or use a plant that does",
+                    d.level().name()
+                ),
+            )
+            .within(&section));
+        }
+    }
+    Ok(())
+}
+
+/// One closed loop: a plant, a reference, a running kinematic and dynamic controller, and
+/// disturbances. Generic so that concrete types run without dynamic dispatch, and the boxed
+/// controllers that scenario files build run through the same code.
 pub struct Simulator<'a, P: ?Sized, R: ?Sized, K: ?Sized, D: ?Sized> {
     pub plant: &'a P,
     pub reference: &'a R,
@@ -185,84 +228,31 @@ impl<P, R, K, D> Simulator<'_, P, R, K, D>
 where
     P: Plant + ?Sized,
     R: Reference + ?Sized,
-    K: KinematicLaw + ?Sized,
-    D: DynamicLaw + ?Sized,
+    K: KinematicController + ?Sized,
+    D: DynamicController + ?Sized,
 {
-    /// Validates every part, prepares the laws (resetting their state) and returns what the
-    /// observers will be told. [`Simulator::run`] calls it; call it alone to check a setup.
-    pub fn prepare(&mut self, settings: &SimSettings) -> Result<RunInfo, ConfigError> {
-        settings.validate().map_err(|e| e.within("sim"))?;
-        self.plant.validate().map_err(|e| e.within("plant"))?;
-        self.reference
-            .validate()
-            .map_err(|e| e.within("reference"))?;
-        self.kinematic
-            .validate()
-            .map_err(|e| e.within("kinematic"))?;
-        self.dynamic.validate().map_err(|e| e.within("dynamic"))?;
-        for (i, d) in self.disturbances.iter().enumerate() {
-            let section = format!("disturbances[{i}]");
-            d.validate().map_err(|e| e.within(&section))?;
-            if !self.plant.accepts(d.level()) {
-                return Err(ConfigError::new(
-                    format!("{section}.level"),
-                    format!("this plant takes no disturbance at level `{}`; remove it or use a plant that does", d.level().name()),
-                ));
-            }
-        }
-        let h = settings.control_period();
-        let setup = Setup {
-            control_period: h,
-            input: self.plant.input_kind(),
-            nominal: self.plant.nominal_model(),
-        };
-        self.kinematic
-            .prepare(h)
-            .map_err(|e| e.within("kinematic"))?;
-        self.dynamic
-            .prepare(&setup)
-            .map_err(|e| e.within("dynamic"))?;
-        let channels: Vec<&'static str> = self
-            .dynamic
-            .channels()
-            .iter()
-            .chain(self.kinematic.channels())
-            .copied()
-            .collect();
-        if channels.len() > MAX_CHANNELS {
-            return Err(ConfigError::new(
-                "",
-                format!(
-                    "the laws report {} diagnostic channels, more than {MAX_CHANNELS}",
-                    channels.len()
-                ),
-            ));
-        }
-        Ok(RunInfo {
-            samples: settings.periods() as usize + 1,
-            control_period: h,
-            input: setup.input,
-            channels,
-        })
-    }
-
-    /// Runs from `initial` to `t_end`, feeding `observer` every sample. Stops early with
-    /// [`RunError::Diverged`] on a non-finite quantity or a position error beyond
-    /// `settings.max_position_error`; the observer keeps every sample up to there (the
-    /// offending sample included when it was observable).
+    /// Runs from `initial` to `t_end`, feeding `observer` every sample. The controllers must
+    /// have been built for [`setup`] of this plant and settings, and be in the state the run
+    /// starts from. Stops early with [`RunError::Diverged`] on a non-finite quantity or a
+    /// position error beyond `settings.max_position_error`; the observer keeps every sample up
+    /// to there (the offending sample included when it was observable).
     pub fn run<O: Observer + ?Sized>(
         &mut self,
         settings: &SimSettings,
         initial: &PlantState,
         observer: &mut O,
     ) -> Result<RunInfo, RunError> {
-        let info = self.prepare(settings)?;
-        observer.start(&info);
+        check(settings, self.plant, self.reference, self.disturbances)?;
         let n = settings.periods();
         let m = settings.control_every as u64;
         let (dt, bound) = (settings.dt, settings.max_position_error);
-        let n_dyn = self.dynamic.channels().len();
-        let n_channels = info.channels.len();
+        let mut info = RunInfo {
+            samples: n as usize + 1,
+            control_period: settings.control_period(),
+            input: self.plant.input_kind(),
+            channels: Vec::new(),
+        };
+        let (mut n_dyn, mut n_kin) = (0, 0);
         let mut x = *initial;
         // The disturbance at the end of one RK4 step is the one at the start of the next.
         let mut d_start = Perturbation::at(self.disturbances, 0.0);
@@ -270,7 +260,7 @@ where
         for k in 0..=n {
             let t = (k * m) as f64 * dt;
             let reference = self.reference.sample(t);
-            // The laws see the measurement; the observers, the true state and error.
+            // The controllers see the measurement; the observers, the true state and error.
             let seen = sensor.measure(&x);
             let error = PoseError::between(&reference.pose, &x.pose);
             let kin = self.kinematic.command(&KinematicInput {
@@ -289,8 +279,35 @@ where
                 nu: seen.nu,
                 command: kin.command,
             });
-            let mut channels = out.channels;
-            channels[n_dyn..n_channels].copy_from_slice(&kin.channels[..n_channels - n_dyn]);
+            let (dyn_ch, kin_ch) = (out.channels.values(), kin.channels.values());
+            if k == 0 {
+                // The channels come with the first outputs; observers start with their names.
+                (n_dyn, n_kin) = (dyn_ch.len(), kin_ch.len());
+                info.channels = out
+                    .channels
+                    .names()
+                    .iter()
+                    .chain(kin.channels.names())
+                    .copied()
+                    .collect();
+                observer.start(&info);
+            } else if dyn_ch.len() != n_dyn || kin_ch.len() != n_kin {
+                let (side, expected, got) = if dyn_ch.len() != n_dyn {
+                    ("dynamic", n_dyn, dyn_ch.len())
+                } else {
+                    ("kinematic", n_kin, kin_ch.len())
+                };
+                return Err(SimError::Channels {
+                    t,
+                    side,
+                    expected,
+                    got,
+                }
+                .into());
+            }
+            let mut channels = [0.0; 2 * MAX_CHANNELS];
+            channels[..n_dyn].copy_from_slice(dyn_ch);
+            channels[n_dyn..n_dyn + n_kin].copy_from_slice(kin_ch);
             observer.observe(&Sample {
                 k,
                 t,
@@ -300,7 +317,7 @@ where
                 command: kin.command,
                 u: out.u,
                 channels,
-                n_channels,
+                n_channels: n_dyn + n_kin,
             });
             check_output(t, &kin.command, &out.u)?;
             let e = error.position();

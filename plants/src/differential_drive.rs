@@ -1,8 +1,9 @@
-use nalgebra::Matrix2;
 use serde::{Deserialize, Serialize};
-use wmr_core::error::{positive, ConfigError};
+use wmr_core::error::{positive, ConfigError, Field};
 use wmr_core::plant::unknown_parameter;
-use wmr_core::{NominalModel, Perturbation, Plant, PlantState, Pose, Schedule, Vec2};
+use wmr_core::{
+    NominalModel, Perturbation, Plant, PlantState, Pose, Schedule, UncertainParameters, Vec2,
+};
 
 /// The controller's model of the robot: constant nominal parameters, from which `E0` (eq 11)
 /// and `E0^-1` (eq 17) are built.
@@ -28,29 +29,31 @@ impl NominalParameters {
         half_track: 0.15,
     };
 
-    /// `E = (1/r) [[1/m, 1/m], [b/I, -b/I]]` (eq 11).
-    pub fn input_matrix(&self) -> Matrix2<f64> {
-        input_matrix(self.mass, self.inertia, self.wheel_radius, self.half_track)
-    }
-
-    /// `E^-1 = (r / 2b) [[b m, I], [b m, -I]]` (eq 17), in closed form.
-    pub fn input_matrix_inverse(&self) -> Matrix2<f64> {
-        let (m, i, r, b) = (self.mass, self.inertia, self.wheel_radius, self.half_track);
-        let k = r / (2.0 * b);
-        Matrix2::new(k * b * m, k * i, k * b * m, -k * i)
+    /// The controller's model `E0`, `E0^-1` (eqs 11, 17) built from these parameters.
+    pub fn model(&self) -> NominalModel {
+        NominalModel::differential_drive(
+            self.mass,
+            self.inertia,
+            self.wheel_radius,
+            self.half_track,
+        )
     }
 
     fn validate(&self) -> Result<(), ConfigError> {
-        positive("mass", self.mass, "the mass")?;
-        positive("inertia", self.inertia, "the moment of inertia")?;
-        positive("wheel_radius", self.wheel_radius, "the wheel radius")?;
-        positive("half_track", self.half_track, "the half wheel separation b")?;
+        positive(Field::key("mass"), self.mass, "the mass")?;
+        positive(Field::key("inertia"), self.inertia, "the moment of inertia")?;
+        positive(
+            Field::key("wheel_radius"),
+            self.wheel_radius,
+            "the wheel radius",
+        )?;
+        positive(
+            Field::key("half_track"),
+            self.half_track,
+            "the half wheel separation b",
+        )?;
         Ok(())
     }
-}
-
-fn input_matrix(m: f64, i: f64, r: f64, b: f64) -> Matrix2<f64> {
-    Matrix2::new(1.0 / (r * m), 1.0 / (r * m), b / (r * i), -b / (r * i))
 }
 
 /// The robot's true parameters, each a [`Schedule`] (constant, step or ramp in time).
@@ -75,21 +78,29 @@ impl ActualParameters {
 
     fn validate(&self) -> Result<(), ConfigError> {
         for (name, s, what) in [
-            ("mass", &self.mass, "the mass"),
-            ("inertia", &self.inertia, "the moment of inertia"),
-            ("wheel_radius", &self.wheel_radius, "the wheel radius"),
+            (
+                "mass",
+                &self.mass,
+                "the mass (its smallest scheduled value)",
+            ),
+            (
+                "inertia",
+                &self.inertia,
+                "the moment of inertia (its smallest scheduled value)",
+            ),
+            (
+                "wheel_radius",
+                &self.wheel_radius,
+                "the wheel radius (its smallest scheduled value)",
+            ),
             (
                 "half_track",
                 &self.half_track,
-                "the half wheel separation b",
+                "the half wheel separation b (its smallest scheduled value)",
             ),
         ] {
-            s.validate(name)?;
-            positive(
-                name,
-                s.min(),
-                &format!("{what} (its smallest scheduled value)"),
-            )?;
+            s.validate().map_err(|e| e.within(name))?;
+            positive(Field::key(name), s.min(), what)?;
         }
         Ok(())
     }
@@ -174,44 +185,54 @@ impl Plant for DifferentialDrive {
     }
 
     fn nominal_model(&self) -> Option<NominalModel> {
-        Some(NominalModel {
-            e: self.nominal.input_matrix(),
-            e_inv: self.nominal.input_matrix_inverse(),
-            wheel_radius: self.nominal.wheel_radius,
-            half_track: self.nominal.half_track,
-        })
-    }
-
-    fn uncertain_parameters(&self) -> &'static [&'static str] {
-        &["mass", "inertia", "wheel_radius", "half_track"]
-    }
-
-    fn scale_actual(&mut self, name: &str, factor: f64) -> Result<(), ConfigError> {
-        let a = &mut self.actual;
-        let s = match name {
-            "mass" => &mut a.mass,
-            "inertia" => &mut a.inertia,
-            "wheel_radius" => &mut a.wheel_radius,
-            "half_track" => &mut a.half_track,
-            _ => return Err(unknown_parameter(name, self.uncertain_parameters())),
-        };
-        *s = s.scaled(factor);
-        Ok(())
+        Some(self.nominal.model())
     }
 
     fn validate(&self) -> Result<(), ConfigError> {
         self.nominal.validate().map_err(|e| e.within("nominal"))?;
         if let Some(l) = self.torque_limit {
-            positive("torque_limit", l, "the actuator torque limit (N m)")?;
+            positive(
+                Field::key("torque_limit"),
+                l,
+                "the actuator torque limit (N m)",
+            )?;
         }
         self.actual.validate().map_err(|e| e.within("actual"))
     }
+
+    fn uncertain(&mut self) -> Option<&mut dyn UncertainParameters> {
+        Some(&mut self.actual)
+    }
 }
+
+impl UncertainParameters for ActualParameters {
+    fn names(&self) -> &'static [&'static str] {
+        &["mass", "inertia", "wheel_radius", "half_track"]
+    }
+
+    /// Every value of the parameter's schedule times `factor` (its times unchanged).
+    fn scale(&mut self, name: &str, factor: f64) -> Result<(), ConfigError> {
+        let s = match name {
+            "mass" => &mut self.mass,
+            "inertia" => &mut self.inertia,
+            "wheel_radius" => &mut self.wheel_radius,
+            "half_track" => &mut self.half_track,
+            _ => return Err(unknown_parameter(name, self.names())),
+        };
+        *s = s.scaled(factor);
+        Ok(())
+    }
+}
+
+wmr_core::register_plugin!(Plant,
+    "differential-drive robot nu' = E(t) (tau + tau_d) + delta (eqs 1, 10, 11, 19), nominal and scheduled actual parameters",
+    "differential_drive" => DifferentialDrive::default());
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+    use wmr_core::Mat2;
 
     #[test]
     fn inverse_times_matrix_is_identity() {
@@ -224,10 +245,10 @@ mod tests {
                 half_track: 0.31,
             },
         ] {
-            let prod = p.input_matrix_inverse() * p.input_matrix();
-            assert_relative_eq!(prod, Matrix2::identity(), epsilon = 1e-12);
-            let inv = p.input_matrix().try_inverse().unwrap();
-            assert_relative_eq!(inv, p.input_matrix_inverse(), epsilon = 1e-9);
+            let m = p.model();
+            assert_relative_eq!(m.e_inv * m.e, Mat2::identity(), epsilon = 1e-12);
+            let inv = m.e.try_inverse().unwrap();
+            assert_relative_eq!(inv, m.e_inv, epsilon = 1e-9);
         }
     }
 
@@ -286,7 +307,7 @@ mod tests {
         assert_relative_eq!(f.nu[0], 0.04 / 0.12, epsilon = 1e-12);
         let mut bad = plant.clone();
         bad.torque_limit = Some(0.0);
-        assert_eq!(bad.validate().unwrap_err().field, "torque_limit");
+        assert_eq!(bad.validate().unwrap_err().field(), "torque_limit");
     }
 
     #[test]
@@ -294,8 +315,8 @@ mod tests {
         let mut p = DifferentialDrive::default();
         p.nominal.mass = -4.0;
         let e = p.validate().unwrap_err();
-        assert_eq!(e.field, "nominal.mass");
-        assert!(e.message.contains("must be > 0"), "{e}");
+        assert_eq!(e.field(), "nominal.mass");
+        assert!(e.message().contains("must be > 0"), "{e}");
         let mut p = DifferentialDrive::default();
         p.actual.inertia = Schedule::Ramp {
             from: 3.0,
@@ -303,6 +324,6 @@ mod tests {
             start: 1.0,
             end: 2.0,
         };
-        assert_eq!(p.validate().unwrap_err().field, "actual.inertia");
+        assert_eq!(p.validate().unwrap_err().field(), "actual.inertia");
     }
 }

@@ -27,7 +27,11 @@ impl Plant for Unicycle {
         x.nu = *u;
     }
 
-    fn accepts(&self, _level: Level) -> bool {
-        false
+    fn disturbance_levels(&self) -> &'static [Level] {
+        &[]
     }
 }
+
+wmr_core::register_plugin!(Plant,
+    "kinematic unicycle q' = S(q) u (eq 1): the velocity input is applied exactly",
+    "unicycle" => Unicycle {});

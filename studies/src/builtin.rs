@@ -1,8 +1,8 @@
 //! The built-in scenarios: the paper's experiments, exactly as MODEL.md pins them.
 
-use wmr_controllers::{Asmdc, Backstepping, Smdc, Switching};
 use wmr_core::reference::Sinusoid;
 use wmr_core::{DynamicLaw, Harmonic, Initial, Scenario, Sensor, SimSettings, Window};
+use wmr_laws::{Asmdc, Backstepping, Law, Smdc};
 use wmr_plants::DifferentialDrive;
 
 /// Names of the built-in scenarios, in the order `wmr list` shows them.
@@ -35,7 +35,7 @@ pub fn paper(name: &str, description: &str, dynamic: Box<dyn DynamicLaw>) -> Sce
         initial: Initial::default(),
         plant: Box::new(DifferentialDrive::default()),
         reference: Box::new(Sinusoid::default()),
-        kinematic: Box::new(Backstepping::default()),
+        kinematic: Box::new(Law(Backstepping::PAPER)),
         dynamic,
         disturbances: vec![Box::new(Harmonic::default())],
         windows: paper_windows(),
@@ -49,17 +49,17 @@ pub fn builtin(name: &str) -> Option<Scenario> {
         "paper-smdc" => paper(
             name,
             "Koubaa et al. 2015, Fig. 3: backstepping + SMDC with sgn (eq 22), K = diag(2, 2), beta = 5",
-            Box::new(Smdc::default()),
+            Box::new(Law(Smdc::PAPER)),
         ),
         "paper-smdc-atan" => paper(
             name,
             "Koubaa et al. 2015, eq 23: backstepping + SMDC with the atan boundary layer, K = diag(2, 2), eps = 0.05",
-            Box::new(Smdc::new(5.0, [2.0, 2.0], Switching::Atan { eps: [0.05, 0.05] })),
+            Box::new(Law(Smdc::PAPER_ATAN)),
         ),
         "paper-asmdc" => paper(
             name,
             "Koubaa et al. 2015, Fig. 4: backstepping + ASMDC (eqs 24-25), eps = 0.05, rho = 50, gamma(0) = 0",
-            Box::new(Asmdc::default()),
+            Box::new(Law(Asmdc::PAPER)),
         ),
         _ => return None,
     })

@@ -2,6 +2,7 @@
 //! plug-in list.
 
 use crate::builtin;
+use crate::error::StudyError;
 use crate::output::Outcome;
 use std::fmt::Write;
 use std::path::Path;
@@ -9,23 +10,23 @@ use wmr_core::catalog::{plugins, Kind};
 use wmr_core::Scenario;
 
 /// A built-in by name, or a scenario file by path; the error says which names exist.
-pub fn load(arg: &str) -> Result<Scenario, String> {
+pub fn load(arg: &str) -> Result<Scenario, StudyError> {
     if let Some(s) = builtin::builtin(arg) {
         return Ok(s);
     }
     let path = Path::new(arg);
     if path.exists() || arg.ends_with(".toml") {
-        return Scenario::from_file(path).map_err(|e| e.to_string());
+        return Ok(Scenario::from_file(path)?);
     }
     Err(unknown_builtin(arg))
 }
 
-/// The message for a name that is neither a built-in nor a file.
-pub fn unknown_builtin(name: &str) -> String {
-    format!(
-        "no built-in scenario or file `{name}`; the built-ins are {} (or give a path to a .toml file)",
-        builtin::NAMES.map(|n| format!("`{n}`")).join(", ")
-    )
+/// The error for a name that is neither a built-in nor a file.
+pub fn unknown_builtin(name: &str) -> StudyError {
+    StudyError::UnknownScenario {
+        name: name.to_string(),
+        known: builtin::NAMES.map(|n| format!("`{n}`")).join(", "),
+    }
 }
 
 /// The short summary `wmr run` prints.
@@ -74,7 +75,11 @@ pub fn list() -> String {
             last = Some(p.kind);
         }
         let _ = writeln!(out, "  type = \"{}\": {}", p.tag(), p.summary);
-        let mut table = (p.example)();
+        let mut table = (p.examples)()
+            .into_iter()
+            .next()
+            .map(|e| e.table)
+            .unwrap_or_default();
         table.remove("type");
         let params = toml::to_string(&table).unwrap_or_default();
         for line in params.lines().filter(|l| !l.trim().is_empty()) {

@@ -4,6 +4,7 @@
 //! disturbance, sample rate and metrics.
 
 use crate::builtin;
+use crate::error::StudyError;
 use crate::plot::{self, Panel, Series, PALETTE};
 use rayon::prelude::*;
 use std::fmt::Write as _;
@@ -11,13 +12,10 @@ use std::hint::black_box;
 use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
-use wmr_controllers::{
-    Asmdc, Backstepping, ComputedTorque, Inner, LtvMpc, PurePursuit, Smdc, SuperTwisting,
-    Switching, TorqueQp,
-};
+use wmr_core::catalog::{self, Kind};
 use wmr_core::{
-    DynamicInput, DynamicLaw, KinematicInput, KinematicLaw, Metrics, Observer, Sample, Scenario,
-    Sensor, Setup, Trace, Window,
+    ConfigError, DynamicInput, DynamicLaw, KinematicInput, KinematicLaw, Metrics, Observer,
+    RunError, Sample, Scenario, Sensor, Trace, Window,
 };
 use wmr_plants::{DifferentialDrive, NominalParameters};
 
@@ -92,31 +90,38 @@ pub fn cases() -> Vec<Case> {
     ]
 }
 
-/// Kinematic laws of the study.
-pub fn kinematic_laws() -> Vec<(&'static str, Box<dyn KinematicLaw>)> {
-    vec![
-        ("backstepping", Box::new(Backstepping::default())),
-        ("pure_pursuit", Box::new(PurePursuit::default())),
-        ("ltv_mpc", Box::new(LtvMpc::default())),
-    ]
+/// Every example of every plug-in of `kind` in the catalog, by example name.
+fn examples<T: serde::de::DeserializeOwned>(
+    kind: Kind,
+) -> Result<Vec<(&'static str, T)>, StudyError> {
+    let mut out = Vec::new();
+    for p in catalog::of_kind(kind) {
+        for e in (p.examples)() {
+            let law = toml::Value::Table(e.table).try_into().map_err(|err| {
+                ConfigError::whole(format!(
+                    "the catalog's example `{}` does not load: {err}",
+                    e.name
+                ))
+            })?;
+            out.push((e.name, law));
+        }
+    }
+    Ok(out)
 }
 
-/// Torque laws of the study (paper gains where the paper gives them).
-pub fn dynamic_laws() -> Vec<(&'static str, Box<dyn DynamicLaw>)> {
-    vec![
-        ("smdc", Box::new(Smdc::default())),
-        (
-            "smdc_atan",
-            Box::new(Smdc::new(5.0, [2.0; 2], Switching::Atan { eps: [0.05; 2] })),
-        ),
-        ("asmdc", Box::new(Asmdc::default())),
-        ("super_twisting", Box::new(SuperTwisting::default())),
-        ("computed_torque", Box::new(ComputedTorque::default())),
-        (
-            "torque_qp_asmdc",
-            Box::new(TorqueQp::new(Inner::Asmdc(Asmdc::default()), TAU_LIMIT)),
-        ),
-    ]
+/// The kinematic laws of the study: every example of every kinematic law in the catalog.
+pub fn kinematic_laws() -> Result<Vec<(&'static str, Box<dyn KinematicLaw>)>, StudyError> {
+    examples(Kind::KinematicLaw)
+}
+
+/// The torque laws of the study: every example of every dynamic law in the catalog that
+/// drives the paper's torque plant (paper gains where the paper gives them).
+pub fn dynamic_laws() -> Result<Vec<(&'static str, Box<dyn DynamicLaw>)>, StudyError> {
+    let setup = builtin::builtin("paper-asmdc").expect("a built-in").setup();
+    Ok(examples::<Box<dyn DynamicLaw>>(Kind::DynamicLaw)?
+        .into_iter()
+        .filter(|(_, law)| law.build(&setup).is_ok())
+        .collect())
 }
 
 /// One cell of the table.
@@ -125,7 +130,7 @@ pub struct Row {
     pub case: &'static str,
     pub kinematic: &'static str,
     pub dynamic: &'static str,
-    pub diverged: Option<String>,
+    pub diverged: Option<RunError>,
     pub rms_after: f64,
     pub max_after: f64,
     pub max_e3_after: f64,
@@ -148,29 +153,26 @@ impl Observer for Samples {
     }
 }
 
-/// Mean per-step time of the pair over the run's own samples: the laws, prepared afresh, are
-/// fed the recorded states in a tight loop (the plant and observers are not timed).
+/// Mean per-step time of the pair over the run's own samples: the controllers, built
+/// afresh, are fed the recorded states in a tight loop (the plant and observers are not
+/// timed).
 fn time_step(s: &Scenario, samples: &[Sample]) -> f64 {
-    let (mut k, mut d) = (s.kinematic.clone(), s.dynamic.clone());
-    let h = s.sim.control_period();
-    let setup = Setup {
-        control_period: h,
-        input: s.plant.input_kind(),
-        nominal: s.plant.nominal_model(),
+    let Ok(mut c) = s.controllers() else {
+        return f64::NAN;
     };
-    if k.prepare(h).is_err() || d.prepare(&setup).is_err() || samples.is_empty() {
+    if samples.is_empty() {
         return f64::NAN;
     }
     let start = Instant::now();
     for x in samples {
-        let out = k.command(&KinematicInput {
+        let out = c.kinematic.command(&KinematicInput {
             t: x.t,
             pose: x.state.pose,
             nu: x.state.nu,
             reference: &x.reference,
             error: x.error,
         });
-        black_box(d.control(&DynamicInput {
+        black_box(c.dynamic.control(&DynamicInput {
             t: x.t,
             nu: x.state.nu,
             command: out.command,
@@ -203,7 +205,7 @@ fn run_one(
         case: case.name,
         kinematic: kname,
         dynamic: dname,
-        diverged: result.err().map(|e| e.to_string()),
+        diverged: result.err(),
         rms_after: after.position.rms,
         max_after: after.position.max,
         max_e3_after: after.heading.max,
@@ -220,8 +222,8 @@ fn run_one(
 
 /// Runs every pair of the study on every case, spread over the cores; rows in (case,
 /// kinematic, dynamic) order.
-pub fn run(cases: &[Case]) -> Vec<Row> {
-    run_pairs(cases, &kinematic_laws(), &dynamic_laws())
+pub fn run(cases: &[Case]) -> Result<Vec<Row>, StudyError> {
+    Ok(run_pairs(cases, &kinematic_laws()?, &dynamic_laws()?))
 }
 
 /// Runs every pair of the given laws on every case.
@@ -307,7 +309,10 @@ pub fn write_csv<W: Write>(rows: &[Row], out: W) -> std::io::Result<()> {
             r.torque_tv.to_string(),
             r.peak_torque.to_string(),
             r.energy.to_string(),
-            r.diverged.clone().unwrap_or_default(),
+            r.diverged
+                .as_ref()
+                .map(|e| e.to_string())
+                .unwrap_or_default(),
             r.step_ns.to_string(),
         ])?;
     }
@@ -316,10 +321,12 @@ pub fn write_csv<W: Write>(rows: &[Row], out: W) -> std::io::Result<()> {
 
 /// One SVG per case and kinematic law: log10 of the position error from 5 s on, one curve
 /// per torque law. Returns the files written.
-pub fn plots(cases: &[Case], rows: &[Row], dir: &Path) -> Result<Vec<String>, String> {
+pub fn plots(cases: &[Case], rows: &[Row], dir: &Path) -> Result<Vec<String>, StudyError> {
     let mut files = Vec::new();
+    let mut kinematic: Vec<&str> = rows.iter().map(|r| r.kinematic).collect();
+    kinematic.dedup();
     for case in cases {
-        for (kname, _) in kinematic_laws() {
+        for &kname in &kinematic {
             let picked: Vec<&Row> = rows
                 .iter()
                 .filter(|r| r.case == case.name && r.kinematic == kname)

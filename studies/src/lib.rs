@@ -6,11 +6,13 @@
 pub mod builtin;
 pub mod cli;
 pub mod compare;
+pub mod error;
 pub mod montecarlo;
 pub mod output;
 
+pub use error::StudyError;
 // Link every plug-in crate, so that typetag and the catalog see their registrations.
-pub use wmr_controllers;
+pub use wmr_laws;
 pub use wmr_plants;
 pub mod paper;
 pub mod plot;

@@ -3,13 +3,14 @@
 //! results are kept in run order, so the same seed gives the same results whatever the
 //! thread count.
 
+use crate::error::StudyError;
 use crate::stats::{clopper_pearson, mean, quantile};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::io::Write;
-use wmr_core::{Metrics, MonteCarlo, Scenario, Window, WindowMetrics};
+use wmr_core::{Metrics, MonteCarlo, RunError, Scenario, SimError, Window, WindowMetrics};
 
 /// The window name of the post-transient metrics.
 pub const POST: &str = "post-transient";
@@ -21,7 +22,7 @@ pub struct RunResult {
     /// The drawn values, in [`MonteCarlo::columns`] order.
     pub values: Vec<f64>,
     /// The divergence, when the run stopped early.
-    pub diverged: Option<String>,
+    pub diverged: Option<SimError>,
     /// Metrics over `[transient, t_end]` (up to the divergence, if any).
     pub post: WindowMetrics,
     /// Metrics over the whole run.
@@ -73,16 +74,14 @@ pub fn run(
     spec: &MonteCarlo,
     threads: Option<usize>,
     progress: bool,
-) -> Result<Study, String> {
-    spec.validate(base)
-        .map_err(|e| e.within("montecarlo").to_string())?;
+) -> Result<Study, StudyError> {
+    spec.validate(base.sim.t_end, &*base.plant, &base.disturbances)
+        .map_err(|e| e.within("montecarlo"))?;
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(t) = threads {
         pool = pool.num_threads(t);
     }
-    let pool = pool
-        .build()
-        .map_err(|e| format!("cannot start threads: {e}"))?;
+    let pool = pool.build()?;
     let bar = if progress {
         ProgressBar::with_draw_target(Some(spec.runs), ProgressDrawTarget::stderr())
     } else {
@@ -92,15 +91,17 @@ pub fn run(
         bar.set_style(style);
     }
     let windows = [Window::new(POST, spec.transient, base.sim.t_end)];
-    let runs: Result<Vec<RunResult>, String> = pool.install(|| {
+    let runs: Result<Vec<RunResult>, StudyError> = pool.install(|| {
         (0..spec.runs)
             .into_par_iter()
             .map(|i| {
-                let draw = spec
-                    .draw(base, i)
-                    .map_err(|e| format!("run {i}: {}", e.within("montecarlo")))?;
+                let draw = base.draw(spec, i).map_err(|e| e.within("montecarlo"))?;
                 let mut metrics = Metrics::new(&windows);
-                let diverged = draw.scenario.run(&mut metrics).err().map(|e| e.to_string());
+                let diverged = match draw.scenario.run(&mut metrics) {
+                    Ok(_) => None,
+                    Err(RunError::Diverged(e)) => Some(e),
+                    Err(RunError::Config(e)) => return Err(e.into()),
+                };
                 bar.inc(1);
                 Ok(RunResult {
                     run: i,
@@ -259,13 +260,17 @@ pub fn spec_with(
 }
 
 /// Writes `dir/runs.csv`, `dir/summary.json` and `dir/histogram.svg`, creating `dir`.
-pub fn write(dir: &std::path::Path, study: &Study) -> Result<(), String> {
-    let io = |e: std::io::Error| format!("cannot write to {}: {e}", dir.display());
-    std::fs::create_dir_all(dir).map_err(io)?;
-    let file = std::fs::File::create(dir.join("runs.csv")).map_err(io)?;
-    study.write_csv(std::io::BufWriter::new(file)).map_err(io)?;
-    let json = serde_json::to_string_pretty(&study.summary()).map_err(|e| e.to_string())?;
-    std::fs::write(dir.join("summary.json"), json + "\n").map_err(io)?;
+pub fn write(dir: &std::path::Path, study: &Study) -> Result<(), StudyError> {
+    std::fs::create_dir_all(dir).map_err(StudyError::io(dir))?;
+    let csv = dir.join("runs.csv");
+    let file = std::fs::File::create(&csv).map_err(StudyError::io(&csv))?;
+    study
+        .write_csv(std::io::BufWriter::new(file))
+        .map_err(StudyError::io(&csv))?;
+    let json = serde_json::to_string_pretty(&study.summary())
+        .expect("a summary is plain numbers and strings");
+    let path = dir.join("summary.json");
+    std::fs::write(&path, json + "\n").map_err(StudyError::io(&path))?;
     let post: Vec<f64> = study
         .runs
         .iter()

@@ -1,5 +1,6 @@
 //! Writing a run's results: `trace.csv` and `metrics.json` in an output folder.
 
+use crate::error::StudyError;
 use serde::Serialize;
 use std::fs::{self, File};
 use std::io::BufWriter;
@@ -37,11 +38,12 @@ pub fn run(scenario: &Scenario) -> Outcome {
 }
 
 /// Writes `dir/trace.csv` and `dir/metrics.json`, creating `dir`.
-pub fn write(dir: &Path, scenario: &Scenario, outcome: &Outcome) -> std::io::Result<()> {
-    fs::create_dir_all(dir)?;
-    outcome
-        .trace
-        .write_csv(BufWriter::new(File::create(dir.join("trace.csv"))?))?;
+pub fn write(dir: &Path, scenario: &Scenario, outcome: &Outcome) -> Result<(), StudyError> {
+    fs::create_dir_all(dir).map_err(StudyError::io(dir))?;
+    let trace = dir.join("trace.csv");
+    File::create(&trace)
+        .and_then(|f| outcome.trace.write_csv(BufWriter::new(f)))
+        .map_err(StudyError::io(&trace))?;
     let report = Report {
         scenario: &scenario.name,
         status: if outcome.result.is_ok() {
@@ -53,6 +55,7 @@ pub fn write(dir: &Path, scenario: &Scenario, outcome: &Outcome) -> std::io::Res
         samples: outcome.trace.len(),
         windows: outcome.metrics.results(),
     };
-    let json = serde_json::to_string_pretty(&report).map_err(std::io::Error::other)?;
-    fs::write(dir.join("metrics.json"), json + "\n")
+    let json = serde_json::to_string_pretty(&report).expect("a report is plain data");
+    let path = dir.join("metrics.json");
+    fs::write(&path, json + "\n").map_err(StudyError::io(&path))
 }

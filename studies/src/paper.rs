@@ -1,9 +1,10 @@
 //! The paper study: Koubaa et al. (2015), section 4, Figs 3 and 4, and the four claims of
 //! MODEL.md checked on the traces.
 
-use crate::builtin;
+use crate::error::StudyError;
 use crate::output::{self, Outcome};
 use crate::plot::{self, Panel, Series, PALETTE};
+use crate::{builtin, cli};
 use std::path::Path;
 use wmr_core::{Scenario, Trace, WindowMetrics};
 
@@ -20,14 +21,16 @@ pub struct LawRun {
 
 impl LawRun {
     /// Runs the built-in `name` on the varied and on the exact plant.
-    pub fn new(name: &str) -> Result<Self, String> {
-        let scenario =
-            builtin::builtin(name).ok_or_else(|| format!("no built-in scenario `{name}`"))?;
+    pub fn new(name: &str) -> Result<Self, StudyError> {
+        let scenario = builtin::builtin(name).ok_or_else(|| cli::unknown_builtin(name))?;
         let varied = output::run(&scenario);
         let exact = output::run(&builtin::with_exact_plant(&scenario));
         for (o, what) in [(&varied, "varied"), (&exact, "exact")] {
             if let Err(e) = &o.result {
-                return Err(format!("{name} ({what} plant): {e}"));
+                return Err(StudyError::Run {
+                    what: format!("{name} ({what} plant)"),
+                    error: e.clone(),
+                });
             }
         }
         Ok(Self {
@@ -167,11 +170,12 @@ pub fn table(runs: &[&LawRun]) -> String {
 }
 
 /// Writes the panels of one figure (`fig` = "fig3" or "fig4") from a trace.
-pub fn figure(trace: &Trace, fig: &str, law: &str, dir: &Path) -> Result<Vec<String>, String> {
+pub fn figure(trace: &Trace, fig: &str, law: &str, dir: &Path) -> Result<Vec<String>, StudyError> {
     let col = |n: &str| {
-        trace
-            .column(n)
-            .ok_or_else(|| format!("trace has no column `{n}`"))
+        trace.column(n).ok_or_else(|| StudyError::Plot {
+            path: dir.join(format!("{fig}*.svg")),
+            message: format!("the trace has no column `{n}`"),
+        })
     };
     let t = col("t")?;
     let onset = || {

@@ -1,5 +1,6 @@
 //! Line plots as SVG (plotters' SVG backend: text stays SVG `<text>`, no font library).
 
+use crate::error::StudyError;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
@@ -107,8 +108,11 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 /// Renders the panel to an SVG file of `width` x `height` pixels.
-pub fn render(panel: &Panel, path: &Path, (width, height): (u32, u32)) -> Result<(), String> {
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+pub fn render(panel: &Panel, path: &Path, (width, height): (u32, u32)) -> Result<(), StudyError> {
+    let err = |e: &dyn std::fmt::Display| StudyError::Plot {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
     let root = SVGBackend::new(path, (width, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let (x0, x1) = range(panel.series.iter().flat_map(|s| s.x.iter().copied()));
@@ -169,8 +173,11 @@ fn finish<'a, 'b: 'a>(
     chart: &mut Chart<'a, 'b>,
     root: &DrawingArea<SVGBackend, plotters::coord::Shift>,
     path: &Path,
-) -> Result<(), String> {
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+) -> Result<(), StudyError> {
+    let err = |e: &dyn std::fmt::Display| StudyError::Plot {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
@@ -221,8 +228,11 @@ pub fn render_histogram(
     h: &Histogram,
     path: &Path,
     (width, height): (u32, u32),
-) -> Result<(), String> {
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+) -> Result<(), StudyError> {
+    let err = |e: &dyn std::fmt::Display| StudyError::Plot {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
     let bins = h.bins.max(1);
     let (lo, hi, counts) = bin_counts(h.values, bins);
     let (x0, x1) = range([lo, hi].into_iter().chain(h.markers.iter().map(|m| m.0)));

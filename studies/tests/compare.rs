@@ -2,8 +2,9 @@
 //! row per pair and case, and the saturation finding holds (plain ASMDC diverges on the
 //! torque-limited robot; the QP-limited ASMDC does not).
 
-use wmr_controllers::{Asmdc, Backstepping, Inner, TorqueQp};
 use wmr_core::{DynamicLaw, KinematicLaw};
+use wmr_core::{RunError, SimError};
+use wmr_laws::{Asmdc, Backstepping, Inner, Law, TorqueQp};
 use wmr_studies::compare::{self, TAU_LIMIT};
 
 #[test]
@@ -11,12 +12,12 @@ fn the_study_flags_the_wound_up_asmdc_and_not_the_limited_one() {
     let cases = compare::cases();
     assert_eq!(cases.len(), 5);
     let kin: Vec<(&'static str, Box<dyn KinematicLaw>)> =
-        vec![("backstepping", Box::new(Backstepping::default()))];
+        vec![("backstepping", Box::new(Law(Backstepping::PAPER)))];
     let dynamic: Vec<(&'static str, Box<dyn DynamicLaw>)> = vec![
-        ("asmdc", Box::new(Asmdc::default())),
+        ("asmdc", Box::new(Law(Asmdc::PAPER))),
         (
             "torque_qp_asmdc",
-            Box::new(TorqueQp::new(Inner::Asmdc(Asmdc::default()), TAU_LIMIT)),
+            Box::new(Law(TorqueQp::new(Inner::Asmdc(Asmdc::PAPER), TAU_LIMIT))),
         ),
     ];
     let rows = compare::run_pairs(&cases, &kin, &dynamic);
@@ -28,10 +29,10 @@ fn the_study_flags_the_wound_up_asmdc_and_not_the_limited_one() {
     };
     let wound = row("limited", "asmdc");
     assert!(
-        wound
-            .diverged
-            .as_deref()
-            .is_some_and(|e| e.contains("max_position_error")),
+        matches!(
+            wound.diverged,
+            Some(RunError::Diverged(SimError::ErrorBound { .. }))
+        ),
         "{:?}",
         wound.diverged
     );

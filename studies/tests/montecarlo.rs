@@ -51,7 +51,7 @@ fn draws_follow_their_spreads() {
     m.initial.x = Spread::Normal([0.1, 0.05]);
     let cols = m.columns();
     let at = |name: &str| cols.iter().position(|c| c == name).unwrap();
-    let draws: Vec<Vec<f64>> = (0..m.runs).map(|i| m.draw(&s, i).unwrap().values).collect();
+    let draws: Vec<Vec<f64>> = (0..m.runs).map(|i| s.draw(&m, i).unwrap().values).collect();
     let mass: Vec<f64> = draws.iter().map(|d| d[at("mass")]).collect();
     assert!(mass.iter().all(|&f| (0.8..=1.2).contains(&f)));
     let mean = mass.iter().sum::<f64>() / mass.len() as f64;
@@ -66,7 +66,7 @@ fn draws_follow_their_spreads() {
         "{xm} {xs}"
     );
     // The draw is applied: the actual mass (6 kg in the paper) is scaled, the nominal not.
-    let d = m.draw(&s, 0).unwrap();
+    let d = s.draw(&m, 0).unwrap();
     let toml = d.scenario.to_toml();
     let mass_line = format!("mass = {}", 6.0 * d.values[at("mass")]);
     assert!(toml.contains(&mass_line), "{mass_line} in\n{toml}");

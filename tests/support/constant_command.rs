@@ -2,7 +2,10 @@
 //! command (zero derivative). Shared by the test binaries that need an open-loop command.
 
 use serde::{Deserialize, Serialize};
-use wmr::{KinematicInput, KinematicLaw, KinematicOutput, Vec2, VelocityCommand};
+use wmr::{
+    Channels, ConfigError, KinematicController, KinematicInput, KinematicLaw, KinematicOutput,
+    Setup, Vec2, VelocityCommand,
+};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ConstantCommand {
@@ -10,15 +13,24 @@ pub struct ConstantCommand {
     pub w: f64,
 }
 
-#[typetag::serde(name = "constant_command")]
-impl KinematicLaw for ConstantCommand {
+/// The running law: the command it repeats.
+struct Repeat(VelocityCommand);
+
+impl KinematicController for Repeat {
     fn command(&mut self, _input: &KinematicInput) -> KinematicOutput {
         KinematicOutput {
-            command: VelocityCommand {
-                nu_c: Vec2::new(self.v, self.w),
-                nu_c_dot: Vec2::zeros(),
-            },
-            ..Default::default()
+            command: self.0,
+            channels: Channels::NONE,
         }
+    }
+}
+
+#[typetag::serde(name = "constant_command")]
+impl KinematicLaw for ConstantCommand {
+    fn build(&self, _setup: &Setup) -> Result<Box<dyn KinematicController>, ConfigError> {
+        Ok(Box::new(Repeat(VelocityCommand {
+            nu_c: Vec2::new(self.v, self.w),
+            nu_c_dot: Vec2::zeros(),
+        })))
     }
 }

@@ -1,5 +1,5 @@
 use super::{positive_speed, CurvePoint, RefSample, Reference};
-use crate::error::{finite, positive, ConfigError};
+use crate::error::{finite, positive, ConfigError, Field};
 use serde::{Deserialize, Serialize};
 
 /// A circle at constant speed: `p(t) = c + R (cos theta, sin theta)`, `theta = omega t + phase`.
@@ -43,14 +43,16 @@ impl Reference for Circle {
     }
 
     fn validate(&self) -> Result<(), ConfigError> {
-        finite("center[0]", self.center[0])?;
-        finite("center[1]", self.center[1])?;
-        finite("phase", self.phase)?;
-        positive("radius", self.radius, "the radius")?;
-        finite("omega", self.omega)?;
+        finite(Field::element("center", 0), self.center[0])?;
+        finite(Field::element("center", 1), self.center[1])?;
+        finite(Field::key("phase"), self.phase)?;
+        positive(Field::key("radius"), self.radius, "the radius")?;
+        finite(Field::key("omega"), self.omega)?;
         positive_speed("omega", self.radius * self.omega.abs())
     }
 }
+
+crate::register_plugin!(Reference, "circle at constant speed and turn rate", "circle" => Circle::default());
 
 #[cfg(test)]
 mod tests {
@@ -80,6 +82,6 @@ mod tests {
             omega: 0.0,
             ..Default::default()
         };
-        assert_eq!(r.validate().unwrap_err().field, "omega");
+        assert_eq!(r.validate().unwrap_err().field(), "omega");
     }
 }

@@ -1,5 +1,5 @@
 use super::{positive_speed, CurvePoint, RefSample, Reference};
-use crate::error::{finite, positive, ConfigError};
+use crate::error::{finite, positive, ConfigError, Field};
 use serde::{Deserialize, Serialize};
 
 /// A figure-eight (lemniscate of Gerono): `x = c_x + a sin(omega t)`,
@@ -50,13 +50,15 @@ impl Reference for Lemniscate {
     }
 
     fn validate(&self) -> Result<(), ConfigError> {
-        finite("center[0]", self.center[0])?;
-        finite("center[1]", self.center[1])?;
-        positive("half_width", self.half_width, "the half-width")?;
-        positive("omega", self.omega, "the angular frequency")?;
+        finite(Field::element("center", 0), self.center[0])?;
+        finite(Field::element("center", 1), self.center[1])?;
+        positive(Field::key("half_width"), self.half_width, "the half-width")?;
+        positive(Field::key("omega"), self.omega, "the angular frequency")?;
         positive_speed("omega", self.min_speed())
     }
 }
+
+crate::register_plugin!(Reference, "figure-eight (lemniscate of Gerono)", "lemniscate" => Lemniscate::default());
 
 #[cfg(test)]
 mod tests {

@@ -1,5 +1,5 @@
 use super::{positive_speed, CurvePoint, RefSample, Reference};
-use crate::error::{finite, positive, ConfigError};
+use crate::error::{finite, positive, ConfigError, Field};
 use serde::{Deserialize, Serialize};
 
 /// A straight line at constant speed: `p(t) = p0 + speed t (cos heading, sin heading)`.
@@ -40,13 +40,15 @@ impl Reference for Line {
     }
 
     fn validate(&self) -> Result<(), ConfigError> {
-        finite("start[0]", self.start[0])?;
-        finite("start[1]", self.start[1])?;
-        finite("heading", self.heading)?;
-        positive("speed", self.speed, "the speed")?;
+        finite(Field::element("start", 0), self.start[0])?;
+        finite(Field::element("start", 1), self.start[1])?;
+        finite(Field::key("heading"), self.heading)?;
+        positive(Field::key("speed"), self.speed, "the speed")?;
         positive_speed("speed", self.speed)
     }
 }
+
+crate::register_plugin!(Reference, "straight line at constant speed", "line" => Line::default());
 
 #[cfg(test)]
 mod tests {
@@ -63,6 +65,6 @@ mod tests {
         check_derivatives(&r, &[0.1, 3.0, 17.0]);
         let s = r.sample(2.0);
         assert!((s.pose.phi - 2.5).abs() < 1e-12);
-        assert!(s.nu[1] == 0.0 && s.nu_dot == crate::types::Vec2::zeros());
+        assert!(s.nu[1] == 0.0 && s.nu_dot == wmr_controllers::Vec2::zeros());
     }
 }

@@ -17,61 +17,16 @@ pub use line::Line;
 pub use sinusoid::Sinusoid;
 
 use crate::error::ConfigError;
-use crate::types::{Pose, Vec2};
 use dyn_clone::DynClone;
 use std::fmt::Debug;
-
-/// The reference robot at one instant.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct RefSample {
-    /// `q_r = (x_r, y_r, phi_r)`, with `phi_r` in (-pi, pi].
-    pub pose: Pose,
-    /// `nu_r = (v_r, w_r)` (m/s, rad/s).
-    pub nu: Vec2,
-    /// `nu_r' = (v_r', w_r')` (m/s^2, rad/s^2), needed by the dynamic laws through `nu_c'`.
-    pub nu_dot: Vec2,
-}
-
-/// A plane curve and its first three time derivatives at one instant.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CurvePoint {
-    pub p: [f64; 2],
-    pub d1: [f64; 2],
-    pub d2: [f64; 2],
-    pub d3: [f64; 2],
-}
-
-impl RefSample {
-    /// The reference robot that follows a curve point, eq 4 and its derivatives:
-    /// with `c = x' y'' - y' x''`, `w_r = c / v^2`, `v_r' = (x' x'' + y' y'') / v`,
-    /// `w_r' = (x' y''' - y' x''') / v^2 - 2 c (x' x'' + y' y'') / v^4`.
-    ///
-    /// The curve must be regular (`|p'| > 0`); every built-in is, which [`Reference::validate`]
-    /// checks.
-    pub fn from_curve(c: &CurvePoint) -> Self {
-        let [xd, yd] = c.d1;
-        let [xdd, ydd] = c.d2;
-        let [xddd, yddd] = c.d3;
-        let v2 = xd * xd + yd * yd;
-        let v = v2.sqrt();
-        let cross = xd * ydd - yd * xdd;
-        let dot = xd * xdd + yd * ydd;
-        Self {
-            pose: Pose::new(c.p[0], c.p[1], yd.atan2(xd)),
-            nu: Vec2::new(v, cross / v2),
-            nu_dot: Vec2::new(
-                dot / v,
-                (xd * yddd - yd * xddd) / v2 - 2.0 * cross * dot / (v2 * v2),
-            ),
-        }
-    }
-}
+pub use wmr_controllers::{CurvePoint, RefSample};
 
 /// A reference trajectory: the state of the reference robot at any time `t >= 0`, in closed
 /// form. Named in scenario files by its `type` tag.
 ///
 /// Only [`Reference::sample`] is required. Implementors register with
-/// `#[typetag::serde(name = "...")]` (see the README on plug-ins).
+/// `#[typetag::serde(name = "...")]` and [`register_plugin!`](crate::register_plugin), like
+/// the laws (see [`crate::DynamicLaw`]).
 #[typetag::serde(tag = "type")]
 pub trait Reference: DynClone + Debug + Send + Sync {
     /// The reference robot at time `t` (s).
@@ -90,7 +45,7 @@ pub(crate) fn positive_speed(field: &str, min_speed: f64) -> Result<(), ConfigEr
     if min_speed.is_finite() && min_speed > 0.0 {
         Ok(())
     } else {
-        Err(ConfigError::new(
+        Err(ConfigError::at(
             field,
             format!(
                 "the reference speed must stay > 0 (phi_r and w_r are undefined where it is 0), \
@@ -114,7 +69,7 @@ pub(crate) mod test_support {
             let d = |f: fn(&RefSample) -> f64| (f(&b) - f(&a)) / (2.0 * h);
             let xd = d(|s| s.pose.x);
             let yd = d(|s| s.pose.y);
-            let phid = crate::types::wrap_angle(b.pose.phi - a.pose.phi) / (2.0 * h);
+            let phid = wmr_controllers::wrap_angle(b.pose.phi - a.pose.phi) / (2.0 * h);
             let tol = 1e-6 * (1.0 + s.nu.norm() + s.nu_dot.norm());
             assert!((xd - s.nu[0] * s.pose.phi.cos()).abs() < tol, "x' at t={t}");
             assert!((yd - s.nu[0] * s.pose.phi.sin()).abs() < tol, "y' at t={t}");

@@ -1,5 +1,5 @@
 use super::{positive_speed, CurvePoint, RefSample, Reference};
-use crate::error::{finite, positive, ConfigError};
+use crate::error::{finite, positive, ConfigError, Field};
 use serde::{Deserialize, Serialize};
 
 /// The paper's reference (eq 4 and section 4): `x_r = x0 + speed t`,
@@ -50,15 +50,17 @@ impl Reference for Sinusoid {
     }
 
     fn validate(&self) -> Result<(), ConfigError> {
-        finite("x0", self.x0)?;
-        finite("y0", self.y0)?;
-        finite("amplitude", self.amplitude)?;
-        finite("omega", self.omega)?;
-        finite("phase", self.phase)?;
-        positive("speed", self.speed, "the forward speed")?;
+        finite(Field::key("x0"), self.x0)?;
+        finite(Field::key("y0"), self.y0)?;
+        finite(Field::key("amplitude"), self.amplitude)?;
+        finite(Field::key("omega"), self.omega)?;
+        finite(Field::key("phase"), self.phase)?;
+        positive(Field::key("speed"), self.speed, "the forward speed")?;
         positive_speed("speed", self.speed)
     }
 }
+
+crate::register_plugin!(Reference, "the paper's sinusoid x = x0 + speed t, y = y0 + A sin(omega t + phase) (eq 4, section 4)", "sinusoid" => Sinusoid::default());
 
 #[cfg(test)]
 mod tests {
@@ -90,6 +92,6 @@ mod tests {
             ..Default::default()
         };
         let e = r.validate().unwrap_err();
-        assert_eq!(e.field, "speed");
+        assert_eq!(e.field(), "speed");
     }
 }

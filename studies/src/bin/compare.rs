@@ -8,7 +8,7 @@
 use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use wmr_studies::compare;
+use wmr_studies::{compare, StudyError};
 
 #[derive(Parser)]
 #[command(
@@ -22,20 +22,24 @@ struct Args {
 fn main() -> ExitCode {
     let args = Args::parse();
     let cases = compare::cases();
-    let rows = compare::run(&cases);
+    let rows = match compare::run(&cases) {
+        Ok(rows) => rows,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
     println!(
         "# wmr comparison: errors after {} s, torques over the whole 30 s run",
         compare::AFTER
     );
     print!("{}", compare::markdown(&cases, &rows));
+    let csv = args.out.join("compare.csv");
     let result = std::fs::create_dir_all(&args.out)
-        .map_err(|e| e.to_string())
-        .and_then(|_| {
-            let f =
-                std::fs::File::create(args.out.join("compare.csv")).map_err(|e| e.to_string())?;
-            compare::write_csv(&rows, std::io::BufWriter::new(f)).map_err(|e| e.to_string())?;
-            compare::plots(&cases, &rows, &args.out)
-        });
+        .and_then(|_| std::fs::File::create(&csv))
+        .and_then(|f| compare::write_csv(&rows, std::io::BufWriter::new(f)))
+        .map_err(StudyError::io(&csv))
+        .and_then(|_| compare::plots(&cases, &rows, &args.out));
     match result {
         Ok(files) => {
             println!(
@@ -47,7 +51,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: cannot write to {}: {e}", args.out.display());
+            eprintln!("error: {e}");
             ExitCode::from(2)
         }
     }

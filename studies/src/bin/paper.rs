@@ -7,8 +7,8 @@
 use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use wmr_studies::output;
 use wmr_studies::paper::{claims, figure, table, LawRun};
+use wmr_studies::{output, StudyError};
 
 #[derive(Parser)]
 #[command(about = "Reproduce Koubaa et al. (2015): Figs 3 and 4, window metrics, the four claims")]
@@ -30,15 +30,14 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(args: &Args) -> Result<bool, String> {
+fn run(args: &Args) -> Result<bool, StudyError> {
     let smdc = LawRun::new("paper-smdc")?;
     let atan = LawRun::new("paper-smdc-atan")?;
     let asmdc = LawRun::new("paper-asmdc")?;
     let mut files = vec![];
     for r in [&smdc, &atan, &asmdc] {
         let dir = args.out.join(&r.scenario.name);
-        output::write(&dir, &r.scenario, &r.varied)
-            .map_err(|e| format!("{}: {e}", dir.display()))?;
+        output::write(&dir, &r.scenario, &r.varied)?;
         files.push(format!("{}/{{trace.csv, metrics.json}}", r.scenario.name));
     }
     files.extend(figure(&smdc.varied.trace, "fig3", "SMDC (sgn)", &args.out)?);

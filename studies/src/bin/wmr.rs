@@ -73,8 +73,7 @@ fn main() -> ExitCode {
             let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
             let outcome = output::run(&s);
             if let Err(e) = output::write(&dir, &s, &outcome) {
-                eprintln!("error: cannot write to {}: {e}", dir.display());
-                return ExitCode::from(2);
+                return refuse(&e);
             }
             print!("{}", cli::summary(&s, &outcome, &dir));
             match &outcome.result {
@@ -111,7 +110,7 @@ fn main() -> ExitCode {
             };
             let spec = montecarlo::spec_with(&s, runs, seed, threshold, transient);
             if threads == Some(0) {
-                return refuse("--threads must be >= 1");
+                return refuse(&"--threads must be >= 1");
             }
             let study = match montecarlo::run(&s, &spec, threads, std::io::stderr().is_terminal()) {
                 Ok(study) => study,
@@ -120,8 +119,7 @@ fn main() -> ExitCode {
             let dir =
                 out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-montecarlo", s.name)));
             if let Err(e) = montecarlo::write(&dir, &study) {
-                eprintln!("error: {e}");
-                return ExitCode::from(2);
+                return refuse(&e);
             }
             print!("{}", study.summary().text());
             println!(
@@ -139,7 +137,7 @@ fn main() -> ExitCode {
     }
 }
 
-fn refuse(message: &str) -> ExitCode {
+fn refuse(message: &dyn std::fmt::Display) -> ExitCode {
     eprintln!("error: {message}");
     ExitCode::from(2)
 }

@@ -1,26 +1,37 @@
 //! The torque-limited law's box QP through clarabel's interior-point solver: set up once per
 //! run (the Hessian is constant), then only `q` and `b` are updated each step.
 
-use crate::workspace::Workspace;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
-use nalgebra::Matrix2;
-use wmr_core::Vec2;
+use std::fmt;
+use wmr_controllers::box_qp::{self, BoxQpSolver};
+use wmr_controllers::error::{BuildError, Field};
+use wmr_controllers::{Mat2, Vec2};
 
-/// A clarabel solver of `min 1/2 tau' H tau - g' tau  s.t.  [I; -I] tau <= [l; l]`.
-/// A clone is unbuilt: [`ClarabelBoxQp::build`] runs again in the law's `prepare`.
-#[derive(Clone, Debug, Default, PartialEq)]
+/// A clarabel solver of `min 1/2 tau' H tau - g' tau  s.t.  [I; -I] tau <= [l; l]` for one
+/// `H`. Should the interior point fail to converge on a step, the exact answer is used.
 pub struct ClarabelBoxQp {
-    solver: Workspace<DefaultSolver<f64>>,
+    solver: DefaultSolver<f64>,
+    h: Mat2,
+}
+
+impl fmt::Debug for ClarabelBoxQp {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("ClarabelBoxQp").field("h", &self.h).finish()
+    }
 }
 
 impl ClarabelBoxQp {
     /// Sets up the solver for Hessian `h`: presolve off (so that `q` and `b` can be updated),
-    /// quiet, tolerances tightened to 1e-12 (the defaults leave ~1e-6 errors on
-    /// badly scaled instances).
-    pub fn build(h: &Matrix2<f64>) -> Result<Self, String> {
+    /// quiet, tolerances tightened to 1e-12 (the defaults leave ~1e-6 errors on badly scaled
+    /// instances).
+    pub fn new(h: &Mat2) -> Result<Self, BuildError> {
+        let refuse = |_| BuildError::Unsupported {
+            field: Field::key("solver"),
+            reason: "clarabel could not set up this QP; use solver = \"exact\"",
+        };
         // Upper triangle of H, column by column: (0,0); (0,1), (1,1). The off-diagonal entry
         // is kept even when zero, so the pattern never changes.
         let p = CscMatrix::new(
@@ -46,7 +57,7 @@ impl ClarabelBoxQp {
             .tol_feas(1e-12)
             .tol_ktratio(1e-10)
             .build()
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| refuse(e.to_string()))?;
         let solver = DefaultSolver::new(
             &p,
             &[0.0, 0.0],
@@ -55,16 +66,14 @@ impl ClarabelBoxQp {
             &[NonnegativeConeT(4)],
             settings,
         )
-        .map_err(|e| e.to_string())?;
-        Ok(Self {
-            solver: Workspace(Some(solver)),
-        })
+        .map_err(|e| refuse(e.to_string()))?;
+        Ok(Self { solver, h: *h })
     }
 
     /// The minimizer for linear term `g` and limits `l`, or `None` when the solver did not
-    /// converge (or was never built).
-    pub fn solve(&mut self, g: &Vec2, l: &Vec2) -> Option<Vec2> {
-        let s = self.solver.0.as_mut()?;
+    /// converge.
+    pub fn try_solve(&mut self, g: &Vec2, l: &Vec2) -> Option<Vec2> {
+        let s = &mut self.solver;
         // Index-value pairs over fixed arrays: clarabel's update that needs no Vec.
         let (q, b) = ([-g[0], -g[1]], [l[0], l[1], l[0], l[1]]);
         s.update_q(&[0usize, 1].iter().zip(q.iter())).ok()?;
@@ -76,5 +85,12 @@ impl ClarabelBoxQp {
             }
             _ => None,
         }
+    }
+}
+
+impl BoxQpSolver for ClarabelBoxQp {
+    fn solve(&mut self, g: &Vec2, l: &Vec2) -> Vec2 {
+        self.try_solve(g, l)
+            .unwrap_or_else(|| box_qp::solve(&self.h, g, l))
     }
 }

@@ -2,17 +2,15 @@
 //! triangle of `P` and a constraint matrix `G` whose pattern and values are fixed per run;
 //! each step only `P`'s values, `q` and `b` are updated (no new solver).
 
-use crate::workspace::Workspace;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
 use faer::Mat;
 
-/// A clone is unbuilt (its `solve` answers `None`) until the law's `prepare` builds it.
-#[derive(Clone, Debug)]
+/// clarabel set up once per run for the MPC's QP, updated in place each step.
 pub struct MpcQp {
-    solver: Workspace<DefaultSolver<f64>>,
+    solver: DefaultSolver<f64>,
     /// Values of P's upper triangle, column-major, the order clarabel stores them in.
     p_values: Vec<f64>,
     q: Vec<f64>,
@@ -57,7 +55,7 @@ impl MpcQp {
         let solver = DefaultSolver::new(&pm, &q, &a, b, &[NonnegativeConeT(g.len())], settings)
             .map_err(|e| e.to_string())?;
         Ok(Self {
-            solver: Workspace(Some(solver)),
+            solver,
             p_values: values,
             q,
             b: b.to_vec(),
@@ -67,7 +65,7 @@ impl MpcQp {
     /// Solves with the Hessian `p`, linear term `lin` (a column) and bounds `b`; the
     /// minimizer, or `None` if the solver did not converge.
     pub fn solve(&mut self, p: &Mat<f64>, lin: &Mat<f64>, b: &[f64]) -> Option<&[f64]> {
-        let s = self.solver.0.as_mut()?;
+        let s = &mut self.solver;
         let nv = p.nrows();
         let mut k = 0;
         for j in 0..nv {

@@ -1,0 +1,58 @@
+//! One run of an uncertainty study: a scenario with one seeded draw of its Monte Carlo
+//! specification applied. The only place where a [`MonteCarlo`] and a [`Scenario`] meet.
+
+use crate::error::ConfigError;
+use crate::montecarlo::MonteCarlo;
+use crate::plant::unknown_parameter;
+use crate::scenario::Scenario;
+
+/// One run's draw: the drawn scenario and the drawn values, in [`MonteCarlo::columns`] order.
+#[derive(Clone, Debug)]
+pub struct Draw {
+    pub scenario: Scenario,
+    pub values: Vec<f64>,
+}
+
+impl Scenario {
+    /// This scenario with the draw of run `run` of `spec` applied: actual plant parameters
+    /// scaled (the controller's nominal model unchanged), initial pose offset, disturbances
+    /// varied, and the run's own sensor-noise seed; validated. The same `(spec.seed, run)`
+    /// always gives the same scenario.
+    pub fn draw(&self, spec: &MonteCarlo, run: u64) -> Result<Draw, ConfigError> {
+        let drawn = spec.sample(run);
+        let mut s = self.clone();
+        s.name = format!("{}#{run}", self.name);
+        for (name, factor) in &drawn.factors {
+            match s.plant.uncertain() {
+                Some(u) => u.scale(name, *factor)?,
+                None => return Err(unknown_parameter(name, &[])),
+            }
+        }
+        let [dx, dy, dphi] = drawn.initial;
+        s.initial.x += dx;
+        s.initial.y += dy;
+        s.initial.phi += dphi;
+        if spec.varies_disturbances() {
+            for (i, d) in s.disturbances.iter_mut().enumerate() {
+                match d.variable() {
+                    Some(v) => v.vary(&drawn.variation),
+                    None => {
+                        return Err(ConfigError::at(
+                            "disturbance",
+                            format!("disturbances[{i}] cannot be varied by a Monte Carlo study"),
+                        ))
+                    }
+                }
+            }
+        }
+        s.sim.sensor.seed = drawn.sensor_seed;
+        s.validate().map_err(|e| {
+            let field = e.field();
+            ConfigError::at(&field, format!("{} (in run {run})", e.message()))
+        })?;
+        Ok(Draw {
+            scenario: s,
+            values: drawn.values(),
+        })
+    }
+}

@@ -1,0 +1,73 @@
+//! # wmr-laws
+//!
+//! The built-in control laws of `wmr` as plug-ins: for each law, the configuration that a
+//! scenario file names by its `type` tag and that builds the law's controller. The
+//! controllers themselves (and their parameter types) live in `wmr-controllers`, the
+//! `no_std` crate that also runs on a robot; [`Law`] wraps a parameter type to make it a
+//! plug-in. Laws that need std live here whole: [`LtvMpc`] and the clarabel solver option of
+//! the torque-limited law.
+//!
+//! | `type` | configuration | equations |
+//! |---|---|---|
+//! | `backstepping` | `Law<`[`Backstepping`]`>` | eq 7, `L1` of eq 28 |
+//! | `pure_pursuit` | `Law<`[`PurePursuit`]`>` | look-ahead arc |
+//! | `ltv_mpc` | [`LtvMpc`] | LTV-MPC of the tracking error (Klancar and Skrjanc 2007) |
+//! | `smdc` | `Law<`[`Smdc`]`>` | eq 22 (`sgn`), eq 23 (`atan`) |
+//! | `asmdc` | `Law<`[`Asmdc`]`>` | eqs 24-25 |
+//! | `super_twisting` | `Law<`[`SuperTwisting`]`>` | second-order sliding mode on eq 14's surface |
+//! | `computed_torque` | `Law<`[`ComputedTorque`]`>` | `E0^-1 (nu_c' + Kp e_c + Ki int e_c)` |
+//! | `torque_qp` | `Law<`[`TorqueQp`]`>` | box-QP torque limit around SMDC or ASMDC |
+//! | `passthrough` | `Law<`[`Passthrough`]`>` | `u = nu_c` for a velocity plant |
+//!
+//! ```
+//! use wmr_laws::{Asmdc, Law};
+//! let law: Box<dyn wmr_core::DynamicLaw> = Box::new(Law(Asmdc { rho: [80.0; 2], ..Asmdc::PAPER }));
+//! assert!(toml::to_string(&law).unwrap().contains("type = \"asmdc\""));
+//! ```
+
+mod backstepping;
+mod clarabel_qp;
+mod computed_torque;
+mod mpc;
+mod passthrough;
+mod pure_pursuit;
+mod sliding;
+mod super_twisting;
+mod torque_qp;
+
+pub use clarabel_qp::ClarabelBoxQp;
+pub use mpc::{Condensed, Horizon, LtvMpc, LtvMpcController, MAX_HORIZON};
+pub use wmr_controllers::{
+    Asmdc, Backstepping, ComputedTorque, Inner, Motor, Passthrough, PurePursuit, QpSolver, Smdc,
+    SuperTwisting, Switching, TorqueQp,
+};
+
+use serde::{Deserialize, Serialize};
+
+/// A law of `wmr-controllers`, given by its parameters `P`, as a plug-in: it serializes as
+/// `P` does (plus the `type` tag) and builds `P`'s controller.
+///
+/// `Box::new(Law(Asmdc::PAPER))` is the paper's ASMDC as a `Box<dyn DynamicLaw>`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct Law<P>(pub P);
+
+/// Registers a law whose [`Law`] builds the parameters' own controller: the typetag
+/// implementation of `$kind` (building through [`wmr_controllers::Build`]) and the catalog
+/// entry with its examples.
+macro_rules! law_plugin {
+    ($kind:ident -> $controller:ident, $params:ty, $tag:literal, $summary:expr,
+     $($name:literal => $example:expr),+ $(,)?) => {
+        #[typetag::serde(name = $tag)]
+        impl wmr_core::$kind for $crate::Law<$params> {
+            fn build(
+                &self,
+                setup: &wmr_core::Setup,
+            ) -> Result<Box<dyn wmr_core::$controller>, wmr_core::ConfigError> {
+                Ok(Box::new(wmr_controllers::Build::build(&self.0, setup)?))
+            }
+        }
+        wmr_core::register_plugin!($kind, $summary, $($name => $crate::Law($example)),+);
+    };
+}
+pub(crate) use law_plugin;

@@ -1,0 +1,48 @@
+//! What can stop a study: a refused scenario or setting, a failed write, a plot that cannot
+//! be drawn. Causes keep their types (`#[from]`), so callers can tell them apart.
+
+use std::path::PathBuf;
+use thiserror::Error;
+use wmr_core::{ConfigError, RunError, ScenarioError};
+
+/// Why a study could not run or write its results.
+#[derive(Debug, Error)]
+pub enum StudyError {
+    /// A scenario file that does not load.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// A scenario or setting refused by validation (names the field).
+    #[error("{0}")]
+    Config(#[from] ConfigError),
+    /// A name that is neither a built-in scenario nor a file.
+    #[error("no built-in scenario or file `{name}`; the built-ins are {known} (or give a path to a .toml file)")]
+    UnknownScenario { name: String, known: String },
+    /// A run that a study needs complete did not complete.
+    #[error("{what}: {error}")]
+    Run {
+        what: String,
+        #[source]
+        error: RunError,
+    },
+    /// A file or folder that cannot be written.
+    #[error("cannot write {}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// A figure that cannot be drawn.
+    #[error("cannot draw {}: {message}", path.display())]
+    Plot { path: PathBuf, message: String },
+    /// The worker threads could not start.
+    #[error("cannot start worker threads: {0}")]
+    Threads(#[from] rayon::ThreadPoolBuildError),
+}
+
+impl StudyError {
+    /// An I/O error about `path`.
+    pub fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> StudyError {
+        let path = path.into();
+        move |source| StudyError::Io { path, source }
+    }
+}
