@@ -1,4 +1,4 @@
-//! The framework's `paper-asmdc` trace against a straight-line implementation of MODEL.md
+//! The framework's `paper-asmdc` trace against a straight-line implementation of docs/model.md
 //! (`support/straight_line.rs`), row by row.
 
 #[path = "support/straight_line.rs"]

@@ -1,5 +1,5 @@
-//! The paper's four claims (MODEL.md, section 4 of the paper) on the built-in scenarios, and
-//! the shape of the trace MODEL.md pins.
+//! The paper's four claims (section 4 of the paper; docs/model.md) on the built-in scenarios, and
+//! the shape of the trace docs/model.md pins.
 
 use wmr::studies::builtin;
 use wmr::studies::paper::{claims, LawRun};

@@ -63,6 +63,49 @@ fn every_catalog_entry_loads_back_from_its_example() {
     }
 }
 
+/// The tags typetag knows for a trait, read from its refusal of an unknown tag (which lists
+/// every registered one).
+fn registered<T: serde::de::DeserializeOwned>() -> Vec<String> {
+    let mut t = toml::Table::new();
+    t.insert("type".into(), "no-such-plugin".into());
+    let e = match toml::Value::Table(t).try_into::<T>() {
+        Ok(_) => panic!("an unknown tag loaded"),
+        Err(e) => e.to_string(),
+    };
+    let expected = e
+        .split("expected")
+        .nth(1)
+        .and_then(|rest| rest.lines().next())
+        .unwrap_or_default();
+    expected
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn every_registered_type_is_in_the_catalog() {
+    use wmr::core::catalog::{of_kind, Kind};
+    let cases = [
+        (Kind::Plant, registered::<Box<dyn wmr::Plant>>()),
+        (Kind::Reference, registered::<Box<dyn wmr::Reference>>()),
+        (
+            Kind::KinematicLaw,
+            registered::<Box<dyn wmr::KinematicLaw>>(),
+        ),
+        (Kind::DynamicLaw, registered::<Box<dyn wmr::DynamicLaw>>()),
+        (Kind::Disturbance, registered::<Box<dyn wmr::Disturbance>>()),
+    ];
+    for (kind, mut tags) in cases {
+        tags.sort();
+        let listed: Vec<String> = of_kind(kind).iter().map(|p| p.tag()).collect();
+        assert!(!tags.is_empty(), "{kind:?}: no registered types read");
+        assert_eq!(listed, tags, "{kind:?}: catalog vs typetag registrations");
+    }
+}
+
 #[test]
 fn unknown_tag_lists_the_known_ones_with_the_line() {
     let text = paper_toml().replace("type = \"asmdc\"", "type = \"asmc\"");

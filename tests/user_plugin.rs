@@ -1,43 +1,37 @@
-//! The README's plug-in example, verbatim: a dynamic law defined outside the workspace,
-//! registered with typetag and the catalog, loaded from a scenario file and run.
+//! The README's plug-in example, verbatim (in `readme`, kept as the README shows it): a
+//! dynamic law defined outside the workspace, registered with typetag and the catalog,
+//! loaded from a scenario file and run.
 
-use serde::{Deserialize, Serialize};
-use wmr::error::{positive, ConfigError, Field};
-use wmr::{Channels, DynamicController, DynamicInput, DynamicLaw, DynamicOutput, Mat2, Setup};
+#[rustfmt::skip]
+mod readme {
+    use serde::{Deserialize, Serialize};
+    use wmr::error::{positive, ConfigError, Field};
+    use wmr::{Channels, DynamicController, DynamicInput, DynamicLaw, DynamicOutput, Mat2, Setup};
 
-/// tau = E0^-1 (nu_c' + kp e_c): computed torque without integral action.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct Proportional {
-    pub kp: f64,
-}
+    /// tau = E0^-1 (nu_c' + kp e_c): computed torque without integral action.
+    #[derive(Clone, Debug, Serialize, Deserialize)]
+    pub struct Proportional { pub kp: f64 }
 
-/// The running law: the gain and the nominal E0^-1.
-pub struct ProportionalController {
-    kp: f64,
-    e0_inv: Mat2,
-}
+    struct Running { kp: f64, e0_inv: Mat2 }
 
-impl DynamicController for ProportionalController {
-    fn control(&mut self, x: &DynamicInput) -> DynamicOutput {
-        let e_c = x.command.nu_c - x.nu;
-        let u = self.e0_inv * (x.command.nu_c_dot + e_c * self.kp);
-        DynamicOutput {
-            u,
-            channels: Channels::new(&["ec1", "ec2"], [e_c[0], e_c[1]]),
+    impl DynamicController for Running {
+        fn control(&mut self, x: &DynamicInput) -> DynamicOutput {
+            let e_c = x.command.nu_c - x.nu;
+            let u = self.e0_inv * (x.command.nu_c_dot + e_c * self.kp);
+            DynamicOutput { u, channels: Channels::new(&["ec1", "ec2"], [e_c[0], e_c[1]]) }
         }
     }
-}
 
-#[typetag::serde(name = "proportional")]
-impl DynamicLaw for Proportional {
-    fn build(&self, setup: &Setup) -> Result<Box<dyn DynamicController>, ConfigError> {
-        let kp = positive(Field::key("kp"), self.kp, "the gain kp")?;
-        let e0_inv = setup.torque_model("proportional")?.e_inv;
-        Ok(Box::new(ProportionalController { kp, e0_inv }))
+    #[typetag::serde(name = "proportional")]
+    impl DynamicLaw for Proportional {
+        fn build(&self, setup: &Setup) -> Result<Box<dyn DynamicController>, ConfigError> {
+            let kp = positive(Field::key("kp"), self.kp, "the gain kp")?;
+            let e0_inv = setup.torque_model("proportional")?.e_inv;
+            Ok(Box::new(Running { kp, e0_inv }))
+        }
     }
+    wmr::register_plugin!(DynamicLaw, "tau = E0^-1 (nu_c' + kp e_c)", "proportional" => Proportional { kp: 20.0 });
 }
-wmr::register_plugin!(DynamicLaw, "tau = E0^-1 (nu_c' + kp e_c)",
-    "proportional" => Proportional { kp: 20.0 });
 
 #[test]
 fn a_user_law_runs_from_a_scenario_file_and_is_listed() {
@@ -70,4 +64,28 @@ fn a_user_law_runs_from_a_scenario_file_and_is_listed() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("`dynamic.kp`"), "{e}");
+}
+
+#[test]
+fn the_readme_shows_exactly_this_law() {
+    let readme = include_str!("../README.md");
+    let section = &readme[readme.find("## Adding a plug-in").unwrap()..];
+    let start = section.find("```rust\n").unwrap() + "```rust\n".len();
+    let shown = &section[start..start + section[start..].find("```").unwrap()];
+    let here = include_str!("user_plugin.rs");
+    let module = &here[here.find("mod readme {\n").unwrap() + "mod readme {\n".len()..];
+    let module: String = module[..module.find("\n}\n").unwrap()]
+        .lines()
+        .map(|l| l.strip_prefix("    ").unwrap_or(l).to_string() + "\n")
+        .collect();
+    assert_eq!(module, shown, "tests/user_plugin.rs and README.md disagree");
+    // The trait's doctest shows the same code.
+    let doc: String = shown
+        .lines()
+        .map(|l| format!("///{}{l}\n", if l.is_empty() { "" } else { " " }))
+        .collect();
+    assert!(
+        include_str!("../core/src/dynamic.rs").contains(&doc),
+        "core/src/dynamic.rs's doctest and README.md disagree"
+    );
 }

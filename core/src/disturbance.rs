@@ -1,4 +1,4 @@
-//! Disturbances, at either entry point of MODEL.md: the lumped acceleration `delta` of eq 19
+//! Disturbances, at either entry point of the plant (docs/model.md): the lumped acceleration `delta` of eq 19
 //! (`nu' = E tau + delta`) or a wheel torque `tau_d` (`nu' = E (tau + tau_d)`).
 
 use crate::error::{finite, finite_each, ConfigError, Field};

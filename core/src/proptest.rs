@@ -132,7 +132,7 @@ pub fn harmonic(
         })
 }
 
-/// Up to two harmonic disturbances of the set: amplitude up to 3 m/s^2, frequency
+/// Up to two harmonic disturbances of the robustness set: amplitude up to 3 m/s^2, frequency
 /// up to 5 rad/s, onset in [0, 10) s. Their sum can reach twice the amplitude.
 pub fn disturbances() -> impl Strategy<Value = Vec<Box<dyn Disturbance>>> {
     prop::collection::vec(harmonic(3.0, 5.0, 0.0..10.0), 0..=2).prop_map(|v| {
@@ -166,7 +166,7 @@ impl PoseOffset {
 }
 
 /// Position errors up to `max_distance` (m) in any direction, heading errors up to
-/// `max_heading` (rad) either way. The set is `pose_offset(0.5, pi/2)`.
+/// `max_heading` (rad) either way. The robustness set is `pose_offset(0.5, pi/2)`.
 pub fn pose_offset(max_distance: f64, max_heading: f64) -> impl Strategy<Value = PoseOffset> {
     (0.0..=max_distance, -PI..PI, -max_heading..=max_heading).prop_map(
         |(distance, bearing, heading)| PoseOffset {
@@ -177,7 +177,7 @@ pub fn pose_offset(max_distance: f64, max_heading: f64) -> impl Strategy<Value =
     )
 }
 
-/// [`pose_offset`] over the set: up to 0.5 m and pi/2 rad.
+/// [`pose_offset`] over the robustness set: up to 0.5 m and pi/2 rad.
 pub fn initial_error() -> impl Strategy<Value = PoseOffset> {
     pose_offset(0.5, FRAC_PI_2)
 }

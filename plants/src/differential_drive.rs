@@ -68,7 +68,7 @@ pub struct ActualParameters {
 
 impl ActualParameters {
     /// The paper's varied robot (section 4): m = 6 kg, I = 5 kg m^2 from t = 0, r and b as
-    /// nominal (MODEL.md pins the variation to hold from the start).
+    /// nominal (docs/model.md pins the variation to hold from the start).
     pub const PAPER: Self = Self {
         mass: Schedule::Constant(6.0),
         inertia: Schedule::Constant(5.0),
@@ -117,7 +117,7 @@ impl From<NominalParameters> for ActualParameters {
     }
 }
 
-/// The differential-drive robot of MODEL.md:
+/// The differential-drive robot of docs/model.md:
 ///
 /// ```text
 /// x' = v cos(phi),  y' = v sin(phi),  phi' = w                       (eq 1)

@@ -19,7 +19,7 @@ pub fn nominal_parameters() -> impl Strategy<Value = NominalParameters> {
 
 /// A robot whose actual mass and inertia differ from the nominal ones by a factor in
 /// `[1 - max_relative, 1 + max_relative]` each (constant in time); `r` and `b` are known
-/// exactly. The set is `mismatched(0.5)`.
+/// exactly. The robustness set is `mismatched(0.5)`.
 pub fn mismatched(max_relative: f64) -> impl Strategy<Value = DifferentialDrive> {
     let f = (1.0 - max_relative)..=(1.0 + max_relative);
     (nominal_parameters(), f.clone(), f).prop_map(|(nominal, fm, fi)| {

@@ -1,4 +1,4 @@
-//! The built-in scenarios: the paper's experiments, exactly as MODEL.md pins them.
+//! The built-in scenarios: the paper's experiments, exactly as docs/model.md pins them.
 
 use wmr_core::reference::Sinusoid;
 use wmr_core::{DynamicLaw, Harmonic, Initial, Scenario, Sensor, SimSettings, Window};
@@ -17,7 +17,7 @@ pub fn paper_windows() -> Vec<Window> {
     ]
 }
 
-/// The paper's scenario (section 4 and MODEL.md's table) with the given dynamic law:
+/// The paper's scenario (section 4 and the table of docs/model.md) with the given dynamic law:
 /// nominal m = 4, I = 3.75, r = 0.03, b = 0.15; actual m = 6, I = 5 from t = 0;
 /// `delta = (2 sin 3t, 2 cos 3t)` for t > 10 s at acceleration level; start at rest at the
 /// origin; backstepping k = (10, 25, 10); 30 s at dt = 1 ms, control every step.

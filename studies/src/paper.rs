@@ -1,5 +1,5 @@
 //! The paper study: Koubaa et al. (2015), section 4, Figs 3 and 4, and the four claims of
-//! MODEL.md checked on the traces.
+//! docs/model.md checked on the traces.
 
 use crate::error::StudyError;
 use crate::output::{self, Outcome};
@@ -68,7 +68,7 @@ pub struct Claim {
     pub detail: String,
 }
 
-/// The four claims of MODEL.md (section 4 of the paper), as measurable checks:
+/// The four claims of the paper (section 4; docs/model.md), as measurable checks:
 ///
 /// 1. Before the disturbance, parameter variation barely matters: for each law the RMS
 ///    position error over 5-10 s is below 5 mm and within 1 mm of the same law on the exact

@@ -1,5 +1,5 @@
-//! A straight-line implementation of MODEL.md's paper scenario with backstepping + ASMDC,
-//! written from MODEL.md alone with plain `f64`s: no framework types, no traits. The tests
+//! A straight-line implementation of docs/model.md's paper scenario with backstepping + ASMDC,
+//! written from docs/model.md alone with plain `f64`s: no framework types, no traits. The tests
 //! compare the framework's `paper-asmdc` trace with it row by row; the benches time its
 //! control step against the framework's, so the abstraction overhead is a ratio.
 
@@ -66,7 +66,7 @@ pub struct Loop {
     pub g: [f64; 2],
 }
 
-/// One row of the trace, as MODEL.md lays it out.
+/// One row of the trace, as docs/model.md lays it out.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Row {
     pub t: f64,
