@@ -42,7 +42,7 @@ fn max_error_after(t: &Trace, t0: f64) -> f64 {
 fn torque_tv(s: &Scenario) -> f64 {
     let mut m = Metrics::new(&[]);
     s.run(&mut m).unwrap();
-    m.window("all").unwrap().torque_tv
+    m.window("all").unwrap().commanded.tv
 }
 
 #[test]

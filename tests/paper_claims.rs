@@ -26,7 +26,7 @@ fn the_boundary_layer_removes_chattering_but_not_the_bias() {
     let sgn = LawRun::new("paper-smdc").unwrap();
     let atan = LawRun::new("paper-smdc-atan").unwrap();
     let asmdc = LawRun::new("paper-asmdc").unwrap();
-    assert!(atan.all().torque_tv < 0.01 * sgn.all().torque_tv);
+    assert!(atan.all().commanded.tv < 0.01 * sgn.all().commanded.tv);
     assert!(atan.post().position.rms > 10.0 * asmdc.post().position.rms);
 }
 

@@ -357,7 +357,11 @@ impl WmrError {
 
 /// The text of a NUL-terminated C array (all of it if it has no NUL).
 fn c_array_string(a: &[c_char]) -> String {
-    let bytes: Vec<u8> = a.iter().take_while(|&&c| c != 0).map(|&c| c as u8).collect();
+    let bytes: Vec<u8> = a
+        .iter()
+        .take_while(|&&c| c != 0)
+        .map(|&c| c as u8)
+        .collect();
     String::from_utf8_lossy(&bytes).into_owned()
 }
 
@@ -406,6 +410,8 @@ enum DynamicLaw {
     TorqueQp(TorqueQp),
 }
 
+// One per handle, and the handle is boxed: the variants stay inline for static dispatch.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 enum DynamicRun {
     Smdc(SmdcController),
@@ -573,8 +579,16 @@ fn dynamic_setup(s: &WmrSetup) -> Result<Setup, BuildError> {
     check_period(s)?;
     for (key, value, what) in [
         ("mass", s.mass, "the nominal mass m (kg)"),
-        ("inertia", s.inertia, "the nominal moment of inertia I (kg m^2)"),
-        ("wheel_radius", s.wheel_radius, "the nominal wheel radius r (m)"),
+        (
+            "inertia",
+            s.inertia,
+            "the nominal moment of inertia I (kg m^2)",
+        ),
+        (
+            "wheel_radius",
+            s.wheel_radius,
+            "the nominal wheel radius r (m)",
+        ),
         (
             "half_track",
             s.half_track,
@@ -682,7 +696,10 @@ impl fmt::Write for CBuf<'_> {
         while !s.is_char_boundary(cut) {
             cut -= 1;
         }
-        for (dst, &b) in self.buf[self.len..self.len + cut].iter_mut().zip(s.as_bytes()) {
+        for (dst, &b) in self.buf[self.len..self.len + cut]
+            .iter_mut()
+            .zip(s.as_bytes())
+        {
             *dst = b as c_char;
         }
         self.len += cut;
@@ -730,7 +747,9 @@ fn fill_error(err: Option<&mut WmrError>, f: &Failure) {
             e.field[0] = 0;
             write_c(
                 &mut e.message,
-                format_args!("internal error in wmr-capi (a caught Rust panic: {what}); please report it"),
+                format_args!(
+                    "internal error in wmr-capi (a caught Rust panic: {what}); please report it"
+                ),
             );
         }
     }
@@ -875,7 +894,10 @@ pub unsafe extern "C" fn wmr_smdc_new(
     create(err, || {
         // SAFETY: the caller's contract on `setup` and `params`.
         let (s, p) = unsafe { (arg(setup, "setup")?, arg(params, "params")?) };
-        Ok(WmrDynamic::new(DynamicLaw::Smdc(smdc(p)?), dynamic_setup(s)?)?)
+        Ok(WmrDynamic::new(
+            DynamicLaw::Smdc(smdc(p)?),
+            dynamic_setup(s)?,
+        )?)
     })
 }
 
@@ -893,7 +915,10 @@ pub unsafe extern "C" fn wmr_asmdc_new(
     create(err, || {
         // SAFETY: the caller's contract on `setup` and `params`.
         let (s, p) = unsafe { (arg(setup, "setup")?, arg(params, "params")?) };
-        Ok(WmrDynamic::new(DynamicLaw::Asmdc(asmdc(p)), dynamic_setup(s)?)?)
+        Ok(WmrDynamic::new(
+            DynamicLaw::Asmdc(asmdc(p)),
+            dynamic_setup(s)?,
+        )?)
     })
 }
 
@@ -934,10 +959,7 @@ pub unsafe extern "C" fn wmr_computed_torque_new(
     create(err, || {
         // SAFETY: the caller's contract on `setup` and `params`.
         let (s, p) = unsafe { (arg(setup, "setup")?, arg(params, "params")?) };
-        let law = DynamicLaw::ComputedTorque(ComputedTorque {
-            kp: p.kp,
-            ki: p.ki,
-        });
+        let law = DynamicLaw::ComputedTorque(ComputedTorque { kp: p.kp, ki: p.ki });
         Ok(WmrDynamic::new(law, dynamic_setup(s)?)?)
     })
 }
@@ -957,7 +979,10 @@ pub unsafe extern "C" fn wmr_torque_qp_new(
     create(err, || {
         // SAFETY: the caller's contract on `setup` and `params`.
         let (s, p) = unsafe { (arg(setup, "setup")?, arg(params, "params")?) };
-        Ok(WmrDynamic::new(DynamicLaw::TorqueQp(torque_qp(p)?), dynamic_setup(s)?)?)
+        Ok(WmrDynamic::new(
+            DynamicLaw::TorqueQp(torque_qp(p)?),
+            dynamic_setup(s)?,
+        )?)
     })
 }
 

@@ -110,6 +110,12 @@ pub struct DynamicOutput {
 pub trait KinematicController {
     /// The command at sample `t_k`; then one control period of the controller's own state.
     fn command(&mut self, input: &KinematicInput) -> KinematicOutput;
+
+    /// How many steps so far fell back to a degraded output (a solver without a solution,
+    /// say); the run reports it. None unless the controller says otherwise.
+    fn fallbacks(&self) -> u64 {
+        0
+    }
 }
 
 /// A running dynamic (inner-loop) controller.
@@ -120,6 +126,12 @@ pub trait KinematicController {
 pub trait DynamicController {
     /// The plant input at sample `t_k`; then one forward-Euler step of the controller's state.
     fn control(&mut self, input: &DynamicInput) -> DynamicOutput;
+
+    /// How many steps so far fell back to a degraded output; the run reports it. None unless
+    /// the controller says otherwise.
+    fn fallbacks(&self) -> u64 {
+        0
+    }
 }
 
 impl<K: KinematicController + ?Sized> KinematicController for &mut K {
@@ -127,12 +139,18 @@ impl<K: KinematicController + ?Sized> KinematicController for &mut K {
     fn command(&mut self, input: &KinematicInput) -> KinematicOutput {
         (**self).command(input)
     }
+    fn fallbacks(&self) -> u64 {
+        (**self).fallbacks()
+    }
 }
 
 impl<D: DynamicController + ?Sized> DynamicController for &mut D {
     #[inline]
     fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
         (**self).control(input)
+    }
+    fn fallbacks(&self) -> u64 {
+        (**self).fallbacks()
     }
 }
 

@@ -15,11 +15,19 @@ pub enum InputKind {
 }
 
 impl InputKind {
-    /// Trace column names of the input.
+    /// Trace column names of the input as commanded.
     pub fn columns(self) -> [&'static str; 2] {
         match self {
             InputKind::Torque => ["tau_r", "tau_l"],
             InputKind::Velocity => ["u_v", "u_w"],
+        }
+    }
+
+    /// Trace column names of the input as the plant applies it (after its actuators).
+    pub fn applied_columns(self) -> [&'static str; 2] {
+        match self {
+            InputKind::Torque => ["tau_applied_r", "tau_applied_l"],
+            InputKind::Velocity => ["u_applied_v", "u_applied_w"],
         }
     }
 }

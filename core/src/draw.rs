@@ -21,7 +21,7 @@ impl Scenario {
     pub fn draw(&self, spec: &MonteCarlo, run: u64) -> Result<Draw, ConfigError> {
         let drawn = spec.sample(run);
         let mut s = self.clone();
-        s.name = format!("{}#{run}", self.name);
+        s.name = format!("{}-run{run}", self.name);
         for (name, factor) in &drawn.factors {
             match s.plant.uncertain() {
                 Some(u) => u.scale(name, *factor)?,

@@ -2,14 +2,23 @@
 //!
 //! Over the samples `t_k` of a window (both ends included), with `h` the control period:
 //! RMS `sqrt(mean e^2)`, max `max |e|`, IAE `sum |e| h`, ISE `sum e^2 h` of the position error
-//! `sqrt(e1^2 + e2^2)` and of `e3`; torque total variation `sum |u_k - u_{k-1}|` over both
-//! channels (pairs of consecutive samples inside the window); control energy `sum |u|^2 h`;
-//! peak `max |u_i|`.
+//! `sqrt(e1^2 + e2^2)` and of `e3`; and for the plant input, both as the law commanded it and
+//! as the plant applied it (they differ when actuators saturate): total variation
+//! `sum |u_k - u_{k-1}|` over both channels (pairs of consecutive samples inside the window),
+//! energy `sum |u|^2 h` and peak `max |u_i|`. A window without samples has no metrics (NaN in
+//! Rust, `"status": "no samples"` in JSON), never zeros.
 
 use crate::error::{non_negative, ConfigError, Field};
 use crate::sim::{Observer, RunInfo, Sample};
-use serde::{Deserialize, Serialize};
+use serde::ser::SerializeMap;
+use serde::{Deserialize, Serialize, Serializer};
 use wmr_controllers::Vec2;
+
+/// The name of the whole-run window that every [`Metrics`] reports first.
+pub const ALL: &str = "all";
+
+/// The most named windows a scenario may have.
+pub const MAX_WINDOWS: usize = 1000;
 
 /// A named time window `[start, end]` (s) over which metrics are also reported.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -29,14 +38,33 @@ impl Window {
         }
     }
 
-    /// Checks the bounds against the run's final time.
-    pub fn validate(&self, t_end: f64) -> Result<(), ConfigError> {
+    /// Checks the window against the run: a name that is not the reserved `all`, finite bounds
+    /// with `0 <= start < end <= t_end`, and at least one control sample (a multiple of `h`)
+    /// inside it.
+    pub fn validate(&self, t_end: f64, h: f64) -> Result<(), ConfigError> {
+        if self.name == ALL {
+            return Err(ConfigError::at(
+                "name",
+                "`all` is the whole-run window every run reports; give this window another name",
+            ));
+        }
         non_negative(Field::key("start"), self.start, "the window start")?;
         if !(self.end > self.start && self.end <= t_end * (1.0 + 1e-12)) {
             return Err(ConfigError::at(
                 "end",
                 format!(
-                    "window `{}` needs start < end <= t_end = {t_end}, got [{}, {}]",
+                    "window `{}` needs start < end <= t_end = {t_end:?}, got [{:?}, {:?}]",
+                    self.name, self.start, self.end
+                ),
+            ));
+        }
+        let first = (self.start / h - 1e-9).ceil() * h;
+        if !self.contains(first) {
+            return Err(ConfigError::at(
+                "end",
+                format!(
+                    "window `{}` = [{:?}, {:?}] holds no control sample (they are {h:?} s \
+                     apart); widen it",
                     self.name, self.start, self.end
                 ),
             ));
@@ -51,16 +79,34 @@ impl Window {
 }
 
 /// RMS, max, IAE and ISE of one error signal.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct ErrorStats {
+    #[serde(serialize_with = "number")]
     pub rms: f64,
+    #[serde(serialize_with = "number")]
     pub max: f64,
+    #[serde(serialize_with = "number")]
     pub iae: f64,
+    #[serde(serialize_with = "number")]
     pub ise: f64,
 }
 
-/// All metrics of one window.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+/// Total variation, energy and peak of a plant input (wheel torques for a torque plant).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct InputStats {
+    /// `sum_k |u_k - u_{k-1}|` over both channels (N m for torques).
+    #[serde(serialize_with = "number")]
+    pub tv: f64,
+    /// `sum_k |u_k|^2 h` (N^2 m^2 s for torques).
+    #[serde(serialize_with = "number")]
+    pub energy: f64,
+    /// `max_k max_i |u_i|` (N m for torques).
+    #[serde(serialize_with = "number")]
+    pub peak: f64,
+}
+
+/// All metrics of one window. With no samples every statistic is NaN.
+#[derive(Clone, Debug, PartialEq)]
 pub struct WindowMetrics {
     pub name: String,
     pub start: f64,
@@ -71,12 +117,93 @@ pub struct WindowMetrics {
     pub position: ErrorStats,
     /// Heading error `e3` (rad).
     pub heading: ErrorStats,
-    /// `sum_k |u_k - u_{k-1}|` over both channels (N m for torques).
-    pub torque_tv: f64,
-    /// `sum_k |u_k|^2 h` (N^2 m^2 s for torques).
-    pub energy: f64,
-    /// `max_k max_i |u_i|` (N m for torques).
-    pub peak_torque: f64,
+    /// The input as the law commanded it.
+    pub commanded: InputStats,
+    /// The input as the plant applied it (after actuator saturation).
+    pub applied: InputStats,
+}
+
+impl Default for WindowMetrics {
+    /// A window that saw no samples: every statistic NaN.
+    fn default() -> Self {
+        Metrics::new(&[]).results().remove(0)
+    }
+}
+
+impl WindowMetrics {
+    /// Whether any sample fell in the window.
+    pub fn has_samples(&self) -> bool {
+        self.samples > 0
+    }
+}
+
+impl Serialize for WindowMetrics {
+    /// Every field; a window without samples says so (`"status": "no samples"`) instead of
+    /// giving numbers.
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(None)?;
+        m.serialize_entry("name", &self.name)?;
+        m.serialize_entry("start", &Number(self.start))?;
+        m.serialize_entry("end", &Number(self.end))?;
+        m.serialize_entry("samples", &self.samples)?;
+        if self.has_samples() {
+            m.serialize_entry("position", &self.position)?;
+            m.serialize_entry("heading", &self.heading)?;
+            m.serialize_entry("commanded", &self.commanded)?;
+            m.serialize_entry("applied", &self.applied)?;
+        } else {
+            m.serialize_entry("status", "no samples")?;
+        }
+        m.end()
+    }
+}
+
+/// An `f64` as a JSON number, or as the string `"NaN"`, `"inf"` or `"-inf"` (JSON has no
+/// non-finite numbers; a silent `null` would hide them).
+pub fn number<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+    if v.is_finite() {
+        s.serialize_f64(*v)
+    } else {
+        s.serialize_str(&format!("{v}"))
+    }
+}
+
+/// See [`number`].
+struct Number(f64);
+
+impl Serialize for Number {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        number(&self.0, s)
+    }
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+struct InputAcc {
+    tv: f64,
+    energy: f64,
+    peak: f64,
+    last: Option<Vec2>,
+}
+
+impl InputAcc {
+    #[inline]
+    fn add(&mut self, u: &Vec2, h: f64) {
+        self.energy += u.norm_squared() * h;
+        self.peak = self.peak.max(u[0].abs()).max(u[1].abs());
+        if let Some(last) = self.last {
+            self.tv += (u[0] - last[0]).abs() + (u[1] - last[1]).abs();
+        }
+        self.last = Some(*u);
+    }
+
+    fn stats(&self, n: u64) -> InputStats {
+        let nan = |v: f64| if n == 0 { f64::NAN } else { v };
+        InputStats {
+            tv: nan(self.tv),
+            energy: nan(self.energy),
+            peak: nan(self.peak),
+        }
+    }
 }
 
 #[derive(Clone, Debug, Default)]
@@ -88,10 +215,8 @@ struct Acc {
     sum_h2: f64,
     sum_h: f64,
     max_h: f64,
-    tv: f64,
-    energy: f64,
-    peak: f64,
-    last_u: Option<Vec2>,
+    commanded: InputAcc,
+    applied: InputAcc,
 }
 
 /// An observer that accumulates [`WindowMetrics`] for the whole run (window `all`) and for
@@ -106,7 +231,7 @@ pub struct Metrics {
 impl Metrics {
     /// Metrics over the whole run, plus the given windows.
     pub fn new(windows: &[Window]) -> Self {
-        let mut all = vec![Window::new("all", 0.0, f64::INFINITY)];
+        let mut all = vec![Window::new(ALL, 0.0, f64::INFINITY)];
         all.extend_from_slice(windows);
         Self {
             acc: vec![Acc::default(); all.len()],
@@ -121,27 +246,33 @@ impl Metrics {
             .iter()
             .zip(&self.acc)
             .map(|(w, a)| {
-                let n = a.n.max(1) as f64;
+                let n = a.n as f64;
+                let stats = |sum2: f64, sum: f64, max: f64| {
+                    if a.n == 0 {
+                        ErrorStats {
+                            rms: f64::NAN,
+                            max: f64::NAN,
+                            iae: f64::NAN,
+                            ise: f64::NAN,
+                        }
+                    } else {
+                        ErrorStats {
+                            rms: (sum2 / n).sqrt(),
+                            max,
+                            iae: sum * self.h,
+                            ise: sum2 * self.h,
+                        }
+                    }
+                };
                 WindowMetrics {
                     name: w.name.clone(),
                     start: w.start,
                     end: w.end,
                     samples: a.n,
-                    position: ErrorStats {
-                        rms: (a.sum_e2 / n).sqrt(),
-                        max: a.max_e,
-                        iae: a.sum_e * self.h,
-                        ise: a.sum_e2 * self.h,
-                    },
-                    heading: ErrorStats {
-                        rms: (a.sum_h2 / n).sqrt(),
-                        max: a.max_h,
-                        iae: a.sum_h * self.h,
-                        ise: a.sum_h2 * self.h,
-                    },
-                    torque_tv: a.tv,
-                    energy: a.energy,
-                    peak_torque: a.peak,
+                    position: stats(a.sum_e2, a.sum_e, a.max_e),
+                    heading: stats(a.sum_h2, a.sum_h, a.max_h),
+                    commanded: a.commanded.stats(a.n),
+                    applied: a.applied.stats(a.n),
                 }
             })
             .collect()
@@ -162,7 +293,6 @@ impl Observer for Metrics {
     fn observe(&mut self, s: &Sample) {
         let e = s.error.position();
         let eh = s.error.e3.abs();
-        let u = s.u;
         for (w, a) in self.windows.iter().zip(self.acc.iter_mut()) {
             if !w.contains(s.t) {
                 continue;
@@ -174,12 +304,8 @@ impl Observer for Metrics {
             a.sum_h2 += eh * eh;
             a.sum_h += eh;
             a.max_h = a.max_h.max(eh);
-            a.energy += u.norm_squared() * self.h;
-            a.peak = a.peak.max(u[0].abs()).max(u[1].abs());
-            if let Some(last) = a.last_u {
-                a.tv += (u[0] - last[0]).abs() + (u[1] - last[1]).abs();
-            }
-            a.last_u = Some(u);
+            a.commanded.add(&s.u, self.h);
+            a.applied.add(&s.applied, self.h);
         }
     }
 }

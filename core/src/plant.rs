@@ -47,12 +47,26 @@ impl PlantState {
 /// A continuous-time plant `x' = f(t, x, u, d)` with the state [`PlantState`]. Only
 /// [`Plant::derivative`] is required.
 ///
-/// The simulator holds `u` constant over a control period and integrates `f` by classic RK4,
-/// calling `derivative` at each stage time with the disturbances evaluated there.
+/// At each sample the simulator turns the law's command into the input the actuators deliver
+/// ([`Plant::actuate`]), holds that constant over the control period and integrates `f` by
+/// classic RK4, calling `derivative` at each stage time with the disturbances evaluated there.
 #[typetag::serde(tag = "type")]
 pub trait Plant: DynClone + Debug + Send + Sync {
-    /// `x'` at time `t` for input `u` and the summed disturbances `d` at `t`.
+    /// `x'` at time `t` for the applied input `u` (see [`Plant::actuate`]) and the summed
+    /// disturbances `d` at `t`.
     fn derivative(&self, t: f64, x: &PlantState, u: &Vec2, d: &Perturbation) -> PlantState;
+
+    /// The input the actuators deliver when the law commands `u`: `u` itself unless the plant
+    /// models its actuators (saturation, say).
+    fn actuate(&self, u: &Vec2) -> Vec2 {
+        *u
+    }
+
+    /// Whether [`Plant::actuate`] can change the input; traces then also record the applied
+    /// input.
+    fn models_actuators(&self) -> bool {
+        false
+    }
 
     /// What the input means; torque unless the plant says otherwise.
     fn input_kind(&self) -> InputKind {

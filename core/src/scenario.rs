@@ -5,12 +5,13 @@ use crate::disturbance::Disturbance;
 use crate::dynamic::DynamicLaw;
 use crate::error::ConfigError;
 use crate::kinematic::KinematicLaw;
-use crate::metrics::Window;
+use crate::metrics::{Window, MAX_WINDOWS};
 use crate::montecarlo::MonteCarlo;
 use crate::plant::{Initial, Plant};
 use crate::reference::Reference;
 use crate::sim::{self, Observer, RunError, RunInfo, SimSettings, Simulator};
 use serde::{Deserialize, Serialize};
+use std::io::Read;
 use std::path::Path;
 use thiserror::Error;
 use wmr_controllers::{DynamicController, KinematicController, Setup};
@@ -64,6 +65,49 @@ pub enum ScenarioError {
         #[source]
         error: ConfigError,
     },
+    /// Larger than a scenario file may be.
+    #[error("{origin}: larger than the {limit} bytes a scenario file may have")]
+    TooLarge { origin: String, limit: u64 },
+}
+
+/// The largest scenario file read (bytes).
+pub const MAX_FILE_BYTES: u64 = 4 << 20;
+
+/// The most disturbances a scenario may have.
+pub const MAX_DISTURBANCES: usize = 100;
+
+/// The longest scenario name.
+pub const MAX_NAME: usize = 64;
+
+/// A scenario's name names its default output folder, so it must be a safe slug: 1 to 64
+/// letters, digits, `-`, `_` or `.`, starting with a letter or digit.
+fn check_name(name: &str) -> Result<(), ConfigError> {
+    let ok = !name.is_empty()
+        && name.len() <= MAX_NAME
+        && name
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_ascii_alphanumeric())
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
+    if ok {
+        Ok(())
+    } else {
+        let shown: String = name.chars().take(MAX_NAME).collect();
+        Err(ConfigError::at(
+            "name",
+            format!(
+                "{shown:?}{} is not a safe name: use 1 to {MAX_NAME} letters, digits, `-`, `_` or \
+                 `.`, starting with a letter or digit (the name becomes a folder name)",
+                if name.chars().count() > MAX_NAME {
+                    "..."
+                } else {
+                    ""
+                }
+            ),
+        ))
+    }
 }
 
 /// The two running controllers of a scenario, as its laws build them.
@@ -86,12 +130,28 @@ impl Scenario {
         Ok(s)
     }
 
-    /// Reads, parses and validates a scenario file.
+    /// Reads, parses and validates a scenario file of at most [`MAX_FILE_BYTES`].
     pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        let io = |source| ScenarioError::Io {
             origin: origin.clone(),
             source,
+        };
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
+            .map_err(io)?;
+        if bytes.len() as u64 > MAX_FILE_BYTES {
+            return Err(ScenarioError::TooLarge {
+                origin,
+                limit: MAX_FILE_BYTES,
+            });
+        }
+        let text = String::from_utf8(bytes).map_err(|e| {
+            io(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+            ))
         })?;
         Self::from_toml(&text, &origin)
     }
@@ -124,6 +184,16 @@ impl Scenario {
 
     /// Checks every part, as a run would before its first step; the error names the field.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        check_name(&self.name)?;
+        if self.disturbances.len() > MAX_DISTURBANCES {
+            return Err(ConfigError::at(
+                "disturbances",
+                format!(
+                    "{} disturbances, more than the {MAX_DISTURBANCES} a scenario may have",
+                    self.disturbances.len()
+                ),
+            ));
+        }
         sim::check(
             &self.sim,
             &*self.plant,
@@ -131,9 +201,28 @@ impl Scenario {
             &self.disturbances,
         )?;
         self.initial.validate().map_err(|e| e.within("initial"))?;
+        if self.windows.len() > MAX_WINDOWS {
+            return Err(ConfigError::at(
+                "windows",
+                format!(
+                    "{} windows, more than the {MAX_WINDOWS} a scenario may have",
+                    self.windows.len()
+                ),
+            ));
+        }
+        let h = self.sim.control_period();
         for (i, w) in self.windows.iter().enumerate() {
-            w.validate(self.sim.t_end)
-                .map_err(|e| e.within(&format!("windows[{i}]")))?;
+            let within = |e: ConfigError| e.within(&format!("windows[{i}]"));
+            w.validate(self.sim.t_end, h).map_err(within)?;
+            if self.windows[..i].iter().any(|o| o.name == w.name) {
+                return Err(within(ConfigError::at(
+                    "name",
+                    format!(
+                        "a second window called `{}`; give each window its own name",
+                        w.name
+                    ),
+                )));
+            }
         }
         if let Some(mc) = &self.montecarlo {
             mc.validate(self.sim.t_end, &*self.plant, &self.disturbances)

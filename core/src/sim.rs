@@ -44,8 +44,11 @@ fn default_max_position_error() -> f64 {
     100.0
 }
 
-/// The largest trace a run may ask for, in samples (about 2.4 GB of a 20-column trace).
+/// The most control samples a run may have (a 20-column trace of them is about 2.4 GB).
 pub const MAX_SAMPLES: u64 = 15_000_000;
+
+/// The most plant integration steps a run may take (about two minutes of the paper's plant).
+pub const MAX_PLANT_STEPS: u64 = 1_000_000_000;
 
 impl SimSettings {
     /// Controller period `h = control_every * dt` (s).
@@ -74,25 +77,38 @@ impl SimSettings {
                 "must be a whole number >= 1",
             ));
         }
+        // Every count is checked in floating point, before any cast to an integer.
         let h = self.control_period();
         let n = self.t_end / h;
-        if (n - n.round()).abs() > 1e-6 * n.max(1.0) {
+        if !(n.is_finite() && n + 1.0 <= MAX_SAMPLES as f64) {
             return Err(ConfigError::at(
                 "t_end",
                 format!(
-                    "t_end = {} is not a whole number of control periods ({h} s); \
-                     make it a multiple of control_every * dt",
-                    self.t_end
+                    "t_end / (control_every * dt) = {n:.3e} periods, more than the {MAX_SAMPLES} \
+                     samples a run may have; shorten t_end or lengthen the control period"
                 ),
             ));
         }
-        if n.round() as u64 + 1 > MAX_SAMPLES {
+        let plant_steps = self.t_end / self.dt;
+        if plant_steps > MAX_PLANT_STEPS as f64 {
+            return Err(ConfigError::at(
+                "dt",
+                format!(
+                    "t_end / dt = {plant_steps:.3e} plant steps, more than the {MAX_PLANT_STEPS:e} \
+                     a run may take; lengthen dt or shorten t_end"
+                ),
+            ));
+        }
+        // Within a millionth of a period, whatever the run length: the last sample is t_end.
+        if (n - n.round()).abs() > 1e-6 {
             return Err(ConfigError::at(
                 "t_end",
                 format!(
-                    "t_end / (control_every * dt) gives {} samples, more than the {MAX_SAMPLES} a \
-                     trace may hold; shorten t_end or lengthen the control period",
-                    n.round() as u64 + 1
+                    "t_end = {:?} is not a whole number of control periods ({h:?} s): it lies \
+                     {:.3} periods past {:?}; make it a multiple of control_every * dt",
+                    self.t_end,
+                    n - n.floor(),
+                    n.floor() * h
                 ),
             ));
         }
@@ -109,8 +125,14 @@ pub struct RunInfo {
     pub control_period: f64,
     /// What the plant input means (names its trace columns).
     pub input: InputKind,
+    /// Whether the plant models its actuators, so that the applied input can differ from the
+    /// commanded one (traces then record both).
+    pub actuators: bool,
     /// Diagnostic channel names: the dynamic controller's, then the kinematic controller's.
     pub channels: Vec<&'static str>,
+    /// Steps at which a controller fell back to a degraded output: 0 when observers start,
+    /// the run's total in the value [`Simulator::run`] returns.
+    pub fallbacks: u64,
 }
 
 /// Diagnostic channels of both controllers at one sample.
@@ -126,8 +148,10 @@ pub struct Sample {
     pub reference: RefSample,
     pub error: PoseError,
     pub command: VelocityCommand,
-    /// The input `u_k` held over `[t_k, t_k + h)`.
+    /// The input `u_k` the law commanded.
     pub u: Vec2,
+    /// The input the plant applies over `[t_k, t_k + h)` (`u` after its actuators).
+    pub applied: Vec2,
     /// Diagnostic channels, as named by [`RunInfo::channels`]; `n_channels` are meaningful.
     pub channels: SampleChannels,
     pub n_channels: usize,
@@ -250,7 +274,9 @@ where
             samples: n as usize + 1,
             control_period: settings.control_period(),
             input: self.plant.input_kind(),
+            actuators: self.plant.models_actuators(),
             channels: Vec::new(),
+            fallbacks: 0,
         };
         let (mut n_dyn, mut n_kin) = (0, 0);
         let mut x = *initial;
@@ -308,6 +334,7 @@ where
             let mut channels = [0.0; 2 * MAX_CHANNELS];
             channels[..n_dyn].copy_from_slice(dyn_ch);
             channels[n_dyn..n_dyn + n_kin].copy_from_slice(kin_ch);
+            let applied = self.plant.actuate(&out.u);
             observer.observe(&Sample {
                 k,
                 t,
@@ -316,6 +343,7 @@ where
                 error,
                 command: kin.command,
                 u: out.u,
+                applied,
                 channels,
                 n_channels: n_dyn + n_kin,
             });
@@ -327,7 +355,7 @@ where
             if k == n {
                 break;
             }
-            self.plant.hold(&mut x, &out.u);
+            self.plant.hold(&mut x, &applied);
             for j in k * m..(k + 1) * m {
                 let t_j = j as f64 * dt;
                 let d = StagePerturbations {
@@ -335,7 +363,7 @@ where
                     mid: Perturbation::at(self.disturbances, t_j + 0.5 * dt),
                     end: Perturbation::at(self.disturbances, (j + 1) as f64 * dt),
                 };
-                x = rk4_step(self.plant, t_j, dt, &x, &out.u, &d);
+                x = rk4_step(self.plant, t_j, dt, &x, &applied, &d);
                 d_start = d.end;
             }
             if let Some((quantity, value)) = x.first_non_finite() {
@@ -347,6 +375,7 @@ where
                 .into());
             }
         }
+        info.fallbacks = self.kinematic.fallbacks() + self.dynamic.fallbacks();
         Ok(info)
     }
 }

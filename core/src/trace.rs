@@ -4,7 +4,8 @@ use crate::sim::{Observer, RunInfo, Sample};
 use std::io::{self, Write};
 
 /// The first columns of every trace, in order; the plant input's two columns follow
-/// (`tau_r,tau_l` for a torque plant), then the laws' diagnostic channels.
+/// (`tau_r,tau_l` for a torque plant), then, for a plant that models its actuators, the
+/// applied input's (`tau_applied_r,tau_applied_l`), then the laws' diagnostic channels.
 pub const STATE_COLUMNS: [&str; 14] = [
     "t", "x", "y", "phi", "xr", "yr", "phir", "e1", "e2", "e3", "v", "w", "vc", "wc",
 ];
@@ -14,6 +15,8 @@ pub const STATE_COLUMNS: [&str; 14] = [
 pub struct Trace {
     columns: Vec<String>,
     data: Vec<f64>,
+    /// Whether rows hold the applied input too.
+    applied: bool,
 }
 
 impl Trace {
@@ -77,12 +80,19 @@ impl Trace {
 
 impl Observer for Trace {
     fn start(&mut self, info: &RunInfo) {
+        let applied: &[&str] = if info.actuators {
+            &info.input.applied_columns()
+        } else {
+            &[]
+        };
         self.columns = STATE_COLUMNS
             .iter()
             .chain(info.input.columns().iter())
+            .chain(applied)
             .chain(info.channels.iter())
             .map(|s| s.to_string())
             .collect();
+        self.applied = info.actuators;
         self.data.clear();
         self.data.reserve_exact(info.samples * self.columns.len());
     }
@@ -108,6 +118,9 @@ impl Observer for Trace {
             s.u[0],
             s.u[1],
         ]);
+        if self.applied {
+            self.data.extend_from_slice(&[s.applied[0], s.applied[1]]);
+        }
         self.data.extend_from_slice(&s.channels[..s.n_channels]);
     }
 }

@@ -128,7 +128,7 @@ impl From<NominalParameters> for ActualParameters {
 ///
 /// With `torque_limit`, the motors saturate whatever the law asks: the applied torque is
 /// `clamp(u_i, -limit, limit) + tau_d` (the torque disturbance acts after the motor). The
-/// trace records the law's `u`.
+/// trace records the law's `u` and the applied `clamp(u_i, -limit, limit)`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DifferentialDrive {
@@ -172,10 +172,7 @@ impl Plant for DifferentialDrive {
             a.wheel_radius.at(t),
             a.half_track.at(t),
         );
-        let tau = match self.torque_limit {
-            None => u + d.torque,
-            Some(l) => Vec2::new(u[0].clamp(-l, l), u[1].clamp(-l, l)) + d.torque,
-        };
+        let tau = u + d.torque;
         let (s, c) = x.pose.phi.sin_cos();
         let v = x.nu[0];
         PlantState {
@@ -186,6 +183,19 @@ impl Plant for DifferentialDrive {
 
     fn nominal_model(&self) -> Option<NominalModel> {
         Some(self.nominal.model())
+    }
+
+    /// The motors saturate at `torque_limit` per wheel, whatever the law asks.
+    #[inline]
+    fn actuate(&self, u: &Vec2) -> Vec2 {
+        match self.torque_limit {
+            None => *u,
+            Some(l) => Vec2::new(u[0].clamp(-l, l), u[1].clamp(-l, l)),
+        }
+    }
+
+    fn models_actuators(&self) -> bool {
+        self.torque_limit.is_some()
     }
 
     fn validate(&self) -> Result<(), ConfigError> {
@@ -302,7 +312,9 @@ mod tests {
             torque: Vec2::new(0.01, 0.0),
         };
         let x = PlantState::default();
-        let f = plant.derivative(0.0, &x, &Vec2::new(3.0, -0.02), &d);
+        let applied = plant.actuate(&Vec2::new(3.0, -0.02));
+        assert_eq!(applied, Vec2::new(0.05, -0.02));
+        let f = plant.derivative(0.0, &x, &applied, &d);
         // (0.05 + 0.01 + (-0.02)) / (r m) with r m = 0.12.
         assert_relative_eq!(f.nu[0], 0.04 / 0.12, epsilon = 1e-12);
         let mut bad = plant.clone();

@@ -50,9 +50,9 @@ pub fn summary(s: &Scenario, o: &Outcome, dir: &Path) -> String {
             w.position.rms,
             w.position.max,
             w.heading.max,
-            w.torque_tv,
-            w.energy,
-            w.peak_torque
+            w.applied.tv,
+            w.applied.energy,
+            w.applied.peak
         );
     }
     let _ = writeln!(

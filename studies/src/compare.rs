@@ -209,9 +209,9 @@ fn run_one(
         rms_after: after.position.rms,
         max_after: after.position.max,
         max_e3_after: after.heading.max,
-        torque_tv: all.torque_tv,
-        peak_torque: all.peak_torque,
-        energy: all.energy,
+        torque_tv: all.applied.tv,
+        peak_torque: all.applied.peak,
+        energy: all.applied.energy,
         step_ns: time_step(&s, &samples.0),
         error: (
             keep.iter().map(|&i| t[i]).collect(),

@@ -170,9 +170,9 @@ impl Study {
                 "post_max_position",
                 "post_max_heading",
                 "max_position",
-                "torque_tv",
-                "peak_torque",
-                "energy",
+                "applied_torque_tv",
+                "applied_peak_torque",
+                "applied_energy",
             ]
             .map(String::from),
         );
@@ -195,9 +195,9 @@ impl Study {
                     r.post.position.max,
                     r.post.heading.max,
                     r.all.position.max,
-                    r.all.torque_tv,
-                    r.all.peak_torque,
-                    r.all.energy,
+                    r.all.applied.tv,
+                    r.all.applied.peak,
+                    r.all.applied.energy,
                 ]
                 .map(|v| v.to_string()),
             );

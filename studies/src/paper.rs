@@ -90,7 +90,7 @@ pub fn claims(smdc: &LawRun, asmdc: &LawRun) -> Vec<Claim> {
         && (a_pre - a_pre_x).abs() < 1e-3;
     let (s_post, a_post) = (smdc.post().position.rms, asmdc.post().position.rms);
     let c2 = s_post > 2.0 * s_pre && s_post > 5.0 * a_post && a_post < 1e-3;
-    let (s_tv, a_tv) = (smdc.all().torque_tv, asmdc.all().torque_tv);
+    let (s_tv, a_tv) = (smdc.all().commanded.tv, asmdc.all().commanded.tv);
     let c3 = a_tv < 0.1 * s_tv;
     let growth = gamma_growth(&asmdc.varied.trace, 25.0);
     let c4 = growth.iter().all(|g| g.0.is_finite() && g.1 < 0.01);
@@ -162,8 +162,8 @@ pub fn table(runs: &[&LawRun]) -> String {
             pre.position.max * 1e3,
             post.position.rms * 1e3,
             post.position.max * 1e3,
-            all.torque_tv,
-            all.peak_torque
+            all.commanded.tv,
+            all.commanded.peak
         );
     }
     s

@@ -1,0 +1,870 @@
+//! The C ABI from the Rust side: refused parameters give the right code, field and message
+//! (and NULL); a reset equals a fresh create; every law's outputs through the ABI equal the
+//! wmr-controllers controller's bit for bit on random inputs; NULL arguments are refused
+//! without crashing.
+
+use std::ffi::CStr;
+use std::ptr::{null, null_mut};
+use wmr_capi::*;
+use wmr_controllers::{
+    Asmdc, Backstepping, Build, ComputedTorque, DynamicController, DynamicInput, Inner, InputKind,
+    KinematicController, KinematicInput, Motor, NominalModel, Pose, PoseError, PurePursuit,
+    QpSolver, RefSample, Setup, Smdc, SuperTwisting, Switching, TorqueQp, Vec2, VelocityCommand,
+};
+
+// ---------------------------------------------------------------------------------------------
+// Fixtures
+// ---------------------------------------------------------------------------------------------
+
+const SETUP: WmrSetup = WmrSetup {
+    control_period: 1e-3,
+    mass: 4.0,
+    inertia: 3.75,
+    wheel_radius: 0.03,
+    half_track: 0.15,
+};
+
+fn rust_setup() -> Setup {
+    Setup {
+        control_period: 1e-3,
+        input: InputKind::Torque,
+        nominal: Some(NominalModel::differential_drive(4.0, 3.75, 0.03, 0.15)),
+    }
+}
+
+const ASMDC: WmrAsmdcParams = WmrAsmdcParams {
+    beta: 5.0,
+    eps: [0.05, 0.05],
+    rho: [50.0, 50.0],
+    gamma0: [0.0, 0.0],
+    sigma: [0.0, 0.0],
+    dead_zone: [0.0, 0.0],
+};
+
+const SMDC_ATAN: WmrSmdcParams = WmrSmdcParams {
+    beta: 5.0,
+    k: [2.0, 2.0],
+    switching: WMR_SWITCHING_ATAN,
+    eps: [0.05, 0.05],
+};
+
+fn qp(inner: u32) -> WmrTorqueQpParams {
+    WmrTorqueQpParams {
+        inner,
+        smdc: SMDC_ATAN,
+        asmdc: ASMDC,
+        tau_max: 1.0,
+        motor: WmrMotorParams {
+            enabled: 0,
+            stall_torque: 0.0,
+            free_speed: 0.0,
+        },
+        weights: [1.0, 1.0],
+        lambda: 0.0,
+        solver: WMR_QP_SOLVER_EXACT,
+    }
+}
+
+/// A deterministic generator (splitmix64): the same inputs on every run.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[-a, a]`.
+    fn sym(&mut self, a: f64) -> f64 {
+        let u = (self.next() >> 11) as f64 / (1u64 << 53) as f64;
+        a * (2.0 * u - 1.0)
+    }
+}
+
+fn kinematic_input(rng: &mut Rng, k: usize) -> WmrKinematicInput {
+    let mut p = || WmrPose {
+        x: rng.sym(2.0),
+        y: rng.sym(2.0),
+        // Beyond +-pi now and then, so that the error's wrap is exercised.
+        phi: rng.sym(7.0),
+    };
+    let (pose, ref_pose) = (p(), p());
+    WmrKinematicInput {
+        t: k as f64 * 1e-3,
+        pose,
+        nu: [rng.sym(1.0), rng.sym(2.0)],
+        reference: WmrReference {
+            pose: ref_pose,
+            nu: [rng.sym(0.5).abs(), rng.sym(1.0)],
+            nu_dot: [rng.sym(0.5), rng.sym(1.0)],
+        },
+    }
+}
+
+fn dynamic_input(rng: &mut Rng, k: usize) -> WmrDynamicInput {
+    WmrDynamicInput {
+        t: k as f64 * 1e-3,
+        nu: [rng.sym(1.0), rng.sym(2.0)],
+        nu_c: [rng.sym(1.0), rng.sym(2.0)],
+        nu_c_dot: [rng.sym(5.0), rng.sym(10.0)],
+    }
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+fn new_error() -> WmrError {
+    // Garbage, so that the tests see what the call writes.
+    WmrError {
+        code: -7,
+        field: [b'x' as _; 64],
+        message: [b'y' as _; 256],
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Thin safe wrappers over the ABI, for the tests
+// ---------------------------------------------------------------------------------------------
+
+enum Law {
+    Backstepping(WmrBacksteppingParams),
+    PurePursuit(WmrPurePursuitParams),
+    Smdc(WmrSmdcParams),
+    Asmdc(WmrAsmdcParams),
+    SuperTwisting(WmrSuperTwistingParams),
+    ComputedTorque(WmrComputedTorqueParams),
+    TorqueQp(WmrTorqueQpParams),
+}
+
+enum Handle {
+    Kin(*mut WmrKinematic),
+    Dyn(*mut WmrDynamic),
+}
+
+impl Law {
+    fn create(&self, setup: &WmrSetup, err: &mut WmrError) -> Option<Handle> {
+        // SAFETY: valid pointers to live structs.
+        let h = unsafe {
+            match self {
+                Law::Backstepping(p) => Handle::Kin(wmr_backstepping_new(setup, p, err)),
+                Law::PurePursuit(p) => Handle::Kin(wmr_pure_pursuit_new(setup, p, err)),
+                Law::Smdc(p) => Handle::Dyn(wmr_smdc_new(setup, p, err)),
+                Law::Asmdc(p) => Handle::Dyn(wmr_asmdc_new(setup, p, err)),
+                Law::SuperTwisting(p) => Handle::Dyn(wmr_super_twisting_new(setup, p, err)),
+                Law::ComputedTorque(p) => Handle::Dyn(wmr_computed_torque_new(setup, p, err)),
+                Law::TorqueQp(p) => Handle::Dyn(wmr_torque_qp_new(setup, p, err)),
+            }
+        };
+        let null = match h {
+            Handle::Kin(p) => p.is_null(),
+            Handle::Dyn(p) => p.is_null(),
+        };
+        (!null).then_some(h)
+    }
+
+    fn new(&self) -> Handle {
+        let mut err = new_error();
+        self.create(&SETUP, &mut err)
+            .unwrap_or_else(|| panic!("refused: {}", err.message_str()))
+    }
+
+    /// The wmr-controllers controller these parameters build, as a boxed step function.
+    fn rust(&self) -> Box<dyn FnMut(&mut Rng, usize) -> (Vec<f64>, Vec<f64>)> {
+        let setup = rust_setup();
+        // Each step draws its input from the rng and returns (ABI input as floats, outputs).
+        match self {
+            Law::Backstepping(p) => {
+                let c = Backstepping {
+                    k1: p.k1,
+                    k2: p.k2,
+                    k3: p.k3,
+                }
+                .build(&setup)
+                .unwrap();
+                kin_stepper(c)
+            }
+            Law::PurePursuit(p) => kin_stepper(
+                PurePursuit {
+                    lookahead: p.lookahead,
+                    k_s: p.k_s,
+                }
+                .build(&setup)
+                .unwrap(),
+            ),
+            Law::Smdc(p) => dyn_stepper(smdc(p).build(&setup).unwrap()),
+            Law::Asmdc(p) => dyn_stepper(asmdc(p).build(&setup).unwrap()),
+            Law::SuperTwisting(p) => dyn_stepper(
+                SuperTwisting {
+                    beta: p.beta,
+                    k1: p.k1,
+                    k2: p.k2,
+                }
+                .build(&setup)
+                .unwrap(),
+            ),
+            Law::ComputedTorque(p) => {
+                dyn_stepper(ComputedTorque { kp: p.kp, ki: p.ki }.build(&setup).unwrap())
+            }
+            Law::TorqueQp(p) => {
+                let law = match p.inner {
+                    WMR_INNER_SMDC => Inner::Smdc(smdc(&p.smdc)),
+                    _ => Inner::Asmdc(asmdc(&p.asmdc)),
+                };
+                let params = TorqueQp {
+                    law,
+                    tau_max: p.tau_max,
+                    motor: (p.motor.enabled != 0).then_some(Motor {
+                        stall_torque: p.motor.stall_torque,
+                        free_speed: p.motor.free_speed,
+                    }),
+                    weights: p.weights,
+                    lambda: p.lambda,
+                    solver: QpSolver::Exact,
+                };
+                dyn_stepper(params.build(&setup).unwrap())
+            }
+        }
+    }
+}
+
+fn smdc(p: &WmrSmdcParams) -> Smdc {
+    Smdc {
+        beta: p.beta,
+        k: p.k,
+        switching: match p.switching {
+            WMR_SWITCHING_SGN => Switching::Sgn,
+            _ => Switching::Atan { eps: p.eps },
+        },
+    }
+}
+
+fn asmdc(p: &WmrAsmdcParams) -> Asmdc {
+    Asmdc {
+        beta: p.beta,
+        eps: p.eps,
+        rho: p.rho,
+        gamma0: p.gamma0,
+        sigma: p.sigma,
+        dead_zone: p.dead_zone,
+    }
+}
+
+type Stepper = Box<dyn FnMut(&mut Rng, usize) -> (Vec<f64>, Vec<f64>)>;
+
+fn kin_stepper<C: KinematicController + 'static>(mut c: C) -> Stepper {
+    Box::new(move |rng, k| {
+        let i = kinematic_input(rng, k);
+        let reference = RefSample {
+            pose: Pose::new(i.reference.pose.x, i.reference.pose.y, i.reference.pose.phi),
+            nu: Vec2::from(i.reference.nu),
+            nu_dot: Vec2::from(i.reference.nu_dot),
+        };
+        let pose = Pose::new(i.pose.x, i.pose.y, i.pose.phi);
+        let error = PoseError::between(&reference.pose, &pose);
+        let out = c.command(&KinematicInput {
+            t: i.t,
+            pose,
+            nu: Vec2::from(i.nu),
+            reference: &reference,
+            error,
+        });
+        let mut v = vec![
+            out.command.nu_c[0],
+            out.command.nu_c[1],
+            out.command.nu_c_dot[0],
+            out.command.nu_c_dot[1],
+            error.e1,
+            error.e2,
+            error.e3,
+        ];
+        v.extend_from_slice(out.channels.values());
+        (kin_floats(&i), v)
+    })
+}
+
+fn dyn_stepper<C: DynamicController + 'static>(mut c: C) -> Stepper {
+    Box::new(move |rng, k| {
+        let i = dynamic_input(rng, k);
+        let out = c.control(&DynamicInput {
+            t: i.t,
+            nu: Vec2::from(i.nu),
+            command: VelocityCommand {
+                nu_c: Vec2::from(i.nu_c),
+                nu_c_dot: Vec2::from(i.nu_c_dot),
+            },
+        });
+        let mut v = vec![out.u[0], out.u[1]];
+        v.extend_from_slice(out.channels.values());
+        (dyn_floats(&i), v)
+    })
+}
+
+fn kin_floats(i: &WmrKinematicInput) -> Vec<f64> {
+    let r = &i.reference;
+    vec![
+        i.t,
+        i.pose.x,
+        i.pose.y,
+        i.pose.phi,
+        i.nu[0],
+        i.nu[1],
+        r.pose.x,
+        r.pose.y,
+        r.pose.phi,
+        r.nu[0],
+        r.nu[1],
+        r.nu_dot[0],
+        r.nu_dot[1],
+    ]
+}
+
+fn dyn_floats(i: &WmrDynamicInput) -> Vec<f64> {
+    vec![
+        i.t,
+        i.nu[0],
+        i.nu[1],
+        i.nu_c[0],
+        i.nu_c[1],
+        i.nu_c_dot[0],
+        i.nu_c_dot[1],
+    ]
+}
+
+impl Handle {
+    /// One step through the ABI on the next random input; (input as floats, outputs).
+    fn step(&self, rng: &mut Rng, k: usize) -> (Vec<f64>, Vec<f64>) {
+        match *self {
+            Handle::Kin(h) => {
+                let i = kinematic_input(rng, k);
+                let mut o = WmrKinematicOutput::default();
+                // SAFETY: a live handle and valid pointers.
+                assert_eq!(unsafe { wmr_kinematic_step(h, &i, &mut o) }, WMR_OK);
+                let mut v = vec![o.nu_c[0], o.nu_c[1], o.nu_c_dot[0], o.nu_c_dot[1]];
+                v.extend_from_slice(&o.error);
+                v.extend_from_slice(&o.channels[..o.n_channels as usize]);
+                (kin_floats(&i), v)
+            }
+            Handle::Dyn(h) => {
+                let i = dynamic_input(rng, k);
+                let mut o = WmrDynamicOutput::default();
+                // SAFETY: a live handle and valid pointers.
+                assert_eq!(unsafe { wmr_dynamic_step(h, &i, &mut o) }, WMR_OK);
+                let mut v = vec![o.tau[0], o.tau[1]];
+                v.extend_from_slice(&o.channels[..o.n_channels as usize]);
+                (dyn_floats(&i), v)
+            }
+        }
+    }
+
+    fn reset(&self) {
+        // SAFETY: a live handle.
+        let code = unsafe {
+            match *self {
+                Handle::Kin(h) => wmr_kinematic_reset(h),
+                Handle::Dyn(h) => wmr_dynamic_reset(h),
+            }
+        };
+        assert_eq!(code, WMR_OK);
+    }
+
+    fn channel_names(&self) -> Vec<String> {
+        (0..)
+            .map_while(|i| {
+                // SAFETY: a live handle; the result is NULL or a static C string.
+                let p = unsafe {
+                    match *self {
+                        Handle::Kin(h) => wmr_kinematic_channel_name(h, i),
+                        Handle::Dyn(h) => wmr_dynamic_channel_name(h, i),
+                    }
+                };
+                // SAFETY: non-NULL results are NUL-terminated static strings.
+                (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_str().unwrap().to_owned())
+            })
+            .collect()
+    }
+}
+
+impl Drop for Handle {
+    fn drop(&mut self) {
+        // SAFETY: each handle is freed once, here.
+        unsafe {
+            match *self {
+                Handle::Kin(h) => wmr_kinematic_free(h),
+                Handle::Dyn(h) => wmr_dynamic_free(h),
+            }
+        }
+    }
+}
+
+/// One of each law, with options on (sgn and atan SMDC, ASMDC with leakage and dead zone,
+/// torque QP on either inner law, with a motor line and regularization).
+fn every_law() -> Vec<(&'static str, Law)> {
+    let mut qp_motor = qp(WMR_INNER_ASMDC);
+    qp_motor.motor = WmrMotorParams {
+        enabled: 1,
+        stall_torque: 1.5,
+        free_speed: 40.0,
+    };
+    qp_motor.lambda = 1e-3;
+    qp_motor.weights = [1.0, 0.5];
+    vec![
+        (
+            "backstepping",
+            Law::Backstepping(WmrBacksteppingParams {
+                k1: 10.0,
+                k2: 25.0,
+                k3: 10.0,
+            }),
+        ),
+        (
+            "pure_pursuit",
+            Law::PurePursuit(WmrPurePursuitParams {
+                lookahead: 0.3,
+                k_s: 2.0,
+            }),
+        ),
+        (
+            "smdc_sgn",
+            Law::Smdc(WmrSmdcParams {
+                switching: WMR_SWITCHING_SGN,
+                eps: [0.0, 0.0],
+                ..SMDC_ATAN
+            }),
+        ),
+        ("smdc_atan", Law::Smdc(SMDC_ATAN)),
+        ("asmdc", Law::Asmdc(ASMDC)),
+        (
+            "asmdc_leak_dead_zone",
+            Law::Asmdc(WmrAsmdcParams {
+                gamma0: [1.0, 2.0],
+                sigma: [0.5, 0.1],
+                dead_zone: [0.2, 0.3],
+                ..ASMDC
+            }),
+        ),
+        (
+            "super_twisting",
+            Law::SuperTwisting(WmrSuperTwistingParams {
+                beta: 5.0,
+                k1: [9.5, 9.5],
+                k2: [44.0, 44.0],
+            }),
+        ),
+        (
+            "computed_torque",
+            Law::ComputedTorque(WmrComputedTorqueParams {
+                kp: [10.0, 10.0],
+                ki: [25.0, 25.0],
+            }),
+        ),
+        ("torque_qp_smdc", Law::TorqueQp(qp(WMR_INNER_SMDC))),
+        ("torque_qp_asmdc", Law::TorqueQp(qp(WMR_INNER_ASMDC))),
+        ("torque_qp_motor", Law::TorqueQp(qp_motor)),
+    ]
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tests
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn abi_outputs_equal_the_rust_controllers_bit_for_bit() {
+    for (name, law) in every_law() {
+        let abi = law.new();
+        let mut rust = law.rust();
+        let (mut rng_a, mut rng_r) = (Rng(7), Rng(7));
+        let mut saturated = 0;
+        for k in 0..400 {
+            let (in_a, out_a) = abi.step(&mut rng_a, k);
+            let (in_r, out_r) = rust(&mut rng_r, k);
+            assert_eq!(bits(&in_a), bits(&in_r), "{name}: same input");
+            assert_eq!(
+                bits(&out_a),
+                bits(&out_r),
+                "{name}, step {k}: ABI {out_a:?} != Rust {out_r:?}"
+            );
+            if name.starts_with("torque_qp") && out_a.last() == Some(&1.0) {
+                saturated += 1;
+            }
+        }
+        if name.starts_with("torque_qp") {
+            // The comparison covers both branches of the QP law.
+            assert!(saturated > 10 && saturated < 390, "{name}: {saturated}");
+        }
+    }
+}
+
+#[test]
+fn channel_names_are_the_controllers() {
+    let expect: &[(&str, &[&str])] = &[
+        ("backstepping", &["L1"]),
+        ("pure_pursuit", &["kappa"]),
+        ("smdc_sgn", &["s1", "s2"]),
+        ("asmdc", &["s1", "s2", "gamma1", "gamma2"]),
+        ("computed_torque", &["ec1", "ec2"]),
+        ("torque_qp_smdc", &["s1", "s2", "saturated"]),
+        (
+            "torque_qp_asmdc",
+            &["s1", "s2", "gamma1", "gamma2", "saturated"],
+        ),
+    ];
+    for (name, law) in every_law() {
+        let h = law.new();
+        let names = h.channel_names();
+        // The count agrees with what a step reports.
+        let (_, out) = h.step(&mut Rng(1), 0);
+        let n_out = out.len() - if matches!(h, Handle::Kin(_)) { 7 } else { 2 };
+        assert_eq!(names.len(), n_out, "{name}: {names:?}");
+        if let Some((_, e)) = expect.iter().find(|(n, _)| *n == name) {
+            assert_eq!(names, *e, "{name}");
+        }
+    }
+}
+
+#[test]
+fn reset_equals_a_fresh_create() {
+    for (name, law) in every_law() {
+        let used = law.new();
+        let mut rng = Rng(99);
+        for k in 0..100 {
+            used.step(&mut rng, k);
+        }
+        used.reset();
+        let fresh = law.new();
+        let (mut rng_u, mut rng_f) = (Rng(3), Rng(3));
+        for k in 0..100 {
+            let (_, a) = used.step(&mut rng_u, k);
+            let (_, b) = fresh.step(&mut rng_f, k);
+            assert_eq!(bits(&a), bits(&b), "{name}, step {k} after reset");
+        }
+    }
+    // And the reset matters: a stateful law that is NOT reset answers differently.
+    let law = Law::Asmdc(ASMDC);
+    let (used, fresh) = (law.new(), law.new());
+    for k in 0..100 {
+        used.step(&mut Rng(k as u64), k);
+    }
+    let (_, a) = used.step(&mut Rng(5), 0);
+    let (_, b) = fresh.step(&mut Rng(5), 0);
+    assert_ne!(bits(&a), bits(&b));
+}
+
+/// What a refused parameter must give: NULL, the code, the field, and the sentence that
+/// wmr-controllers' BuildError displays.
+fn refused(law: Law, setup: &WmrSetup, code: i32, field: &str, message_start: &str) -> String {
+    let mut err = new_error();
+    assert!(
+        law.create(setup, &mut err).is_none(),
+        "`{field}` should be refused"
+    );
+    assert_eq!(err.code, code, "{}", err.message_str());
+    assert_eq!(err.field_str(), field);
+    let m = err.message_str();
+    assert!(
+        m.starts_with(message_start),
+        "message {m:?} should start with {message_start:?}"
+    );
+    m
+}
+
+#[test]
+fn refused_parameters_give_code_field_and_message() {
+    // The brief's example, and it is exactly BuildError's Display.
+    let m = refused(
+        Law::Asmdc(WmrAsmdcParams {
+            rho: [50.0, -50.0],
+            ..ASMDC
+        }),
+        &SETUP,
+        WMR_ERROR_PARAMETER,
+        "rho[1]",
+        "`rho[1]`: the adaptation gain rho of eq 24 must be > 0, got -50; give a positive value",
+    );
+    let rust = Asmdc {
+        rho: [50.0, -50.0],
+        ..Asmdc::PAPER
+    }
+    .build(&rust_setup())
+    .unwrap_err();
+    assert_eq!(m, rust.to_string());
+
+    // The torque QP's inner law: under `law.`.
+    let mut p = qp(WMR_INNER_ASMDC);
+    p.asmdc.rho[1] = -50.0;
+    refused(
+        Law::TorqueQp(p),
+        &SETUP,
+        WMR_ERROR_PARAMETER,
+        "law.rho[1]",
+        "`law.rho[1]`: the adaptation gain rho of eq 24 must be > 0",
+    );
+    let mut p = qp(WMR_INNER_SMDC);
+    p.smdc.eps[0] = 0.0;
+    refused(
+        Law::TorqueQp(p),
+        &SETUP,
+        WMR_ERROR_PARAMETER,
+        "law.switching.eps[0]",
+        "`law.switching.eps[0]`: the boundary-layer width eps of eq 23 must be > 0",
+    );
+    let mut p = qp(WMR_INNER_ASMDC);
+    p.motor = WmrMotorParams {
+        enabled: 1,
+        stall_torque: 2.0,
+        free_speed: -1.0,
+    };
+    refused(
+        Law::TorqueQp(p),
+        &SETUP,
+        WMR_ERROR_PARAMETER,
+        "motor.free_speed",
+        "`motor.free_speed`: the no-load wheel speed (rad/s) must be > 0, got -1",
+    );
+    // A disabled motor's values are not read.
+    p.motor.enabled = 0;
+    assert!(Law::TorqueQp(p).create(&SETUP, &mut new_error()).is_some());
+
+    // Unsupported: clarabel is not built here.
+    let mut p = qp(WMR_INNER_ASMDC);
+    p.solver = WMR_QP_SOLVER_CLARABEL;
+    refused(
+        Law::TorqueQp(p),
+        &SETUP,
+        WMR_ERROR_UNSUPPORTED,
+        "solver",
+        "`solver`: only the exact solver is built without std",
+    );
+
+    // Kind values from C outside their range.
+    refused(
+        Law::Smdc(WmrSmdcParams {
+            switching: 7,
+            ..SMDC_ATAN
+        }),
+        &SETUP,
+        WMR_ERROR_PARAMETER,
+        "switching",
+        "`switching`: the switching kind (WMR_SWITCHING_SGN = 0, WMR_SWITCHING_ATAN = 1) must be \
+         0..=1, got 7",
+    );
+    let mut p = qp(9);
+    p.inner = 9;
+    refused(
+        Law::TorqueQp(p),
+        &SETUP,
+        WMR_ERROR_PARAMETER,
+        "inner",
+        "`inner`: the inner-law kind",
+    );
+    let mut p = qp(WMR_INNER_SMDC);
+    p.solver = 2;
+    refused(
+        Law::TorqueQp(p),
+        &SETUP,
+        WMR_ERROR_PARAMETER,
+        "solver",
+        "`solver`: the QP solver",
+    );
+
+    // NaN and stability conditions.
+    refused(
+        Law::Backstepping(WmrBacksteppingParams {
+            k1: 10.0,
+            k2: f64::NAN,
+            k3: 10.0,
+        }),
+        &SETUP,
+        WMR_ERROR_PARAMETER,
+        "k2",
+        "`k2`: must be a finite number, got NaN",
+    );
+    refused(
+        Law::SuperTwisting(WmrSuperTwistingParams {
+            beta: 5.0,
+            k1: [9.5, 1.0],
+            k2: [44.0, 44.0],
+        }),
+        &SETUP,
+        WMR_ERROR_PARAMETER,
+        "k1[1]",
+        "`k1[1]`: the condition k1 > sqrt(k2) of the super-twisting algorithm fails",
+    );
+    refused(
+        Law::PurePursuit(WmrPurePursuitParams {
+            lookahead: 0.3,
+            k_s: -1.0,
+        }),
+        &SETUP,
+        WMR_ERROR_PARAMETER,
+        "k_s",
+        "`k_s`: the along-track gain (1/s) must be >= 0, got -1",
+    );
+
+    // The setup.
+    refused(
+        Law::Asmdc(ASMDC),
+        &WmrSetup { mass: 0.0, ..SETUP },
+        WMR_ERROR_PARAMETER,
+        "setup.mass",
+        "`setup.mass`: the nominal mass m (kg) must be > 0, got 0",
+    );
+    refused(
+        Law::Backstepping(WmrBacksteppingParams {
+            k1: 1.0,
+            k2: 1.0,
+            k3: 1.0,
+        }),
+        &WmrSetup {
+            control_period: -1e-3,
+            ..SETUP
+        },
+        WMR_ERROR_PARAMETER,
+        "setup.control_period",
+        "`setup.control_period`: the control period (s) must be > 0",
+    );
+    // A kinematic law reads no nominal model: an all-zero one is fine.
+    let kin_only = WmrSetup {
+        control_period: 0.01,
+        ..WmrSetup::default()
+    };
+    assert!(Law::PurePursuit(WmrPurePursuitParams {
+        lookahead: 0.3,
+        k_s: 0.0
+    })
+    .create(&kin_only, &mut new_error())
+    .is_some());
+}
+
+#[test]
+fn success_clears_the_error_and_a_null_error_pointer_is_fine() {
+    let mut err = new_error();
+    let h = Law::Asmdc(ASMDC).create(&SETUP, &mut err);
+    assert!(h.is_some());
+    assert_eq!(err.code, WMR_OK);
+    assert_eq!(err.field_str(), "");
+    assert_eq!(err.message_str(), "");
+    let bad = WmrAsmdcParams {
+        beta: -1.0,
+        ..ASMDC
+    };
+    // SAFETY: valid pointers, and NULL for `err`.
+    let p = unsafe { wmr_asmdc_new(&SETUP, &bad, null_mut()) };
+    assert!(p.is_null());
+}
+
+#[test]
+fn error_strings_are_terminated_within_their_arrays() {
+    let mut err = new_error();
+    let law = Law::SuperTwisting(WmrSuperTwistingParams {
+        beta: 5.0,
+        k1: [1.0, 9.5],
+        k2: [44.0, 44.0],
+    });
+    assert!(law.create(&SETUP, &mut err).is_none());
+    assert!(err.field.contains(&0));
+    assert!(err.message.contains(&0));
+    // The whole sentence fits, fix included: nothing was cut.
+    let m = err.message_str();
+    assert!(m.starts_with("`k1[0]`: the condition k1 > sqrt(k2)"), "{m}");
+    assert!(m.ends_with("raise k1 or lower k2"), "{m}");
+}
+
+#[test]
+fn null_arguments_are_refused_without_crashing() {
+    let mut err = new_error();
+    // SAFETY (whole test): every pointer is NULL or valid.
+    unsafe {
+        let bs = WmrBacksteppingParams {
+            k1: 1.0,
+            k2: 1.0,
+            k3: 1.0,
+        };
+        assert!(wmr_backstepping_new(null(), &bs, &mut err).is_null());
+        assert_eq!(err.code, WMR_ERROR_NULL_ARGUMENT);
+        assert_eq!(err.field_str(), "setup");
+        assert!(err.message_str().contains("`setup` is NULL"));
+        assert!(wmr_asmdc_new(&SETUP, null(), &mut err).is_null());
+        assert_eq!(
+            (err.code, err.field_str().as_str()),
+            (WMR_ERROR_NULL_ARGUMENT, "params")
+        );
+        let kinematic: [fn(&mut WmrError) -> bool; 2] = [
+            |e| wmr_pure_pursuit_new(&SETUP, null(), e).is_null(),
+            |e| wmr_backstepping_new(&SETUP, null(), e).is_null(),
+        ];
+        for f in kinematic {
+            let mut err = new_error();
+            assert!(f(&mut err));
+            assert_eq!(err.code, WMR_ERROR_NULL_ARGUMENT);
+        }
+        let dynamic: [fn(&mut WmrError) -> bool; 5] = [
+            |e| wmr_smdc_new(&SETUP, null(), e).is_null(),
+            |e| wmr_super_twisting_new(&SETUP, null(), e).is_null(),
+            |e| wmr_computed_torque_new(&SETUP, null(), e).is_null(),
+            |e| wmr_torque_qp_new(&SETUP, null(), e).is_null(),
+            |e| wmr_torque_qp_new(null(), &qp(WMR_INNER_SMDC), e).is_null(),
+        ];
+        for f in dynamic {
+            let mut err = new_error();
+            assert!(f(&mut err));
+            assert_eq!(err.code, WMR_ERROR_NULL_ARGUMENT);
+        }
+        assert!(wmr_asmdc_new(null(), null(), null_mut()).is_null());
+
+        let k = wmr_backstepping_new(&SETUP, &bs, &mut err);
+        let d = wmr_asmdc_new(&SETUP, &ASMDC, &mut err);
+        assert!(!k.is_null() && !d.is_null());
+        let (ki, di) = (
+            kinematic_input(&mut Rng(1), 0),
+            dynamic_input(&mut Rng(1), 0),
+        );
+        let (mut ko, mut dout) = (WmrKinematicOutput::default(), WmrDynamicOutput::default());
+        assert_eq!(
+            wmr_kinematic_step(null_mut(), &ki, &mut ko),
+            WMR_ERROR_NULL_ARGUMENT
+        );
+        assert_eq!(
+            wmr_kinematic_step(k, null(), &mut ko),
+            WMR_ERROR_NULL_ARGUMENT
+        );
+        assert_eq!(
+            wmr_kinematic_step(k, &ki, null_mut()),
+            WMR_ERROR_NULL_ARGUMENT
+        );
+        assert_eq!(
+            wmr_dynamic_step(null_mut(), &di, &mut dout),
+            WMR_ERROR_NULL_ARGUMENT
+        );
+        assert_eq!(
+            wmr_dynamic_step(d, null(), &mut dout),
+            WMR_ERROR_NULL_ARGUMENT
+        );
+        assert_eq!(
+            wmr_dynamic_step(d, &di, null_mut()),
+            WMR_ERROR_NULL_ARGUMENT
+        );
+        assert_eq!(wmr_kinematic_reset(null_mut()), WMR_ERROR_NULL_ARGUMENT);
+        assert_eq!(wmr_dynamic_reset(null_mut()), WMR_ERROR_NULL_ARGUMENT);
+        assert!(wmr_kinematic_channel_name(null(), 0).is_null());
+        assert!(wmr_dynamic_channel_name(null(), 0).is_null());
+        assert!(wmr_kinematic_channel_name(k, 1).is_null());
+        assert!(wmr_dynamic_channel_name(d, 4).is_null());
+        assert!(wmr_dynamic_channel_name(d, u32::MAX).is_null());
+        wmr_kinematic_free(null_mut());
+        wmr_dynamic_free(null_mut());
+
+        // A refused step changed nothing: the handle still answers as a fresh one.
+        let fresh = wmr_asmdc_new(&SETUP, &ASMDC, &mut err);
+        let (mut a, mut b) = (WmrDynamicOutput::default(), WmrDynamicOutput::default());
+        assert_eq!(wmr_dynamic_step(d, &di, &mut a), WMR_OK);
+        assert_eq!(wmr_dynamic_step(fresh, &di, &mut b), WMR_OK);
+        assert_eq!(a, b);
+        wmr_kinematic_free(k);
+        wmr_dynamic_free(d);
+        wmr_dynamic_free(fresh);
+    }
+}

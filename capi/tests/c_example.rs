@@ -1,0 +1,258 @@
+//! examples/c/paper_loop.c builds with the system C compiler (`CC`, or `cc`) against
+//! libwmr_capi.a, runs, and prints the four numbers of the framework's own `paper-asmdc` run
+//! (position-error RMS and max over 5-10 s and 15-30 s) to 1e-9 relative.
+//!
+//! Where the static library comes from: `cargo test` builds this package's library with all
+//! its crate types (staticlib, cdylib, rlib) before it links this test against the rlib, and
+//! rustc writes `libwmr_capi.a` into `<target>/<profile>/deps/`, the folder of this very
+//! executable (staticlibs carry no hash in their name). `cargo build` also copies it one
+//! folder up; `cargo test` does not, so on a fresh clone only `deps/` has it. The test uses
+//! that file, built from the same sources in the same cargo invocation: no nested cargo, no
+//! second build, nothing more for `cargo test --workspace --release` to do. Only if neither
+//! file exists (the test binary run by another harness) does the test build the library with
+//! a nested `cargo build -p wmr-capi --release` on a SEPARATE target directory, since a nested
+//! cargo on the same target directory would wait forever on the outer one's lock.
+//! `WMR_CAPI_NESTED_BUILD=1` forces that path.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const LIB: &str = "libwmr_capi.a";
+
+fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+/// `<target>/<profile>`: this executable lives in its `deps/`.
+fn profile_dir() -> PathBuf {
+    let exe = std::env::current_exe().expect("the test executable's path");
+    exe.parent()
+        .and_then(Path::parent)
+        .expect("the test executable sits in <target>/<profile>/deps")
+        .to_path_buf()
+}
+
+/// A private copy, in `dir`, of the staticlib this `cargo test` built (or one a nested cargo
+/// built): another cargo sharing the target directory may rewrite the original meanwhile.
+fn staticlib(dir: &Path) -> PathBuf {
+    let lib = find_staticlib();
+    let copy = dir.join(LIB);
+    std::fs::copy(&lib, &copy).unwrap_or_else(|e| panic!("copy {}: {e}", lib.display()));
+    copy
+}
+
+fn find_staticlib() -> PathBuf {
+    if std::env::var_os("WMR_CAPI_NESTED_BUILD").is_none() {
+        let dir = profile_dir();
+        // deps/ first: rustc's own output for the library unit this test was built with.
+        if let Some(lib) = [dir.join("deps").join(LIB), dir.join(LIB)]
+            .into_iter()
+            .find(|p| p.is_file())
+        {
+            return lib;
+        }
+    }
+    nested_build()
+}
+
+fn nested_build() -> PathBuf {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    // Next to (not inside) the outer build's profile folder, so no lock is shared.
+    let target = profile_dir()
+        .parent()
+        .map(|t| t.join("capi-c-example"))
+        .unwrap_or_else(|| std::env::temp_dir().join("wmr-capi-c-example"));
+    eprintln!(
+        "{LIB} not found next to the test executable; building it with a nested cargo into {}",
+        target.display()
+    );
+    let status = Command::new(&cargo)
+        .current_dir(repo_root())
+        .args([
+            "build",
+            "-p",
+            "wmr-capi",
+            "--release",
+            "--lib",
+            "--target-dir",
+        ])
+        .arg(&target)
+        .status()
+        .unwrap_or_else(|e| panic!("cannot run {cargo:?}: {e}"));
+    assert!(
+        status.success(),
+        "the nested `cargo build -p wmr-capi` failed"
+    );
+    let lib = target.join("release").join(LIB);
+    assert!(lib.exists(), "{} was not built", lib.display());
+    lib
+}
+
+fn compiler(var: &str, default: &str) -> String {
+    let cc = std::env::var(var).unwrap_or_else(|_| default.to_string());
+    match Command::new(&cc).arg("--version").output() {
+        Ok(o) if o.status.success() => cc,
+        _ => panic!(
+            "no C compiler: `{cc}` (from ${var}, or `{default}`) does not run; install one \
+             (e.g. `apt-get install gcc g++`) or point ${var} at it"
+        ),
+    }
+}
+
+/// The framework's own numbers: `paper-asmdc` run by wmr-core with the metrics observer.
+fn framework_numbers() -> Vec<(String, f64, f64)> {
+    let scenario = wmr_studies::builtin::builtin("paper-asmdc").expect("a built-in scenario");
+    let mut metrics = wmr_core::Metrics::new(&scenario.windows);
+    scenario.run(&mut metrics).expect("paper-asmdc runs");
+    ["5-10s", "15-30s"]
+        .iter()
+        .map(|w| {
+            let m = metrics.window(w).expect("the paper's windows");
+            (w.to_string(), m.position.rms, m.position.max)
+        })
+        .collect()
+}
+
+fn parse_windows(stdout: &str) -> Vec<(String, f64, f64)> {
+    stdout
+        .lines()
+        .filter(|l| l.starts_with("window "))
+        .map(|l| {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            assert!(
+                f.len() == 6 && f[2] == "rms" && f[4] == "max",
+                "unexpected line {l:?}"
+            );
+            (
+                f[1].to_string(),
+                f[3].parse().unwrap_or_else(|e| panic!("{l:?}: {e}")),
+                f[5].parse().unwrap_or_else(|e| panic!("{l:?}: {e}")),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn c_example_reproduces_the_frameworks_paper_asmdc_numbers() {
+    let cc = compiler("CC", "cc");
+    let root = repo_root();
+    let dir = tempfile::tempdir().unwrap();
+    let lib = staticlib(dir.path());
+    let exe = dir.path().join("paper_loop");
+    let out = Command::new(&cc)
+        .args([
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-O2",
+            "-ffp-contract=off",
+        ])
+        .arg("-I")
+        .arg(root.join("capi/include"))
+        .arg(root.join("examples/c/paper_loop.c"))
+        .arg(&lib)
+        .args(["-lm", "-lpthread", "-ldl", "-o"])
+        .arg(&exe)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {cc}: {e}"));
+    assert!(
+        out.status.success() && out.stderr.is_empty(),
+        "{cc} does not build examples/c/paper_loop.c cleanly against {}:\n{}",
+        lib.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    let run = Command::new(&exe).output().expect("the C example runs");
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "paper_loop failed: {}\n{stdout}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    // The error path is shown: the refused rho[1] with BuildError's sentence.
+    assert!(
+        stdout.lines().any(|l| l.starts_with("refused code 1 field rho[1] message `rho[1]`: the adaptation gain rho of eq 24 must be > 0, got -50; give a positive value")),
+        "{stdout}"
+    );
+
+    let c = parse_windows(&stdout);
+    let rust = framework_numbers();
+    assert_eq!(
+        c.iter().map(|w| &w.0).collect::<Vec<_>>(),
+        rust.iter().map(|w| &w.0).collect::<Vec<_>>(),
+        "{stdout}"
+    );
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(f64::MIN_POSITIVE);
+    let mut worst: f64 = 0.0;
+    for ((name, c_rms, c_max), (_, r_rms, r_max)) in c.iter().zip(&rust) {
+        for (what, cv, rv) in [("rms", c_rms, r_rms), ("max", c_max, r_max)] {
+            let e = rel(*cv, *rv);
+            eprintln!("window {name} {what}: C {cv:.17e}, Rust {rv:.17e}, relative {e:.3e}");
+            assert!(
+                e <= 1e-9,
+                "window {name} {what}: the C loop gives {cv:e}, the framework {rv:e} \
+                 (relative {e:e} > 1e-9)"
+            );
+            worst = worst.max(e);
+        }
+    }
+    eprintln!("largest relative difference C vs Rust: {worst:e}");
+}
+
+#[test]
+fn cpp_program_links_and_runs_against_the_staticlib() {
+    // The header's extern "C" block (cpp_compat) is what lets C++ link these symbols.
+    let cxx = compiler("CXX", "c++");
+    let dir = tempfile::tempdir().unwrap();
+    let lib = staticlib(dir.path());
+    let (src, exe) = (dir.path().join("use.cpp"), dir.path().join("use"));
+    std::fs::write(
+        &src,
+        r#"#include <cstdio>
+#include "wmr.h"
+int main() {
+    const WmrSetup s = {1e-3, 4.0, 3.75, 0.03, 0.15};
+    const WmrAsmdcParams p = {5.0, {0.05, 0.05}, {50.0, 50.0}, {0, 0}, {0, 0}, {0, 0}};
+    WmrError e;
+    WmrDynamic *d = wmr_asmdc_new(&s, &p, &e);
+    if (d == nullptr) { std::puts(e.message); return 1; }
+    const WmrDynamicInput in = {0.0, {0.0, 0.0}, {0.2, 0.0}, {0.0, 0.0}};
+    WmrDynamicOutput out;
+    int rc = wmr_dynamic_step(d, &in, &out);
+    std::printf("%s %.17g %.17g\n", wmr_dynamic_channel_name(d, 2), out.tau[0], out.tau[1]);
+    wmr_dynamic_free(d);
+    return rc;
+}
+"#,
+    )
+    .unwrap();
+    let out = Command::new(&cxx)
+        .args(["-std=c++17", "-Wall", "-Wextra", "-Werror", "-I"])
+        .arg(repo_root().join("capi/include"))
+        .arg(&src)
+        .arg(&lib)
+        .args(["-lm", "-lpthread", "-ldl", "-o"])
+        .arg(&exe)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {cxx}: {e}"));
+    assert!(
+        out.status.success(),
+        "a C++ program using capi/include/wmr.h does not build:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let run = Command::new(&exe).output().expect("the C++ program runs");
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{stdout}");
+    // e_c = (0.2, 0), s = e_c, gamma_hat = 0: tau = E0^-1 (beta e_c) = 0.06 * 1.0 per wheel.
+    let f: Vec<&str> = stdout.split_whitespace().collect();
+    assert_eq!(f[0], "gamma1", "{stdout}");
+    let tau: Vec<f64> = f[1..].iter().map(|x| x.parse().unwrap()).collect();
+    assert!(
+        (tau[0] - 0.06).abs() < 1e-15 && (tau[1] - 0.06).abs() < 1e-15,
+        "{stdout}"
+    );
+}
