@@ -242,6 +242,36 @@ fn pair_step<K: KinematicController + ?Sized, D: DynamicController + ?Sized>(
     })
 }
 
+/// LTV-MPC per step at N = 5, 10, 20, 40, our structured solver against clarabel, over the
+/// recorded stretch (a closed loop of backstepping + ASMDC, so the MPC sees a real error).
+fn mpc(c: &mut Criterion) {
+    use wmr::laws::{LtvMpc, MpcSolver};
+    let samples = recording();
+    let setup = setup();
+    let mut g = c.benchmark_group("step/kinematic/ltv_mpc_horizon");
+    for n in [5, 10, 20, 40] {
+        for (name, solver) in [
+            ("structured", MpcSolver::Structured),
+            ("clarabel", MpcSolver::Clarabel),
+        ] {
+            let law = LtvMpc {
+                horizon: n,
+                solver,
+                ..LtvMpc::default()
+            };
+            g.bench_function(format!("{name}/{n}"), |b| {
+                per_step(
+                    b,
+                    &samples,
+                    || law.build(&setup).unwrap(),
+                    |k, s| k.command(&kinematic_input(s)),
+                )
+            });
+        }
+    }
+    g.finish();
+}
+
 fn plant(c: &mut Criterion) {
     let samples = recording();
     let p = &samples[0];
@@ -287,7 +317,12 @@ fn scenario(c: &mut Criterion) {
 /// Monte Carlo throughput (runs per second) of 32 paper-asmdc runs on 1 and 2 threads.
 fn monte_carlo(c: &mut Criterion) {
     let s = builtin::builtin("paper-asmdc").unwrap();
-    let spec = montecarlo::spec_with(&s, Some(32), Some(1), None, None);
+    let flags = montecarlo::Flags {
+        runs: Some(32),
+        seed: Some(1),
+        ..Default::default()
+    };
+    let spec = montecarlo::spec_with(&s, &flags).unwrap();
     let mut g = c.benchmark_group("montecarlo/paper_asmdc_30s");
     g.sample_size(10);
     g.throughput(Throughput::Elements(spec.runs));
@@ -308,6 +343,6 @@ fn short() -> Criterion {
 criterion_group! {
     name = benches;
     config = short();
-    targets = laws, plant, scenario, monte_carlo
+    targets = laws, mpc, plant, scenario, monte_carlo
 }
 criterion_main!(benches);

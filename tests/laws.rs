@@ -443,3 +443,38 @@ fn every_new_law_refuses_bad_parameters_by_name_and_round_trips() {
         assert!(e.contains(field), "expected {field}: {e}");
     }
 }
+
+#[test]
+fn ltv_mpc_structured_solver_tracks_like_clarabel_on_every_compare_scenario() {
+    use wmr::laws::MpcSolver;
+    for case in wmr::studies::compare::cases() {
+        let run_with = |solver: MpcSolver| {
+            let mut s = case.scenario.clone();
+            s.sim.t_end = 6.0;
+            s.windows.clear();
+            s.kinematic = Box::new(LtvMpc {
+                solver,
+                ..LtvMpc::default()
+            });
+            let mut t = Trace::new();
+            // A run may diverge (plain ASMDC on saturating motors does); both must alike.
+            let r = s.run(&mut t).is_ok();
+            (t, r)
+        };
+        let ((a, ra), (b, rb)) = (
+            run_with(MpcSolver::Structured),
+            run_with(MpcSolver::Clarabel),
+        );
+        assert_eq!((ra, a.len()), (rb, b.len()), "{}", case.name);
+        let (ax, ay, bx, by) = (col(&a, "x"), col(&a, "y"), col(&b, "x"), col(&b, "y"));
+        let worst = (0..a.len())
+            .map(|k| (ax[k] - bx[k]).hypot(ay[k] - by[k]))
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-6, "{}: positions differ by {worst} m", case.name);
+        assert!(
+            col(&a, "mpc_fallback").iter().all(|&f| f == 0.0),
+            "{}",
+            case.name
+        );
+    }
+}

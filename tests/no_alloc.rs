@@ -1,9 +1,10 @@
 //! The control step allocates nothing: a counting global allocator shows that a step of
 //! every law, a plant RK4 step, and the simulator's loop (per sample) allocate zero times.
 //! The exception is clarabel's `solve` itself (one allocation per call, inside clarabel:
-//! `torque_qp` with `solver = "clarabel"` and `ltv_mpc`); our side of those laws (condensing
-//! with faer, in-place updates of the solver's data) allocates nothing, which the bound of
-//! one allocation per step checks. Allocations are counted per thread, so the test harness's
+//! the `solver = "clarabel"` options of `torque_qp` and `ltv_mpc`); our side of those laws
+//! (condensing with faer, in-place updates of the solver's data) allocates nothing, which
+//! the bound of one allocation per step checks. LTV-MPC's own structured solver allocates
+//! nothing at all. Allocations are counted per thread, so the test harness's
 //! other threads do not interfere.
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -51,7 +52,7 @@ use wmr::{
 };
 
 /// Laws whose step calls clarabel's `solve`, which allocates once per call.
-const CALLS_CLARABEL: [&str; 2] = ["ltv_mpc", "torque_qp_clarabel"];
+const CALLS_CLARABEL: [&str; 2] = ["ltv_mpc_clarabel", "torque_qp_clarabel"];
 
 /// Whether `n` allocations in 100 steps of law `name` are what it may make.
 fn allowed(name: &str, n: u64) -> bool {
@@ -119,7 +120,14 @@ fn no_step_allocates() {
         nominal: None,
         ..torque
     };
-    let kinematic = catalog_laws::<Box<dyn KinematicLaw>>(Kind::KinematicLaw);
+    let mut kinematic = catalog_laws::<Box<dyn KinematicLaw>>(Kind::KinematicLaw);
+    kinematic.push((
+        "ltv_mpc_clarabel",
+        Box::new(wmr::laws::LtvMpc {
+            solver: wmr::laws::MpcSolver::Clarabel,
+            ..Default::default()
+        }),
+    ));
     assert!(kinematic.len() >= 3, "the catalog lists the kinematic laws");
     for (name, law) in kinematic {
         let mut kin = law.build(&torque).unwrap();

@@ -75,7 +75,7 @@ fn from_file(
     every: u32,
 ) -> Scenario {
     let text = format!(
-        "name = \"user\"\n[sim]\nt_end = {t_end}\ndt = {dt}\ncontrol_every = {every}\n\
+        "name = \"user\"\n[sim]\nt_end = {t_end}\ndt = {dt}\ncontrol_every = {every}\nmax_position_error = 100.0\n\
          [plant]\n{plant}\n[reference]\ntype = \"line\"\nstart = [0.0, 0.0]\nheading = 0.0\nspeed = 0.1\n\
          [kinematic]\n{kinematic}\n[dynamic]\n{dynamic}\n"
     );
@@ -178,7 +178,7 @@ fn non_finite_output_stops_the_run_naming_time_and_quantity_and_keeps_the_trace(
 #[test]
 fn leaving_the_error_bound_stops_the_run_and_keeps_the_trace() {
     let mut s = builtin::builtin("paper-smdc").unwrap();
-    s.sim.max_position_error = 1.0;
+    s.sim.max_position_error = Some(1.0);
     s.disturbances.push(Box::new(Harmonic {
         onset: 12.0,
         bias: [40.0, 0.0],

@@ -166,14 +166,14 @@ impl Law {
         (!null).then_some(h)
     }
 
-    fn new(&self) -> Handle {
+    fn handle(&self) -> Handle {
         let mut err = new_error();
         self.create(&SETUP, &mut err)
             .unwrap_or_else(|| panic!("refused: {}", err.message_str()))
     }
 
     /// The wmr-controllers controller these parameters build, as a boxed step function.
-    fn rust(&self) -> Box<dyn FnMut(&mut Rng, usize) -> (Vec<f64>, Vec<f64>)> {
+    fn rust(&self) -> Stepper {
         let setup = rust_setup();
         // Each step draws its input from the rng and returns (ABI input as floats, outputs).
         match self {
@@ -253,6 +253,7 @@ fn asmdc(p: &WmrAsmdcParams) -> Asmdc {
     }
 }
 
+/// One step on the next random input: (the input as floats, the outputs as floats).
 type Stepper = Box<dyn FnMut(&mut Rng, usize) -> (Vec<f64>, Vec<f64>)>;
 
 fn kin_stepper<C: KinematicController + 'static>(mut c: C) -> Stepper {
@@ -474,7 +475,7 @@ fn every_law() -> Vec<(&'static str, Law)> {
 #[test]
 fn abi_outputs_equal_the_rust_controllers_bit_for_bit() {
     for (name, law) in every_law() {
-        let abi = law.new();
+        let abi = law.handle();
         let mut rust = law.rust();
         let (mut rng_a, mut rng_r) = (Rng(7), Rng(7));
         let mut saturated = 0;
@@ -513,7 +514,7 @@ fn channel_names_are_the_controllers() {
         ),
     ];
     for (name, law) in every_law() {
-        let h = law.new();
+        let h = law.handle();
         let names = h.channel_names();
         // The count agrees with what a step reports.
         let (_, out) = h.step(&mut Rng(1), 0);
@@ -528,13 +529,13 @@ fn channel_names_are_the_controllers() {
 #[test]
 fn reset_equals_a_fresh_create() {
     for (name, law) in every_law() {
-        let used = law.new();
+        let used = law.handle();
         let mut rng = Rng(99);
         for k in 0..100 {
             used.step(&mut rng, k);
         }
         used.reset();
-        let fresh = law.new();
+        let fresh = law.handle();
         let (mut rng_u, mut rng_f) = (Rng(3), Rng(3));
         for k in 0..100 {
             let (_, a) = used.step(&mut rng_u, k);
@@ -544,7 +545,7 @@ fn reset_equals_a_fresh_create() {
     }
     // And the reset matters: a stateful law that is NOT reset answers differently.
     let law = Law::Asmdc(ASMDC);
-    let (used, fresh) = (law.new(), law.new());
+    let (used, fresh) = (law.handle(), law.handle());
     for k in 0..100 {
         used.step(&mut Rng(k as u64), k);
     }

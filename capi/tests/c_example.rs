@@ -16,6 +16,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::OnceLock;
 
 const LIB: &str = "libwmr_capi.a";
 
@@ -38,9 +39,11 @@ fn profile_dir() -> PathBuf {
 /// A private copy, in `dir`, of the staticlib this `cargo test` built (or one a nested cargo
 /// built): another cargo sharing the target directory may rewrite the original meanwhile.
 fn staticlib(dir: &Path) -> PathBuf {
-    let lib = find_staticlib();
+    // Found (or built) once for both tests.
+    static FOUND: OnceLock<PathBuf> = OnceLock::new();
+    let lib = FOUND.get_or_init(find_staticlib);
     let copy = dir.join(LIB);
-    std::fs::copy(&lib, &copy).unwrap_or_else(|e| panic!("copy {}: {e}", lib.display()));
+    std::fs::copy(lib, &copy).unwrap_or_else(|e| panic!("copy {}: {e}", lib.display()));
     copy
 }
 

@@ -133,9 +133,10 @@ pub enum SimError {
         quantity: &'static str,
         value: f64,
     },
-    /// The position error left the bound set by `sim.max_position_error`.
+    /// The position error left the divergence bound (`sim.max_position_error`, or its
+    /// default that follows the reference's extent).
     #[error(
-        "diverged at t = {t} s: position error {value} m exceeds sim.max_position_error = {bound} m"
+        "diverged at t = {t} s: position error {value} m exceeds the divergence bound {bound} m (sim.max_position_error)"
     )]
     ErrorBound { t: f64, value: f64, bound: f64 },
     /// A controller reported a different number of diagnostic channels than at the first

@@ -76,6 +76,14 @@ impl Spread {
             Spread::Uniform([lo, hi]) => {
                 finite_at(field, "uniform", 0, lo)?;
                 finite_at(field, "uniform", 1, hi)?;
+                if !(hi - lo).is_finite() {
+                    return Err(ConfigError::at(
+                        field,
+                        format!(
+                            "uniform = [{lo:?}, {hi:?}] is wider than a number can hold; narrow it"
+                        ),
+                    ));
+                }
                 if lo > hi {
                     return Err(ConfigError::at(
                         field,
@@ -335,6 +343,12 @@ impl MonteCarlo {
             ));
         }
         d.frequency.validate("disturbance.frequency")?;
+        if d.frequency.practical_min() < 0.0 {
+            return Err(ConfigError::at(
+                "disturbance.frequency",
+                "a frequency factor must stay >= 0",
+            ));
+        }
         d.onset.validate("disturbance.onset")?;
         if self.varies_disturbances() {
             for (i, dist) in disturbances.iter().enumerate() {

@@ -28,9 +28,11 @@ pub struct SimSettings {
     /// Controller period as a whole number of integration steps (1: the paper's 1 ms).
     #[serde(default = "one")]
     pub control_every: u32,
-    /// A run whose position error exceeds this (m) stops as diverged.
-    #[serde(default = "default_max_position_error")]
-    pub max_position_error: f64,
+    /// A run whose position error exceeds this (m) stops as diverged. Unset, it follows the
+    /// scenario's scale: half the diagonal of the box the reference path spans over the run,
+    /// and at least 1 m ([`default_divergence_bound`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_position_error: Option<f64>,
     /// What the controller measures (exact and immediate unless set).
     #[serde(default, skip_serializing_if = "Sensor::is_ideal")]
     pub sensor: Sensor,
@@ -40,8 +42,24 @@ fn one() -> u32 {
     1
 }
 
-fn default_max_position_error() -> f64 {
-    100.0
+/// The divergence bound of a run whose settings give none: half the diagonal of the bounding
+/// box of the reference path over `[0, t_end]` (sampled at 1001 times), at least 1 m. On the
+/// paper's 6 m sinusoid it is 3 m.
+pub fn default_divergence_bound<R: Reference + ?Sized>(reference: &R, t_end: f64) -> f64 {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for i in 0..=1000 {
+        let p = reference.sample(t_end * i as f64 / 1000.0).pose;
+        for (j, v) in [p.x, p.y].into_iter().enumerate() {
+            lo[j] = lo[j].min(v);
+            hi[j] = hi[j].max(v);
+        }
+    }
+    let half_diagonal = 0.5 * (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
+    if half_diagonal.is_finite() {
+        half_diagonal.max(1.0)
+    } else {
+        1.0
+    }
 }
 
 /// The most control samples a run may have (a 20-column trace of them is about 2.4 GB).
@@ -65,11 +83,13 @@ impl SimSettings {
     pub fn validate(&self) -> Result<(), ConfigError> {
         positive(Field::key("t_end"), self.t_end, "the final time")?;
         positive(Field::key("dt"), self.dt, "the integration step")?;
-        positive(
-            Field::key("max_position_error"),
-            self.max_position_error,
-            "the divergence bound",
-        )?;
+        if let Some(bound) = self.max_position_error {
+            positive(
+                Field::key("max_position_error"),
+                bound,
+                "the divergence bound (m)",
+            )?;
+        }
         self.sensor.validate().map_err(|e| e.within("sensor"))?;
         if self.control_every == 0 {
             return Err(ConfigError::at(
@@ -269,7 +289,10 @@ where
         check(settings, self.plant, self.reference, self.disturbances)?;
         let n = settings.periods();
         let m = settings.control_every as u64;
-        let (dt, bound) = (settings.dt, settings.max_position_error);
+        let dt = settings.dt;
+        let bound = settings
+            .max_position_error
+            .unwrap_or_else(|| default_divergence_bound(self.reference, settings.t_end));
         let mut info = RunInfo {
             samples: n as usize + 1,
             control_period: settings.control_period(),

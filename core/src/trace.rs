@@ -60,20 +60,32 @@ impl Trace {
     }
 
     /// Writes the trace as CSV: one header row, then one row per sample, every number in the
-    /// shortest form that reads back to the same `f64`.
+    /// shortest form that reads back to the same `f64` (`ryu`), through one buffer; a
+    /// non-finite value as `NaN`, `inf` or `-inf`.
     pub fn write_csv<W: Write>(&self, mut w: W) -> io::Result<()> {
-        writeln!(w, "{}", self.columns.join(","))?;
-        for i in 0..self.len() {
-            let mut first = true;
-            for v in self.row(i) {
-                if !first {
-                    w.write_all(b",")?;
+        w.write_all(self.columns.join(",").as_bytes())?;
+        w.write_all(b"\n")?;
+        let mut buf = Vec::with_capacity(1 << 16);
+        let mut ryu = ryu::Buffer::new();
+        let n = self.columns.len();
+        for row in self.data.chunks_exact(n.max(1)) {
+            for (j, v) in row.iter().enumerate() {
+                if j > 0 {
+                    buf.push(b',');
                 }
-                first = false;
-                write!(w, "{v}")?;
+                if v.is_finite() {
+                    buf.extend_from_slice(ryu.format_finite(*v).as_bytes());
+                } else {
+                    buf.extend_from_slice(format!("{v}").as_bytes());
+                }
             }
-            w.write_all(b"\n")?;
+            buf.push(b'\n');
+            if buf.len() >= 1 << 16 {
+                w.write_all(&buf)?;
+                buf.clear();
+            }
         }
+        w.write_all(&buf)?;
         w.flush()
     }
 }

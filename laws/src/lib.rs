@@ -28,7 +28,7 @@
 mod backstepping;
 mod clarabel_qp;
 mod computed_torque;
-mod mpc;
+pub mod mpc;
 mod passthrough;
 mod pure_pursuit;
 mod sliding;
@@ -36,7 +36,7 @@ mod super_twisting;
 mod torque_qp;
 
 pub use clarabel_qp::ClarabelBoxQp;
-pub use mpc::{Condensed, Horizon, LtvMpc, LtvMpcController, MAX_HORIZON};
+pub use mpc::{Condensed, Horizon, LtvMpc, LtvMpcController, MpcSolver, MAX_HORIZON};
 pub use wmr_controllers::{
     Asmdc, Backstepping, ComputedTorque, Inner, Motor, Passthrough, PurePursuit, QpSolver, Smdc,
     SuperTwisting, Switching, TorqueQp,

@@ -29,7 +29,8 @@ pub fn paper(name: &str, description: &str, dynamic: Box<dyn DynamicLaw>) -> Sce
             t_end: 30.0,
             dt: 1e-3,
             control_every: 1,
-            max_position_error: 100.0,
+            // The path is ~6 m long and 0.5 m wide, the initial error 0.58 m: 2 m off is lost.
+            max_position_error: Some(2.0),
             sensor: Sensor::default(),
         },
         initial: Initial::default(),

@@ -3,7 +3,7 @@
 
 use crate::builtin;
 use crate::error::StudyError;
-use crate::output::Outcome;
+use crate::output::{Outcome, Status};
 use std::fmt::Write;
 use std::path::Path;
 use wmr_core::catalog::{plugins, Kind};
@@ -29,20 +29,76 @@ pub fn unknown_builtin(name: &str) -> StudyError {
     }
 }
 
+/// Exit status: the run completed and its results are written.
+pub const DONE: u8 = 0;
+/// Exit status: results are written, but the run diverged or was degraded.
+pub const NOT_COMPLETE: u8 = 1;
+/// Exit status: the input (a file, a flag) was refused; nothing was written.
+pub const REFUSED: u8 = 2;
+/// Exit status: the results could not be written (full disk, say); the output folder is
+/// untouched.
+pub const UNWRITTEN: u8 = 3;
+
+/// The exit status for a study error: refused input, or results that could not be written.
+pub fn exit_code(e: &StudyError) -> u8 {
+    match e {
+        StudyError::Io { .. } | StudyError::Plot { .. } | StudyError::Threads(_) => UNWRITTEN,
+        _ => REFUSED,
+    }
+}
+
+/// Prints `text` on standard output. A closed pipe (`wmr ... | head`) is not an error: the
+/// reader has what it wanted. Any other failure (a full device) is reported on standard
+/// error and gives [`UNWRITTEN`].
+pub fn say(text: &str) -> Result<(), u8> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => {
+            complain(&format!("cannot write to standard output: {e}"));
+            Err(UNWRITTEN)
+        }
+    }
+}
+
+/// Prints `error: message` on standard error (never panics, even if standard error is
+/// closed).
+pub fn complain(message: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "error: {message}");
+}
+
 /// The short summary `wmr run` prints.
 pub fn summary(s: &Scenario, o: &Outcome, dir: &Path) -> String {
     let mut out = String::new();
-    let status = match &o.result {
-        Ok(()) => "complete".to_string(),
-        Err(e) => format!("DIVERGED: {e}"),
+    let status = match o.status() {
+        Ok(Status::Complete) => "complete".to_string(),
+        Ok(Status::Diverged(e)) => format!("DIVERGED: {e}"),
+        Ok(Status::Degraded { fallbacks, samples }) => {
+            format!("DEGRADED: controllers fell back at {fallbacks} of {samples} samples")
+        }
+        Err(e) => format!("REFUSED: {e}"),
     };
-    let _ = writeln!(out, "{}: {} samples, {status}", s.name, o.trace.len());
+    let _ = writeln!(out, "{}: {} samples, {status}", s.name, o.samples());
+    if o.fallbacks() > 0 {
+        let _ = writeln!(
+            out,
+            "warning: controllers fell back to a degraded output at {} samples",
+            o.fallbacks()
+        );
+    }
     let _ = writeln!(
         out,
         "{:<10} {:>12} {:>12} {:>12} {:>12} {:>12} {:>10}",
         "window", "RMS e_p (m)", "max e_p (m)", "max|e3| rad", "torque TV", "energy", "peak |u|"
     );
     for w in o.metrics.results() {
+        if !w.has_samples() {
+            let _ = writeln!(out, "{:<10} no samples", w.name);
+            continue;
+        }
         let _ = writeln!(
             out,
             "{:<10} {:>12.3e} {:>12.3e} {:>12.3e} {:>12.2} {:>12.4} {:>10.3}",
@@ -55,12 +111,12 @@ pub fn summary(s: &Scenario, o: &Outcome, dir: &Path) -> String {
             w.applied.peak
         );
     }
-    let _ = writeln!(
-        out,
-        "wrote {} and {}",
-        dir.join("trace.csv").display(),
-        dir.join("metrics.json").display()
-    );
+    let files = if o.trace.is_some() {
+        "trace.csv and metrics.json"
+    } else {
+        "metrics.json"
+    };
+    let _ = writeln!(out, "wrote {files} to {}", dir.display());
     out
 }
 

@@ -41,7 +41,7 @@ pub fn cases() -> Vec<Case> {
     let paper = || {
         let mut s = builtin::builtin("paper-asmdc").expect("a built-in");
         s.windows = vec![Window::new("after", AFTER, s.sim.t_end)];
-        s.sim.max_position_error = DIVERGED_BEYOND;
+        s.sim.max_position_error = Some(DIVERGED_BEYOND);
         s
     };
     let mut nominal = paper();
@@ -222,8 +222,16 @@ fn run_one(
 
 /// Runs every pair of the study on every case, spread over the cores; rows in (case,
 /// kinematic, dynamic) order.
-pub fn run(cases: &[Case]) -> Result<Vec<Row>, StudyError> {
-    Ok(run_pairs(cases, &kinematic_laws()?, &dynamic_laws()?))
+pub fn run(cases: &[Case], progress: bool) -> Result<Vec<Row>, StudyError> {
+    let (kin, dynamic) = (kinematic_laws()?, dynamic_laws()?);
+    let bar = crate::progress::bar(
+        (cases.len() * kin.len() * dynamic.len()) as u64,
+        "runs",
+        progress,
+    );
+    let rows = run_pairs_with(cases, &kin, &dynamic, &|| bar.inc(1));
+    bar.finish_and_clear();
+    Ok(rows)
 }
 
 /// Runs every pair of the given laws on every case.
@@ -232,12 +240,26 @@ pub fn run_pairs(
     kin: &[(&'static str, Box<dyn KinematicLaw>)],
     dynamic: &[(&'static str, Box<dyn DynamicLaw>)],
 ) -> Vec<Row> {
+    run_pairs_with(cases, kin, dynamic, &|| {})
+}
+
+/// [`run_pairs`], calling `done` after each run.
+fn run_pairs_with(
+    cases: &[Case],
+    kin: &[(&'static str, Box<dyn KinematicLaw>)],
+    dynamic: &[(&'static str, Box<dyn DynamicLaw>)],
+    done: &(dyn Fn() + Sync),
+) -> Vec<Row> {
     let (nk, nd) = (kin.len(), dynamic.len());
     let jobs: Vec<(usize, usize, usize)> = (0..cases.len())
         .flat_map(|c| (0..nk).flat_map(move |k| (0..nd).map(move |d| (c, k, d))))
         .collect();
     jobs.par_iter()
-        .map(|&(c, k, d)| run_one(&cases[c], &kin[k], &dynamic[d]))
+        .map(|&(c, k, d)| {
+            let row = run_one(&cases[c], &kin[k], &dynamic[d]);
+            done();
+            row
+        })
         .collect()
 }
 

@@ -31,6 +31,9 @@ pub enum StudyError {
         #[source]
         source: std::io::Error,
     },
+    /// Another process is writing the same output folder.
+    #[error("{} is being written by another run; wait for it or choose another --out", path.display())]
+    Busy { path: PathBuf },
     /// A figure that cannot be drawn.
     #[error("cannot draw {}: {message}", path.display())]
     Plot { path: PathBuf, message: String },

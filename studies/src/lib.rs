@@ -9,6 +9,8 @@ pub mod compare;
 pub mod error;
 pub mod montecarlo;
 pub mod output;
+pub mod progress;
+pub mod results;
 
 pub use error::StudyError;
 // Link every plug-in crate, so that typetag and the catalog see their registrations.

@@ -4,13 +4,15 @@
 //! thread count.
 
 use crate::error::StudyError;
+use crate::results::ResultDir;
 use crate::stats::{clopper_pearson, mean, quantile};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::io::Write;
-use wmr_core::{Metrics, MonteCarlo, RunError, Scenario, SimError, Window, WindowMetrics};
+use wmr_core::{
+    ConfigError, Metrics, MonteCarlo, RunError, Scenario, SimError, Window, WindowMetrics,
+};
 
 /// The window name of the post-transient metrics.
 pub const POST: &str = "post-transient";
@@ -77,19 +79,13 @@ pub fn run(
 ) -> Result<Study, StudyError> {
     spec.validate(base.sim.t_end, &*base.plant, &base.disturbances)
         .map_err(|e| e.within("montecarlo"))?;
+    check_threads(threads)?;
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(t) = threads {
         pool = pool.num_threads(t);
     }
     let pool = pool.build()?;
-    let bar = if progress {
-        ProgressBar::with_draw_target(Some(spec.runs), ProgressDrawTarget::stderr())
-    } else {
-        ProgressBar::hidden()
-    };
-    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {eta} left") {
-        bar.set_style(style);
-    }
+    let bar = crate::progress::bar(spec.runs, "runs", progress);
     let windows = [Window::new(POST, spec.transient, base.sim.t_end)];
     let runs: Result<Vec<RunResult>, StudyError> = pool.install(|| {
         (0..spec.runs)
@@ -189,6 +185,8 @@ impl Study {
                 .to_string(),
             );
             row.push(r.success(self.spec.threshold).to_string());
+            // A metric without samples (a run that diverged before the transient ended) is
+            // an empty cell, never a 0.
             row.extend(
                 [
                     r.post.position.rms,
@@ -199,7 +197,13 @@ impl Study {
                     r.all.applied.peak,
                     r.all.applied.energy,
                 ]
-                .map(|v| v.to_string()),
+                .map(|v| {
+                    if v.is_nan() {
+                        String::new()
+                    } else {
+                        v.to_string()
+                    }
+                }),
             );
             w.write_record(&row)?;
         }
@@ -242,35 +246,106 @@ impl Summary {
     }
 }
 
-/// The spec of `scenario`'s `[montecarlo]` table (or [`MonteCarlo::default`]) with the given
-/// overrides from the command line.
-pub fn spec_with(
-    scenario: &Scenario,
-    runs: Option<u64>,
-    seed: Option<u64>,
-    threshold: Option<f64>,
-    transient: Option<f64>,
-) -> MonteCarlo {
-    let mut spec = scenario.montecarlo.clone().unwrap_or_default();
-    spec.runs = runs.unwrap_or(spec.runs);
-    spec.seed = seed.unwrap_or(spec.seed);
-    spec.threshold = threshold.unwrap_or(spec.threshold);
-    spec.transient = transient.unwrap_or(spec.transient);
-    spec
+/// The most runs one study may have (the results of a million runs take ~300 MB).
+pub const MAX_RUNS: u64 = 1_000_000;
+
+/// The most worker threads a study may ask for.
+pub const MAX_THREADS: usize = 256;
+
+/// Overrides of a scenario's `[montecarlo]` table from the command line.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Flags {
+    pub runs: Option<u64>,
+    pub seed: Option<u64>,
+    pub threshold: Option<f64>,
+    pub transient: Option<f64>,
 }
 
-/// Writes `dir/runs.csv`, `dir/summary.json` and `dir/histogram.svg`, creating `dir`.
-pub fn write(dir: &std::path::Path, study: &Study) -> Result<(), StudyError> {
-    std::fs::create_dir_all(dir).map_err(StudyError::io(dir))?;
-    let csv = dir.join("runs.csv");
-    let file = std::fs::File::create(&csv).map_err(StudyError::io(&csv))?;
+/// The spec of `scenario`'s `[montecarlo]` table (or [`MonteCarlo::default`]) with the flags
+/// applied, checked against the scenario. A refused value names what the user wrote: the
+/// flag (`--runs`), the file's field (`montecarlo.runs`), or the default it came from.
+pub fn spec_with(scenario: &Scenario, flags: &Flags) -> Result<MonteCarlo, StudyError> {
+    let from_file = scenario.montecarlo.is_some();
+    let mut spec = scenario.montecarlo.clone().unwrap_or_default();
+    if let Some(runs) = flags.runs {
+        if !(1..=MAX_RUNS).contains(&runs) {
+            return Err(
+                ConfigError::whole(format!("--runs {runs}: give 1 to {MAX_RUNS} runs")).into(),
+            );
+        }
+        spec.runs = runs;
+    }
+    spec.seed = flags.seed.unwrap_or(spec.seed);
+    if let Some(th) = flags.threshold {
+        if !(th.is_finite() && th > 0.0) {
+            return Err(ConfigError::whole(format!(
+                "--threshold {th:?}: the success threshold must be a positive number of metres"
+            ))
+            .into());
+        }
+        spec.threshold = th;
+    }
+    let t_end = scenario.sim.t_end;
+    match flags.transient {
+        Some(tr) if !(tr.is_finite() && (0.0..t_end).contains(&tr)) => {
+            return Err(ConfigError::whole(format!(
+                "--transient {tr:?}: must lie in [0, t_end = {t_end:?}) s"
+            ))
+            .into())
+        }
+        Some(tr) => spec.transient = tr,
+        None if !from_file && spec.transient >= t_end => {
+            return Err(ConfigError::whole(format!(
+                "the default transient of {:?} s is not before this scenario's t_end = {t_end:?} \
+                 s; give --transient (or `transient` in a [montecarlo] table)",
+                spec.transient
+            ))
+            .into())
+        }
+        None => {}
+    }
+    if spec.runs > MAX_RUNS {
+        return Err(ConfigError::at(
+            "runs",
+            format!(
+                "{} runs, more than the {MAX_RUNS} a study may have",
+                spec.runs
+            ),
+        )
+        .within("montecarlo")
+        .into());
+    }
+    spec.validate(t_end, &*scenario.plant, &scenario.disturbances)
+        .map_err(|e| e.within("montecarlo"))?;
+    Ok(spec)
+}
+
+/// Refuses a thread count outside `1..=MAX_THREADS`, naming the flag.
+pub fn check_threads(threads: Option<usize>) -> Result<(), StudyError> {
+    match threads {
+        Some(t) if !(1..=MAX_THREADS).contains(&t) => Err(ConfigError::whole(format!(
+            "--threads {t}: give 1 to {MAX_THREADS} worker threads"
+        ))
+        .into()),
+        _ => Ok(()),
+    }
+}
+
+/// Stages `prefix/runs.csv`, `prefix/histogram.svg` and `prefix/summary.json` into `dir`
+/// (`prefix` empty for the folder itself).
+pub fn write(dir: &ResultDir, prefix: &str, study: &Study) -> Result<(), StudyError> {
+    let name = |file: &str| {
+        if prefix.is_empty() {
+            file.to_string()
+        } else {
+            format!("{prefix}/{file}")
+        }
+    };
+    let mut f = dir.create(&name("runs.csv"))?;
     study
-        .write_csv(std::io::BufWriter::new(file))
-        .map_err(StudyError::io(&csv))?;
-    let json = serde_json::to_string_pretty(&study.summary())
-        .expect("a summary is plain numbers and strings");
-    let path = dir.join("summary.json");
-    std::fs::write(&path, json + "\n").map_err(StudyError::io(&path))?;
+        .write_csv(&mut f)
+        .map_err(StudyError::io(f.path().to_path_buf()))?;
+    f.finish()?;
     let post: Vec<f64> = study
         .runs
         .iter()
@@ -291,7 +366,10 @@ pub fn write(dir: &std::path::Path, study: &Study) -> Result<(), StudyError> {
                 format!("success threshold ({} mm)", study.spec.threshold * 1e3),
             )],
         },
-        &dir.join("histogram.svg"),
+        &dir.staged(&name("histogram.svg")),
         (900, 500),
-    )
+    )?;
+    let json = serde_json::to_string_pretty(&study.summary())
+        .expect("a summary is plain numbers and strings");
+    dir.write(&name("summary.json"), (json + "\n").as_bytes())
 }

@@ -1,61 +1,153 @@
-//! Writing a run's results: `trace.csv` and `metrics.json` in an output folder.
+//! One run's results: `trace.csv` (unless asked not to) and `metrics.json`, written into a
+//! [`ResultDir`] so that a result folder is either complete or untouched.
 
 use crate::error::StudyError;
+use crate::results::ResultDir;
 use serde::Serialize;
-use std::fs::{self, File};
-use std::io::BufWriter;
-use std::path::Path;
-use wmr_core::{Metrics, RunError, Scenario, Trace, WindowMetrics};
+use wmr_core::{Metrics, RunError, RunInfo, Scenario, SimError, Trace, WindowMetrics};
+
+/// A run is `degraded` when more than this fraction of its samples fell back to a degraded
+/// controller output (a solver without a solution, say).
+pub const MAX_FALLBACK_FRACTION: f64 = 0.01;
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Status {
+    /// Every sample up to `t_end`, with at most [`MAX_FALLBACK_FRACTION`] of fallbacks.
+    Complete,
+    /// Stopped early: the trace ends at the divergence.
+    Diverged(SimError),
+    /// Reached `t_end`, but controllers fell back at `fallbacks` of `samples` samples.
+    Degraded { fallbacks: u64, samples: u64 },
+}
+
+impl Status {
+    /// `complete`, `diverged` or `degraded`, as in `metrics.json`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Status::Complete => "complete",
+            Status::Diverged(_) => "diverged",
+            Status::Degraded { .. } => "degraded",
+        }
+    }
+
+    /// Whether the run is a success.
+    pub fn is_complete(&self) -> bool {
+        *self == Status::Complete
+    }
+}
+
+/// The outcome of one run with its observers.
+pub struct Outcome {
+    /// Every sample, unless the run was asked for metrics only.
+    pub trace: Option<Trace>,
+    pub metrics: Metrics,
+    pub result: Result<RunInfo, RunError>,
+}
+
+impl Outcome {
+    /// Samples seen.
+    pub fn samples(&self) -> u64 {
+        self.metrics
+            .window(wmr_core::metrics::ALL)
+            .map_or(0, |w| w.samples)
+    }
+
+    /// How the run ended; `Err` if it never started (a refused configuration).
+    pub fn status(&self) -> Result<Status, &RunError> {
+        match &self.result {
+            Ok(info) if info.fallbacks as f64 > MAX_FALLBACK_FRACTION * self.samples() as f64 => {
+                Ok(Status::Degraded {
+                    fallbacks: info.fallbacks,
+                    samples: self.samples(),
+                })
+            }
+            Ok(_) => Ok(Status::Complete),
+            Err(RunError::Diverged(e)) => Ok(Status::Diverged(e.clone())),
+            Err(e @ RunError::Config(_)) => Err(e),
+        }
+    }
+
+    /// Steps at which a controller fell back (0 when the run did not complete).
+    pub fn fallbacks(&self) -> u64 {
+        self.result.as_ref().map_or(0, |i| i.fallbacks)
+    }
+}
 
 /// What `metrics.json` holds.
 #[derive(Debug, Serialize)]
 pub struct Report<'a> {
     pub scenario: &'a str,
-    /// `complete`, or `diverged` when the run stopped early (the trace ends there).
+    /// `complete`, `diverged` (the run stopped early; the trace ends there) or `degraded`.
     pub status: &'static str,
-    /// The divergence, when there was one.
+    /// The divergence or the degradation, in words, when there was one.
     pub error: Option<String>,
-    pub samples: usize,
+    /// Samples at which a controller fell back to a degraded output.
+    pub fallbacks: u64,
+    pub samples: u64,
     pub windows: Vec<WindowMetrics>,
 }
 
-/// The outcome of one run with both observers.
-pub struct Outcome {
-    pub trace: Trace,
-    pub metrics: Metrics,
-    pub result: Result<(), RunError>,
-}
-
-/// Runs a scenario with a trace and its metric windows.
-pub fn run(scenario: &Scenario) -> Outcome {
-    let mut obs = (Trace::new(), Metrics::new(&scenario.windows));
-    let result = scenario.run(&mut obs).map(|_| ());
+/// Runs a scenario with its metric windows and, if `trace`, a trace.
+pub fn run(scenario: &Scenario, trace: bool) -> Outcome {
+    let mut metrics = Metrics::new(&scenario.windows);
+    let (trace, result) = if trace {
+        let mut t = Trace::new();
+        let r = scenario.run(&mut (&mut t, &mut metrics));
+        (Some(t), r)
+    } else {
+        (None, scenario.run(&mut metrics))
+    };
     Outcome {
-        trace: obs.0,
-        metrics: obs.1,
+        trace,
+        metrics,
         result,
     }
 }
 
-/// Writes `dir/trace.csv` and `dir/metrics.json`, creating `dir`.
-pub fn write(dir: &Path, scenario: &Scenario, outcome: &Outcome) -> Result<(), StudyError> {
-    fs::create_dir_all(dir).map_err(StudyError::io(dir))?;
-    let trace = dir.join("trace.csv");
-    File::create(&trace)
-        .and_then(|f| outcome.trace.write_csv(BufWriter::new(f)))
-        .map_err(StudyError::io(&trace))?;
+/// Stages `prefix/trace.csv` (if traced) and then `prefix/metrics.json` into `dir` (`prefix`
+/// empty for the folder itself).
+pub fn write(
+    dir: &ResultDir,
+    prefix: &str,
+    scenario: &Scenario,
+    outcome: &Outcome,
+) -> Result<(), StudyError> {
+    let name = |file: &str| {
+        if prefix.is_empty() {
+            file.to_string()
+        } else {
+            format!("{prefix}/{file}")
+        }
+    };
+    if let Some(trace) = &outcome.trace {
+        let mut f = dir.create(&name("trace.csv"))?;
+        trace
+            .write_csv(&mut f)
+            .map_err(StudyError::io(f.path().to_path_buf()))?;
+        f.finish()?;
+    }
+    let status = outcome.status().map_err(|e| StudyError::Run {
+        what: scenario.name.clone(),
+        error: e.clone(),
+    })?;
+    let error = match &status {
+        Status::Complete => None,
+        Status::Diverged(e) => Some(e.to_string()),
+        Status::Degraded { fallbacks, samples } => Some(format!(
+            "controllers fell back to a degraded output at {fallbacks} of {samples} samples \
+             (more than {:.0}%)",
+            MAX_FALLBACK_FRACTION * 100.0
+        )),
+    };
     let report = Report {
         scenario: &scenario.name,
-        status: if outcome.result.is_ok() {
-            "complete"
-        } else {
-            "diverged"
-        },
-        error: outcome.result.as_ref().err().map(|e| e.to_string()),
-        samples: outcome.trace.len(),
+        status: status.name(),
+        error,
+        fallbacks: outcome.fallbacks(),
+        samples: outcome.samples(),
         windows: outcome.metrics.results(),
     };
     let json = serde_json::to_string_pretty(&report).expect("a report is plain data");
-    let path = dir.join("metrics.json");
-    fs::write(&path, json + "\n").map_err(StudyError::io(&path))
+    dir.write(&name("metrics.json"), (json + "\n").as_bytes())
 }

@@ -23,8 +23,8 @@ impl LawRun {
     /// Runs the built-in `name` on the varied and on the exact plant.
     pub fn new(name: &str) -> Result<Self, StudyError> {
         let scenario = builtin::builtin(name).ok_or_else(|| cli::unknown_builtin(name))?;
-        let varied = output::run(&scenario);
-        let exact = output::run(&builtin::with_exact_plant(&scenario));
+        let varied = output::run(&scenario, true);
+        let exact = output::run(&builtin::with_exact_plant(&scenario), false);
         for (o, what) in [(&varied, "varied"), (&exact, "exact")] {
             if let Err(e) = &o.result {
                 return Err(StudyError::Run {
@@ -45,6 +45,14 @@ impl LawRun {
             .metrics
             .window(name)
             .unwrap_or_else(|| panic!("the paper scenarios define window `{name}`"))
+    }
+
+    /// The trace of the run on the varied plant.
+    pub fn trace(&self) -> &Trace {
+        self.varied
+            .trace
+            .as_ref()
+            .expect("LawRun::new traces the varied run")
     }
 
     pub fn pre(&self) -> WindowMetrics {
@@ -92,7 +100,7 @@ pub fn claims(smdc: &LawRun, asmdc: &LawRun) -> Vec<Claim> {
     let c2 = s_post > 2.0 * s_pre && s_post > 5.0 * a_post && a_post < 1e-3;
     let (s_tv, a_tv) = (smdc.all().commanded.tv, asmdc.all().commanded.tv);
     let c3 = a_tv < 0.1 * s_tv;
-    let growth = gamma_growth(&asmdc.varied.trace, 25.0);
+    let growth = gamma_growth(asmdc.trace(), 25.0);
     let c4 = growth.iter().all(|g| g.0.is_finite() && g.1 < 0.01);
     vec![
         Claim {

@@ -130,7 +130,7 @@ fn a_diverging_run_exits_1_and_keeps_its_trace_marked_diverged() {
     let file = dir.path().join("runaway.toml");
     let good = text(&wmr(&["show", "paper-smdc"]).stdout);
     let bad = good
-        .replace("max_position_error = 100.0", "max_position_error = 1.0")
+        .replace("max_position_error = 2.0", "max_position_error = 1.0")
         .replace("bias = [0.0, 0.0]", "bias = [40.0, 0.0]");
     std::fs::write(&file, bad).unwrap();
     let out = dir.path().join("o");

@@ -4,7 +4,7 @@
 use std::process::Command;
 use wmr_core::{MonteCarlo, Scenario, Spread};
 use wmr_studies::builtin;
-use wmr_studies::montecarlo::{run, spec_with};
+use wmr_studies::montecarlo::{run, spec_with, Flags};
 
 /// The paper's ASMDC scenario cut to 6 s, so a study of many runs stays quick.
 fn short() -> Scenario {
@@ -115,7 +115,11 @@ fn the_montecarlo_table_loads_round_trips_and_refuses_bad_spreads() {
     assert_eq!(m.parameters["mass"], Spread::Uniform([0.5, 1.5]));
     let back = Scenario::from_toml(&s.to_toml(), "back.toml").unwrap();
     assert_eq!(back.montecarlo, s.montecarlo);
-    assert_eq!(spec_with(&s, Some(9), None, None, None).runs, 9);
+    let nine = Flags {
+        runs: Some(9),
+        ..Flags::default()
+    };
+    assert_eq!(spec_with(&s, &nine).unwrap().runs, 9);
 
     let cases = [
         (

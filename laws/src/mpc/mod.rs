@@ -3,6 +3,7 @@
 
 mod prediction;
 mod qp;
+pub mod structured;
 
 pub use prediction::{Condensed, Horizon};
 
@@ -38,12 +39,16 @@ pub const MAX_HORIZON: usize = 60;
 /// ```
 ///
 /// with `v_j = v_r,j cos e3 - u1_j` (the heading error frozen at its current value) and
-/// `w_j = w_r,j - u2_j`, condensed to a dense QP in `U` (faer) and solved by clarabel, set
-/// up once per run and updated per step. The command is the plan's first input; its
-/// derivative, which torque laws need, is the plan's first difference `(nu_1 - nu_0) / T`.
-/// Per-step cost: O(N^3) to condense plus the interior-point solve (see PERFORMANCE.md).
-/// If the QP has no solution (bounds that cannot all hold), the command falls back to the
-/// feedforward `(v_r cos e3, w_r)`; channel `mpc_fallback` is 1 on such samples.
+/// `w_j = w_r,j - u2_j`, condensed to a dense QP in `U`. The default solver, `structured`
+/// ([`structured`]), condenses in O(N^2) and solves by a warm-started primal active set,
+/// allocation-free, to a primal feasibility of 1e-9 (a few microseconds at N = 10); on
+/// hitting its iteration cap (4N + 20) it keeps its best feasible plan and channel
+/// `mpc_capped` is 1. `solver = "clarabel"` condenses with faer (O(N^3)) and solves with
+/// clarabel's interior point at 1e-12, the reference option. The command is the plan's first
+/// input; its derivative, which torque laws need, is the plan's first difference
+/// `(nu_1 - nu_0) / T`. If the QP has no solution (bounds that cannot all hold), the command
+/// falls back to the feedforward `(v_r cos e3, w_r)`; channel `mpc_fallback` is 1 on such
+/// samples and the run counts them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LtvMpc {
@@ -61,6 +66,20 @@ pub struct LtvMpc {
     pub w_range: [f64; 2],
     /// Largest `|v'|` (m/s^2) and `|w'|` (rad/s^2) of the command.
     pub accel_max: [f64; 2],
+    /// The QP solver: `structured` (our own, the default) or `clarabel` (the reference).
+    #[serde(default)]
+    pub solver: MpcSolver,
+}
+
+/// Which solver an [`LtvMpc`] uses for its QP.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MpcSolver {
+    /// O(N^2) condensing and a warm-started primal active set ([`structured::Solver`]).
+    #[default]
+    Structured,
+    /// faer condensing and clarabel's interior point, set up once per run.
+    Clarabel,
 }
 
 impl Default for LtvMpc {
@@ -75,21 +94,32 @@ impl Default for LtvMpc {
             v_range: [-1.0, 1.0],
             w_range: [-4.0, 4.0],
             accel_max: [5.0, 20.0],
+            solver: MpcSolver::Structured,
         }
     }
 }
 
-/// The running LTV-MPC: the condensed workspace, the solver, bounds and the last command.
+/// The running LTV-MPC: the solver with its workspace, the reference velocities along the
+/// horizon and the last command.
 pub struct LtvMpcController {
     params: LtvMpc,
     /// Control period.
     h: f64,
-    condensed: Condensed,
-    qp: MpcQp,
+    backend: Backend,
     vr: Vec<f64>,
     wr: Vec<f64>,
-    b: Vec<f64>,
     last: Option<Vec2>,
+    fallbacks: u64,
+}
+
+/// A solver and what it needs per step.
+enum Backend {
+    Structured(Box<structured::Solver>),
+    Clarabel {
+        condensed: Box<Condensed>,
+        qp: Box<MpcQp>,
+        b: Vec<f64>,
+    },
 }
 
 /// Constraint rows over `U = (u1_0, u2_0, u1_1, ...)`, in the order [`bounds`] fills them:
@@ -157,64 +187,85 @@ impl KinematicLaw for LtvMpc {
     fn build(&self, setup: &Setup) -> Result<Box<dyn KinematicController>, ConfigError> {
         self.check()?;
         let n = self.horizon;
-        let mut condensed = Condensed::new(n, self.step, self.q, self.r);
-        let zeros = vec![0.0; n];
-        condensed.update(
-            [0.0; 3],
-            &Horizon {
-                vr: &zeros,
-                wr: &zeros,
-            },
-        );
-        let g = rows(n);
-        let b = vec![1.0; g.len()];
-        let qp = MpcQp::build(&condensed.p, &g, &b)
-            .map_err(|e| ConfigError::whole(format!("clarabel setup failed: {e}")))?;
+        let backend = match self.solver {
+            MpcSolver::Structured => {
+                let settings = structured::Settings {
+                    horizon: n,
+                    step: self.step,
+                    control_period: setup.control_period,
+                    q: self.q,
+                    r: self.r,
+                    v_range: self.v_range,
+                    w_range: self.w_range,
+                    accel_max: self.accel_max,
+                    max_iterations: 4 * n + 20,
+                };
+                let solver = structured::Solver::new(&settings)
+                    .map_err(|e| ConfigError::whole(format!("the MPC solver refused: {e}")))?;
+                Backend::Structured(Box::new(solver))
+            }
+            MpcSolver::Clarabel => {
+                let mut condensed = Condensed::new(n, self.step, self.q, self.r);
+                let zeros = vec![0.0; n];
+                condensed.update(
+                    [0.0; 3],
+                    &Horizon {
+                        vr: &zeros,
+                        wr: &zeros,
+                    },
+                );
+                let g = rows(n);
+                let b = vec![1.0; g.len()];
+                let qp = MpcQp::build(&condensed.p, &g, &b)
+                    .map_err(|e| ConfigError::whole(format!("clarabel setup failed: {e}")))?;
+                Backend::Clarabel {
+                    condensed: Box::new(condensed),
+                    qp: Box::new(qp),
+                    b,
+                }
+            }
+        };
         Ok(Box::new(LtvMpcController {
             params: self.clone(),
             h: setup.control_period,
-            condensed,
-            qp,
+            backend,
             vr: vec![0.0; n],
             wr: vec![0.0; n],
-            b,
             last: None,
+            fallbacks: 0,
         }))
     }
 }
 
-impl LtvMpcController {
-    /// Right-hand sides of [`rows`]: `c_j = (v_r,j cos e3, w_r,j)` are the inputs' offsets
-    /// (`nu_j = c_j - u_j`), `last` the previous command.
-    fn bounds(&mut self, cos_e3: f64, last: Vec2) {
-        let p = &self.params;
-        let lim = [p.v_range, p.w_range];
-        let mut prev = [0.0; 2];
-        let mut k = 0;
-        for j in 0..p.horizon {
-            let c = [self.vr[j] * cos_e3, self.wr[j]];
-            for ch in 0..2 {
-                // lo <= c - u <= hi  <=>  c - hi <= u <= c - lo.
-                self.b[k] = c[ch] - lim[ch][0];
-                self.b[k + 1] = -(c[ch] - lim[ch][1]);
-                // |nu_j - nu_{j-1}| <= step with nu_j = c_j - u_j:
-                // u_j - u_{j-1} <= d + step and -(u_j - u_{j-1}) <= step - d,
-                // d = c_j - c_{j-1} (for j = 0: c_0 - last, with u_{-1} = 0).
-                let (d, step) = if j == 0 {
-                    (c[ch] - last[ch], p.accel_max[ch] * self.h)
-                } else {
-                    (c[ch] - prev[ch], p.accel_max[ch] * p.step)
-                };
-                self.b[k + 2] = d + step;
-                self.b[k + 3] = step - d;
-                k += 4;
-            }
-            prev = c;
+/// Right-hand sides of [`rows`]: `c_j = (v_r,j cos e3, w_r,j)` are the inputs' offsets
+/// (`nu_j = c_j - u_j`), `last` the previous command.
+fn bounds(p: &LtvMpc, h: f64, vr: &[f64], wr: &[f64], b: &mut [f64], cos_e3: f64, last: Vec2) {
+    let lim = [p.v_range, p.w_range];
+    let mut prev = [0.0; 2];
+    let mut k = 0;
+    for j in 0..p.horizon {
+        let c = [vr[j] * cos_e3, wr[j]];
+        for ch in 0..2 {
+            // lo <= c - u <= hi  <=>  c - hi <= u <= c - lo.
+            b[k] = c[ch] - lim[ch][0];
+            b[k + 1] = -(c[ch] - lim[ch][1]);
+            // |nu_j - nu_{j-1}| <= step with nu_j = c_j - u_j:
+            // u_j - u_{j-1} <= d + step and -(u_j - u_{j-1}) <= step - d,
+            // d = c_j - c_{j-1} (for j = 0: c_0 - last, with u_{-1} = 0).
+            let (d, step) = if j == 0 {
+                (c[ch] - last[ch], p.accel_max[ch] * h)
+            } else {
+                (c[ch] - prev[ch], p.accel_max[ch] * p.step)
+            };
+            b[k + 2] = d + step;
+            b[k + 3] = step - d;
+            k += 4;
         }
+        prev = c;
     }
 }
 
-const CHANNELS: [&str; 1] = ["mpc_fallback"];
+const CHANNELS: [&str; 2] = ["mpc_fallback", "mpc_capped"];
 
 impl KinematicController for LtvMpcController {
     fn command(&mut self, input: &KinematicInput) -> KinematicOutput {
@@ -227,29 +278,51 @@ impl KinematicController for LtvMpcController {
             self.vr[j] = r.nu[0] + t * r.nu_dot[0];
             self.wr[j] = r.nu[1] + t * r.nu_dot[1];
         }
-        self.condensed.update(
-            [e.e1, e.e2, e.e3],
-            &Horizon {
-                vr: &self.vr,
-                wr: &self.wr,
-            },
-        );
         let last = self.last.unwrap_or(input.nu);
-        self.bounds(c3, last);
         // The plan's first two inputs; without a solution (infeasible bounds, say) zeros,
         // i.e. the feedforward.
         let mut u = [0.0; 4];
-        let solved = match self
-            .qp
-            .solve(&self.condensed.p, &self.condensed.lin, &self.b)
-        {
-            Some(x) => {
-                let k = x.len().min(4);
-                u[..k].copy_from_slice(&x[..k]);
-                true
+        let (solved, capped) = match &mut self.backend {
+            Backend::Structured(solver) => {
+                let status = solver.solve(
+                    [e.e1, e.e2, e.e3],
+                    &self.vr,
+                    &self.wr,
+                    c3,
+                    [last[0], last[1]],
+                );
+                match status.outcome {
+                    structured::Outcome::Solved | structured::Outcome::IterationCap => {
+                        let plan = solver.plan();
+                        let k = plan.len().min(4);
+                        u[..k].copy_from_slice(&plan[..k]);
+                        (true, status.outcome == structured::Outcome::IterationCap)
+                    }
+                    _ => (false, false),
+                }
             }
-            None => false,
+            Backend::Clarabel { condensed, qp, b } => {
+                condensed.update(
+                    [e.e1, e.e2, e.e3],
+                    &Horizon {
+                        vr: &self.vr,
+                        wr: &self.wr,
+                    },
+                );
+                bounds(&self.params, self.h, &self.vr, &self.wr, b, c3, last);
+                match qp.solve(&condensed.p, &condensed.lin, b) {
+                    Some(x) => {
+                        let k = x.len().min(4);
+                        u[..k].copy_from_slice(&x[..k]);
+                        (true, false)
+                    }
+                    None => (false, false),
+                }
+            }
         };
+        if !solved {
+            self.fallbacks += 1;
+        }
         let nu = |j: usize| Vec2::new(self.vr[j] * c3 - u[2 * j], self.wr[j] - u[2 * j + 1]);
         let nu0 = nu(0);
         let nu_c_dot = if n > 1 {
@@ -258,16 +331,21 @@ impl KinematicController for LtvMpcController {
             Vec2::new(r.nu_dot[0] * c3, r.nu_dot[1])
         };
         self.last = Some(nu0);
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
         KinematicOutput {
             command: VelocityCommand {
                 nu_c: nu0,
                 nu_c_dot,
             },
-            channels: Channels::new(&CHANNELS, [if solved { 0.0 } else { 1.0 }]),
+            channels: Channels::new(&CHANNELS, [flag(!solved), flag(capped)]),
         }
+    }
+
+    fn fallbacks(&self) -> u64 {
+        self.fallbacks
     }
 }
 
 wmr_core::register_plugin!(KinematicLaw,
-    "LTV model-predictive control of the tracking error (Klancar and Skrjanc 2007): horizon N, weights Q, R, bounds on v, w and their rates; condensed with faer, solved by clarabel; channel mpc_fallback",
+    "LTV model-predictive control of the tracking error (Klancar and Skrjanc 2007): horizon N, weights Q, R, bounds on v, w and their rates; our structured active-set solver or clarabel; channels mpc_fallback, mpc_capped",
     "ltv_mpc" => LtvMpc::default());

@@ -46,9 +46,10 @@ impl MpcQp {
             .verbose(false)
             .presolve_enable(false)
             .input_sparse_dropzeros(false)
-            .tol_gap_abs(1e-9)
-            .tol_gap_rel(1e-9)
-            .tol_feas(1e-9)
+            .tol_gap_abs(1e-12)
+            .tol_gap_rel(1e-12)
+            .tol_feas(1e-12)
+            .tol_ktratio(1e-10)
             .build()
             .map_err(|e| e.to_string())?;
         let q = vec![0.0; nv];

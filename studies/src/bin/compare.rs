@@ -1,6 +1,6 @@
-//! The comparison study: `cargo run --release --bin compare [-- --out DIR]`.
+//! The comparison study: `cargo run --release --bin compare [-- --out DIR] [--quiet]`.
 //!
-//! Runs every kinematic x torque law pair of the library on five scenarios (nominal; the
+//! Runs every kinematic x torque law pair of the catalog on five scenarios (nominal; the
 //! paper's; 5 N m actuators; noisy sensors; 100 Hz control), prints a markdown table per
 //! scenario, and writes `DIR/compare.csv` and one SVG per scenario and kinematic law
 //! (default `out/compare`). README.md explains how to read it.
@@ -8,6 +8,8 @@
 use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use wmr_studies::cli::{self, complain, say};
+use wmr_studies::results::ResultDir;
 use wmr_studies::{compare, StudyError};
 
 #[derive(Parser)]
@@ -17,42 +19,42 @@ use wmr_studies::{compare, StudyError};
 struct Args {
     #[arg(long, default_value = "out/compare")]
     out: PathBuf,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
 }
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let cases = compare::cases();
-    let rows = match compare::run(&cases) {
-        Ok(rows) => rows,
+    match run(&args) {
+        Ok(text) => ExitCode::from(say(&text).err().unwrap_or(cli::DONE)),
         Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    println!(
-        "# wmr comparison: errors after {} s, torques over the whole 30 s run",
-        compare::AFTER
-    );
-    print!("{}", compare::markdown(&cases, &rows));
-    let csv = args.out.join("compare.csv");
-    let result = std::fs::create_dir_all(&args.out)
-        .and_then(|_| std::fs::File::create(&csv))
-        .and_then(|f| compare::write_csv(&rows, std::io::BufWriter::new(f)))
-        .map_err(StudyError::io(&csv))
-        .and_then(|_| compare::plots(&cases, &rows, &args.out));
-    match result {
-        Ok(files) => {
-            println!(
-                "\nwrote {}/compare.csv and {} plots ({}, ...)",
-                args.out.display(),
-                files.len(),
-                files[0]
-            );
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
+            complain(&e.to_string());
+            ExitCode::from(cli::exit_code(&e))
         }
     }
+}
+
+fn run(args: &Args) -> Result<String, StudyError> {
+    // The folder is checked and locked before two minutes of work, not after.
+    let dir = ResultDir::begin(&args.out)?;
+    let cases = compare::cases();
+    let rows = compare::run(&cases, !args.quiet)?;
+    let mut text = format!(
+        "# wmr comparison: errors after {} s, applied torques over the whole 30 s run\n",
+        compare::AFTER
+    );
+    text += &compare::markdown(&cases, &rows);
+    let mut f = dir.create("compare.csv")?;
+    compare::write_csv(&rows, &mut f).map_err(StudyError::io(f.path().to_path_buf()))?;
+    f.finish()?;
+    let files = compare::plots(&cases, &rows, &dir.staged(""))?;
+    let out = dir.commit()?;
+    text += &format!(
+        "\nwrote {}/compare.csv and {} plots ({}, ...)\n",
+        out.display(),
+        files.len(),
+        files.first().map(String::as_str).unwrap_or("none")
+    );
+    Ok(text)
 }

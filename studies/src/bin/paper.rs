@@ -5,9 +5,12 @@
 //! window table and checks the paper's four claims. Exit status 1 if a claim fails.
 
 use clap::Parser;
+use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use wmr_studies::cli::{self, complain, say};
 use wmr_studies::paper::{claims, figure, table, LawRun};
+use wmr_studies::results::ResultDir;
 use wmr_studies::{output, StudyError};
 
 #[derive(Parser)]
@@ -24,30 +27,31 @@ fn main() -> ExitCode {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(1),
         Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
+            complain(&e.to_string());
+            ExitCode::from(cli::exit_code(&e))
         }
     }
 }
 
 fn run(args: &Args) -> Result<bool, StudyError> {
+    let dir = ResultDir::begin(&args.out)?;
     let smdc = LawRun::new("paper-smdc")?;
     let atan = LawRun::new("paper-smdc-atan")?;
     let asmdc = LawRun::new("paper-asmdc")?;
     let mut files = vec![];
     for r in [&smdc, &atan, &asmdc] {
-        let dir = args.out.join(&r.scenario.name);
-        output::write(&dir, &r.scenario, &r.varied)?;
+        output::write(&dir, &r.scenario.name, &r.scenario, &r.varied)?;
         files.push(format!("{}/{{trace.csv, metrics.json}}", r.scenario.name));
     }
-    files.extend(figure(&smdc.varied.trace, "fig3", "SMDC (sgn)", &args.out)?);
-    files.extend(figure(&asmdc.varied.trace, "fig4", "ASMDC", &args.out)?);
+    files.extend(figure(smdc.trace(), "fig3", "SMDC (sgn)", &dir.staged(""))?);
+    files.extend(figure(asmdc.trace(), "fig4", "ASMDC", &dir.staged(""))?);
 
-    println!("Koubaa et al. 2015, section 4: backstepping + SMDC / ASMDC, m 4 -> 6 kg, I 3.75 -> 5 kg m^2, delta = (2 sin 3t, 2 cos 3t) for t > 10 s\n");
-    println!("{}", table(&[&smdc, &atan, &asmdc]));
+    let mut text = String::from("Koubaa et al. 2015, section 4: backstepping + SMDC / ASMDC, m 4 -> 6 kg, I 3.75 -> 5 kg m^2, delta = (2 sin 3t, 2 cos 3t) for t > 10 s\n\n");
+    let _ = writeln!(text, "{}", table(&[&smdc, &atan, &asmdc]));
     let checked = claims(&smdc, &asmdc);
     for c in &checked {
-        println!(
+        let _ = writeln!(
+            text,
             "claim {} [{}] {}: {}",
             c.number,
             if c.pass { "pass" } else { "FAIL" },
@@ -55,6 +59,8 @@ fn run(args: &Args) -> Result<bool, StudyError> {
             c.detail
         );
     }
-    println!("\nwrote to {}: {}", args.out.display(), files.join(", "));
+    let out = dir.commit()?;
+    let _ = writeln!(text, "\nwrote to {}: {}", out.display(), files.join(", "));
+    say(&text).map_err(|_| StudyError::io("standard output")(std::io::Error::other("closed")))?;
     Ok(checked.iter().all(|c| c.pass))
 }

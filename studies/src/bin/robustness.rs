@@ -5,9 +5,13 @@
 //! writes `DIR/<law>/{runs.csv, summary.json, histogram.svg}` (default `out/robustness`).
 
 use clap::Parser;
+use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use wmr_studies::{builtin, montecarlo};
+use wmr_studies::cli::{self, complain, say};
+use wmr_studies::montecarlo::{self, Flags};
+use wmr_studies::results::ResultDir;
+use wmr_studies::{builtin, StudyError};
 
 #[derive(Parser)]
 #[command(about = "Monte Carlo robustness of the paper's SMDC and ASMDC")]
@@ -23,26 +27,39 @@ struct Args {
     threads: Option<usize>,
     #[arg(long, default_value = "out/robustness")]
     out: PathBuf,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
 }
 
 fn main() -> ExitCode {
     let a = Args::parse();
+    match run(&a) {
+        Ok(text) => ExitCode::from(say(&text).err().unwrap_or(cli::DONE)),
+        Err(e) => {
+            complain(&e.to_string());
+            ExitCode::from(cli::exit_code(&e))
+        }
+    }
+}
+
+fn run(a: &Args) -> Result<String, StudyError> {
+    montecarlo::check_threads(a.threads)?;
+    let dir = ResultDir::begin(&a.out)?;
+    let mut text = String::new();
     let mut studies = Vec::new();
     for name in ["paper-smdc", "paper-asmdc"] {
-        let s = builtin::builtin(name).expect("a built-in");
-        let spec = montecarlo::spec_with(&s, Some(a.runs), Some(a.seed), Some(a.threshold), None);
-        let study = match montecarlo::run(&s, &spec, a.threads, false) {
-            Ok(study) => study,
-            Err(e) => {
-                eprintln!("error: {e}");
-                return ExitCode::from(2);
-            }
+        let s = builtin::builtin(name).ok_or_else(|| cli::unknown_builtin(name))?;
+        let flags = Flags {
+            runs: Some(a.runs),
+            seed: Some(a.seed),
+            threshold: Some(a.threshold),
+            transient: None,
         };
-        if let Err(e) = montecarlo::write(&a.out.join(name), &study) {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-        print!("{}", study.summary().text());
+        let spec = montecarlo::spec_with(&s, &flags)?;
+        let study = montecarlo::run(&s, &spec, a.threads, !a.quiet)?;
+        montecarlo::write(&dir, name, &study)?;
+        text += &study.summary().text();
         studies.push(study);
     }
     let (smdc, asmdc) = (&studies[0], &studies[1]);
@@ -53,7 +70,8 @@ fn main() -> ExitCode {
         .zip(&asmdc.runs)
         .filter(|(a, b)| b.diverged.is_none() && b.post.position.max < a.post.position.max)
         .count();
-    println!(
+    let _ = writeln!(
+        text,
         "paired: ASMDC has the smaller post-transient max error in {better} of {} identical draws",
         a.runs
     );
@@ -64,9 +82,12 @@ fn main() -> ExitCode {
     } else {
         "the success intervals overlap: neither law is more robust at 95% on this threshold"
     };
-    println!(
+    let _ = writeln!(
+        text,
         "verdict: {verdict} (SMDC {:.3} [{:.3}, {:.3}], ASMDC {:.3} [{:.3}, {:.3}])",
         s.success_probability, s.ci95.0, s.ci95.1, t.success_probability, t.ci95.0, t.ci95.1
     );
-    ExitCode::SUCCESS
+    let out = dir.commit()?;
+    let _ = writeln!(text, "wrote to {}", out.display());
+    Ok(text)
 }

@@ -1,13 +1,16 @@
-//! The `wmr` program: run a scenario, show a built-in, list the plug-ins.
+//! The `wmr` program: run a scenario, show a built-in, list the plug-ins, Monte Carlo.
 //!
-//! Exit status: 0 on success; 1 when a run diverged (its trace up to there and a `diverged`
-//! status are written); 2 when the input is refused (nothing is written).
+//! Exit status: 0 done; 1 the results are written but the run diverged or was degraded; 2 the
+//! input (a file, a flag) was refused, nothing is written; 3 the results could not be
+//! written, the output folder is untouched.
 
 use clap::{Parser, Subcommand};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use wmr_studies::{builtin, cli, montecarlo, output};
+use wmr_studies::cli::{self, complain, say};
+use wmr_studies::montecarlo::{self, Flags};
+use wmr_studies::results::ResultDir;
+use wmr_studies::{builtin, output, StudyError};
 
 #[derive(Parser)]
 #[command(
@@ -29,6 +32,9 @@ enum Command {
         /// Output folder [default: out/NAME, NAME the scenario's name].
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Write metrics.json only, no trace.csv.
+        #[arg(long)]
+        no_trace: bool,
     },
     /// Print a built-in scenario as TOML (that `wmr run` accepts back unchanged).
     Show {
@@ -40,13 +46,13 @@ enum Command {
     Montecarlo {
         /// A built-in name or a path to a TOML scenario file.
         scenario: String,
-        /// Number of runs [default: the file's, else 100].
+        /// Number of runs, 1 to 1000000 [default: the file's, else 100].
         #[arg(long)]
         runs: Option<u64>,
         /// Seed of every draw [default: the file's, else 0].
         #[arg(long)]
         seed: Option<u64>,
-        /// Worker threads [default: one per core]; results do not depend on it.
+        /// Worker threads, 1 to 256 [default: one per core]; results do not depend on it.
         #[arg(long)]
         threads: Option<usize>,
         /// Success threshold on the post-transient max position error, m [default: 0.01].
@@ -58,42 +64,24 @@ enum Command {
         /// Output folder [default: out/NAME-montecarlo].
         #[arg(long)]
         out: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
     },
     /// List every registered plug-in with its parameters and defaults, and the built-ins.
     List,
 }
 
 fn main() -> ExitCode {
-    match Args::parse().command {
-        Command::Run { scenario, out } => {
-            let s = match cli::load(&scenario) {
-                Ok(s) => s,
-                Err(e) => return refuse(&e),
-            };
-            let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
-            let outcome = output::run(&s);
-            if let Err(e) = output::write(&dir, &s, &outcome) {
-                return refuse(&e);
-            }
-            print!("{}", cli::summary(&s, &outcome, &dir));
-            match &outcome.result {
-                Ok(()) => ExitCode::SUCCESS,
-                Err(e) => {
-                    eprintln!(
-                        "error: {}: {e}; the trace up to there is in {}",
-                        s.name,
-                        dir.join("trace.csv").display()
-                    );
-                    ExitCode::from(1)
-                }
-            }
-        }
+    let code = match Args::parse().command {
+        Command::Run {
+            scenario,
+            out,
+            no_trace,
+        } => run(&scenario, out, no_trace),
         Command::Show { name } => match builtin::builtin(&name) {
-            Some(s) => {
-                print!("{}", s.to_toml());
-                ExitCode::SUCCESS
-            }
-            None => refuse(&cli::unknown_builtin(&name)),
+            Some(s) => say(&s.to_toml()).err().unwrap_or(cli::DONE),
+            None => fail(&cli::unknown_builtin(&name)),
         },
         Command::Montecarlo {
             scenario,
@@ -103,41 +91,93 @@ fn main() -> ExitCode {
             threshold,
             transient,
             out,
-        } => {
-            let s = match cli::load(&scenario) {
-                Ok(s) => s,
-                Err(e) => return refuse(&e),
+            quiet,
+        } => monte_carlo(
+            &scenario,
+            &Flags {
+                runs,
+                seed,
+                threshold,
+                transient,
+            },
+            threads,
+            out,
+            quiet,
+        ),
+        Command::List => say(&cli::list()).err().unwrap_or(cli::DONE),
+    };
+    ExitCode::from(code)
+}
+
+fn fail(e: &StudyError) -> u8 {
+    complain(&e.to_string());
+    cli::exit_code(e)
+}
+
+fn run(scenario: &str, out: Option<PathBuf>, no_trace: bool) -> u8 {
+    let result = (|| {
+        let s = cli::load(scenario)?;
+        let dir = ResultDir::begin(&out.unwrap_or_else(|| PathBuf::from("out").join(&s.name)))?;
+        let outcome = output::run(&s, !no_trace);
+        output::write(&dir, "", &s, &outcome)?;
+        let target = dir.commit()?;
+        Ok::<_, StudyError>((s, outcome, target))
+    })();
+    let (s, outcome, target) = match result {
+        Ok(r) => r,
+        Err(e) => return fail(&e),
+    };
+    if let Err(code) = say(&cli::summary(&s, &outcome, &target)) {
+        return code;
+    }
+    match outcome.status() {
+        Ok(status) if status.is_complete() => cli::DONE,
+        Ok(status) => {
+            let why = match &status {
+                output::Status::Diverged(e) => e.to_string(),
+                other => format!("the run is {}", other.name()),
             };
-            let spec = montecarlo::spec_with(&s, runs, seed, threshold, transient);
-            if threads == Some(0) {
-                return refuse(&"--threads must be >= 1");
-            }
-            let study = match montecarlo::run(&s, &spec, threads, std::io::stderr().is_terminal()) {
-                Ok(study) => study,
-                Err(e) => return refuse(&e),
-            };
-            let dir =
-                out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-montecarlo", s.name)));
-            if let Err(e) = montecarlo::write(&dir, &study) {
-                return refuse(&e);
-            }
-            print!("{}", study.summary().text());
-            println!(
-                "wrote {}, {} and {}",
-                dir.join("runs.csv").display(),
-                dir.join("summary.json").display(),
-                dir.join("histogram.svg").display()
-            );
-            ExitCode::SUCCESS
+            complain(&format!(
+                "{}: {why}; its results up to there are in {}",
+                s.name,
+                target.display()
+            ));
+            cli::NOT_COMPLETE
         }
-        Command::List => {
-            print!("{}", cli::list());
-            ExitCode::SUCCESS
+        Err(e) => {
+            complain(&e.to_string());
+            cli::REFUSED
         }
     }
 }
 
-fn refuse(message: &dyn std::fmt::Display) -> ExitCode {
-    eprintln!("error: {message}");
-    ExitCode::from(2)
+fn monte_carlo(
+    scenario: &str,
+    flags: &Flags,
+    threads: Option<usize>,
+    out: Option<PathBuf>,
+    quiet: bool,
+) -> u8 {
+    let result = (|| {
+        let s = cli::load(scenario)?;
+        let spec = montecarlo::spec_with(&s, flags)?;
+        montecarlo::check_threads(threads)?;
+        let target =
+            out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-montecarlo", s.name)));
+        let dir = ResultDir::begin(&target)?;
+        let study = montecarlo::run(&s, &spec, threads, !quiet)?;
+        montecarlo::write(&dir, "", &study)?;
+        Ok::<_, StudyError>((study, dir.commit()?))
+    })();
+    match result {
+        Ok((study, dir)) => {
+            let text = format!(
+                "{}wrote runs.csv, summary.json and histogram.svg to {}\n",
+                study.summary().text(),
+                dir.display()
+            );
+            say(&text).err().unwrap_or(cli::DONE)
+        }
+        Err(e) => fail(&e),
+    }
 }
