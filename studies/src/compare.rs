@@ -345,8 +345,12 @@ pub fn write_csv<W: Write>(rows: &[Row], out: W) -> std::io::Result<()> {
 /// per torque law. Returns the files written.
 pub fn plots(cases: &[Case], rows: &[Row], dir: &Path) -> Result<Vec<String>, StudyError> {
     let mut files = Vec::new();
-    let mut kinematic: Vec<&str> = rows.iter().map(|r| r.kinematic).collect();
-    kinematic.dedup();
+    let mut kinematic: Vec<&str> = Vec::new();
+    for r in rows {
+        if !kinematic.contains(&r.kinematic) {
+            kinematic.push(r.kinematic);
+        }
+    }
     for case in cases {
         for &kname in &kinematic {
             let picked: Vec<&Row> = rows
