@@ -16,4 +16,5 @@ pub use wmr_laws;
 pub use wmr_plants;
 pub mod paper;
 pub mod plot;
+pub mod report;
 pub mod stats;

@@ -108,82 +108,161 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 /// Renders the panel to an SVG file of `width` x `height` pixels.
-pub fn render(panel: &Panel, path: &Path, (width, height): (u32, u32)) -> Result<(), StudyError> {
-    let err = |e: &dyn std::fmt::Display| StudyError::Plot {
+pub fn render(panel: &Panel, path: &Path, size: (u32, u32)) -> Result<(), StudyError> {
+    let svg = render_svg(panel, size).map_err(|message| StudyError::Plot {
         path: path.to_path_buf(),
-        message: e.to_string(),
-    };
-    let root = SVGBackend::new(path, (width, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let (x0, x1) = range(panel.series.iter().flat_map(|s| s.x.iter().copied()));
-    let (y0, y1) = range(panel.series.iter().flat_map(|s| s.y.iter().copied()));
-    let mut chart = ChartBuilder::on(&root)
-        .caption(&panel.title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(44)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| err(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc(&panel.x_label)
-        .y_desc(&panel.y_label)
-        .label_style(("sans-serif", 14))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(|e| err(&e))?;
-    for s in &panel.series {
-        let pts = decimate(s.x, s.y);
-        let color = s.color;
-        let style = color.stroke_width(if s.dashed { 2 } else { 1 });
-        let drawn = if s.dashed {
-            chart.draw_series(DashedLineSeries::new(pts, 8, 5, style))
-        } else {
-            chart.draw_series(LineSeries::new(pts, style))
-        };
-        drawn
-            .map_err(|e| err(&e))?
-            .label(&s.label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
-    }
-    for (x, label) in &panel.markers {
-        let grey = RGBColor(110, 110, 110);
+        message,
+    })?;
+    std::fs::write(path, svg).map_err(StudyError::io(path))
+}
+
+/// Renders the panel as an SVG document of `width` x `height` pixels (what [`render`]
+/// writes), e.g. to inline it in an HTML report.
+pub fn render_svg(panel: &Panel, (width, height): (u32, u32)) -> Result<String, String> {
+    let mut out = String::new();
+    {
+        let err = |e: &dyn std::fmt::Display| e.to_string();
+        let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        let (x0, x1) = range(panel.series.iter().flat_map(|s| s.x.iter().copied()));
+        let (y0, y1) = range(panel.series.iter().flat_map(|s| s.y.iter().copied()));
+        let decimated: Vec<Vec<(f64, f64)>> =
+            panel.series.iter().map(|s| decimate(s.x, s.y)).collect();
+        let labels = panel
+            .series
+            .iter()
+            .map(|s| s.label.as_str())
+            .chain(panel.markers.iter().map(|m| m.1.as_str()));
+        let (corner, top) = place_legend(
+            decimated.iter().flatten().copied(),
+            &panel.markers.iter().map(|m| m.0).collect::<Vec<_>>(),
+            (x0, x1),
+            (y0, y1),
+            labels,
+            (width, height),
+        );
+        let mut chart = ChartBuilder::on(&root)
+            .caption(&panel.title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x0..x1, y0..top)
+            .map_err(|e| err(&e))?;
         chart
-            .draw_series(DashedLineSeries::new(
-                vec![(*x, y0), (*x, y1)],
-                4,
-                4,
-                grey.stroke_width(1),
-            ))
-            .map_err(|e| err(&e))?
-            .label(label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(1))
-            });
+            .configure_mesh()
+            .x_desc(&panel.x_label)
+            .y_desc(&panel.y_label)
+            .label_style(("sans-serif", 14))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(|e| err(&e))?;
+        for (s, pts) in panel.series.iter().zip(decimated) {
+            let color = s.color;
+            let style = color.stroke_width(if s.dashed { 2 } else { 1 });
+            let drawn = if s.dashed {
+                chart.draw_series(DashedLineSeries::new(pts, 8, 5, style))
+            } else {
+                chart.draw_series(LineSeries::new(pts, style))
+            };
+            drawn
+                .map_err(|e| err(&e))?
+                .label(&s.label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+        }
+        for (x, label) in &panel.markers {
+            let grey = RGBColor(110, 110, 110);
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(*x, y0), (*x, y1)],
+                    4,
+                    4,
+                    grey.stroke_width(1),
+                ))
+                .map_err(|e| err(&e))?
+                .label(label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(1))
+                });
+        }
+        finish(&mut chart, &root, corner)?;
     }
-    finish(&mut chart, &root, path)
+    Ok(out)
+}
+
+/// Where the legend goes so that it hides no data: the first corner (upper right, upper
+/// left, lower right, lower left) whose legend-sized box holds no data point and no marker;
+/// when every corner holds data, the upper right with the y range raised so that the box
+/// lies above the data. Returns the corner and the (possibly raised) top of the y range.
+/// `size` is the whole picture's; the box size is estimated from the labels (14 px font).
+fn place_legend<'s>(
+    points: impl Iterator<Item = (f64, f64)>,
+    vlines: &[f64],
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    labels: impl Iterator<Item = &'s str>,
+    (width, height): (u32, u32),
+) -> (SeriesLabelPosition, f64) {
+    let (mut entries, mut longest) = (0usize, 0usize);
+    for l in labels {
+        entries += 1;
+        longest = longest.max(l.chars().count());
+    }
+    // The plot area: the picture less margins (12), y labels (70), x labels (44), caption.
+    let pw = (width as f64 - 24.0 - 70.0).max(1.0);
+    let ph = (height as f64 - 24.0 - 44.0 - 30.0).max(1.0);
+    let box_w = 20.0 + 15.0 + 7.6 * longest as f64 + 10.0 + 12.0;
+    let box_h = entries as f64 * 20.0 + 10.0 + 12.0;
+    let (fx, fy) = ((box_w / pw).min(0.95), (box_h / ph).min(0.95));
+    let corners = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::UpperLeft, true, false),
+        (SeriesLabelPosition::LowerRight, false, true),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    let mut hits = [0usize; 4];
+    let inside = |upper: bool, right: bool, x: f64, y: f64| {
+        let u = (x - x0) / (x1 - x0);
+        let v = (y - y0) / (y1 - y0);
+        let in_x = if right { u >= 1.0 - fx } else { u <= fx };
+        let in_y = if upper { v >= 1.0 - fy } else { v <= fy };
+        in_x && in_y
+    };
+    for (x, y) in points.filter(|p| p.0.is_finite() && p.1.is_finite()) {
+        for (c, &(_, upper, right)) in corners.iter().enumerate() {
+            hits[c] += inside(upper, right, x, y) as usize;
+        }
+    }
+    for &x in vlines {
+        for (c, &(_, _, right)) in corners.iter().enumerate() {
+            let u = (x - x0) / (x1 - x0);
+            if if right { u >= 1.0 - fx } else { u <= fx } {
+                hits[c] += 1;
+            }
+        }
+    }
+    match corners.into_iter().zip(hits).find(|(_, h)| *h == 0) {
+        Some(((pos, _, _), _)) => (pos, y1),
+        None => (SeriesLabelPosition::UpperRight, y0 + (y1 - y0) / (1.0 - fy)),
+    }
 }
 
 type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// Draws the legend (upper right) and writes the file.
+/// Draws the legend in `corner` and finishes the picture.
 fn finish<'a, 'b: 'a>(
     chart: &mut Chart<'a, 'b>,
     root: &DrawingArea<SVGBackend, plotters::coord::Shift>,
-    path: &Path,
-) -> Result<(), StudyError> {
-    let err = |e: &dyn std::fmt::Display| StudyError::Plot {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    };
+    corner: SeriesLabelPosition,
+) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| e.to_string();
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 14))
-        .position(SeriesLabelPosition::UpperRight)
+        .position(corner)
         .draw()
         .map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))
@@ -224,58 +303,89 @@ fn bin_counts(values: &[f64], bins: usize) -> (f64, f64, Vec<u64>) {
 }
 
 /// Renders the histogram to an SVG file of `width` x `height` pixels.
-pub fn render_histogram(
-    h: &Histogram,
-    path: &Path,
-    (width, height): (u32, u32),
-) -> Result<(), StudyError> {
-    let err = |e: &dyn std::fmt::Display| StudyError::Plot {
+pub fn render_histogram(h: &Histogram, path: &Path, size: (u32, u32)) -> Result<(), StudyError> {
+    let svg = render_histogram_svg(h, size).map_err(|message| StudyError::Plot {
         path: path.to_path_buf(),
-        message: e.to_string(),
-    };
-    let bins = h.bins.max(1);
-    let (lo, hi, counts) = bin_counts(h.values, bins);
-    let (x0, x1) = range([lo, hi].into_iter().chain(h.markers.iter().map(|m| m.0)));
-    let top = counts.iter().copied().max().unwrap_or(0).max(1) as f64 * 1.1;
-    let root = SVGBackend::new(path, (width, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(&h.title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(44)
-        .y_label_area_size(60)
-        .build_cartesian_2d(x0..x1, 0.0..top)
-        .map_err(|e| err(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc(&h.x_label)
-        .y_desc("runs")
-        .label_style(("sans-serif", 14))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(|e| err(&e))?;
-    let w = (hi - lo) / bins as f64;
-    let fill = PALETTE[0].mix(0.6).filled();
-    chart
-        .draw_series(counts.iter().enumerate().map(|(i, &c)| {
-            let a = lo + i as f64 * w;
-            Rectangle::new([(a, 0.0), (a + w, c as f64)], fill)
-        }))
-        .map_err(|e| err(&e))?
-        .label(format!("{} runs", h.values.len()))
-        .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], fill));
-    for (i, (x, label)) in h.markers.iter().enumerate() {
-        let c = PALETTE[1 + i % (PALETTE.len() - 1)];
+        message,
+    })?;
+    std::fs::write(path, svg).map_err(StudyError::io(path))
+}
+
+/// Renders the histogram as an SVG document (what [`render_histogram`] writes).
+pub fn render_histogram_svg(h: &Histogram, (width, height): (u32, u32)) -> Result<String, String> {
+    let mut out = String::new();
+    {
+        let err = |e: &dyn std::fmt::Display| e.to_string();
+        let bins = h.bins.max(1);
+        let (lo, hi, counts) = bin_counts(h.values, bins);
+        let (x0, x1) = range([lo, hi].into_iter().chain(h.markers.iter().map(|m| m.0)));
+        let top = counts.iter().copied().max().unwrap_or(0).max(1) as f64 * 1.1;
+        let w = (hi - lo) / bins as f64;
+        // Each bar as points along its edges, for the legend's placement.
+        let bars: Vec<(f64, f64)> = counts
+            .iter()
+            .enumerate()
+            .filter(|(_, &c)| c > 0)
+            .flat_map(|(i, &c)| {
+                let a = lo + i as f64 * w;
+                (0..=8).flat_map(move |k| {
+                    let y = c as f64 * k as f64 / 8.0;
+                    [(a, y), (a + w, y), (a + w / 2.0, y)]
+                })
+            })
+            .collect();
+        let runs_label = format!("{} runs", h.values.len());
+        let (corner, top) = place_legend(
+            bars.into_iter(),
+            &h.markers.iter().map(|m| m.0).collect::<Vec<_>>(),
+            (x0, x1),
+            (0.0, top),
+            std::iter::once(runs_label.as_str()).chain(h.markers.iter().map(|m| m.1.as_str())),
+            (width, height),
+        );
+        let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(&h.title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x0..x1, 0.0..top)
+            .map_err(|e| err(&e))?;
         chart
-            .draw_series(LineSeries::new(
-                vec![(*x, 0.0), (*x, top)],
-                c.stroke_width(2),
-            ))
+            .configure_mesh()
+            .x_desc(&h.x_label)
+            .y_desc("runs")
+            .label_style(("sans-serif", 14))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(|e| err(&e))?;
+        let fill = PALETTE[0].mix(0.6).filled();
+        chart
+            .draw_series(counts.iter().enumerate().map(|(i, &c)| {
+                let a = lo + i as f64 * w;
+                Rectangle::new([(a, 0.0), (a + w, c as f64)], fill)
+            }))
             .map_err(|e| err(&e))?
-            .label(label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+            .label(runs_label)
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], fill));
+        let bar_top = counts.iter().copied().max().unwrap_or(0).max(1) as f64 * 1.1;
+        for (i, (x, label)) in h.markers.iter().enumerate() {
+            let c = PALETTE[1 + i % (PALETTE.len() - 1)];
+            chart
+                .draw_series(LineSeries::new(
+                    vec![(*x, 0.0), (*x, bar_top)],
+                    c.stroke_width(2),
+                ))
+                .map_err(|e| err(&e))?
+                .label(label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
+        }
+        finish(&mut chart, &root, corner)?;
     }
-    finish(&mut chart, &root, path)
+    Ok(out)
 }
 
 #[cfg(test)]

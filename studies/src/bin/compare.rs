@@ -8,7 +8,7 @@
 use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use wmr_studies::{compare, StudyError};
+use wmr_studies::{compare, report, StudyError};
 
 #[derive(Parser)]
 #[command(
@@ -20,6 +20,7 @@ struct Args {
 }
 
 fn main() -> ExitCode {
+    let started = std::time::Instant::now();
     let args = Args::parse();
     let cases = compare::cases();
     let rows = match compare::run(&cases) {
@@ -39,11 +40,14 @@ fn main() -> ExitCode {
         .and_then(|_| std::fs::File::create(&csv))
         .and_then(|f| compare::write_csv(&rows, std::io::BufWriter::new(f)))
         .map_err(StudyError::io(&csv))
-        .and_then(|_| compare::plots(&cases, &rows, &args.out));
+        .and_then(|_| compare::plots(&cases, &rows, &args.out))
+        .and_then(|files| {
+            report::compare(&args.out, &cases, &rows, &files, started).map(|_| files)
+        });
     match result {
         Ok(files) => {
             println!(
-                "\nwrote {}/compare.csv and {} plots ({}, ...)",
+                "\nwrote {}/compare.csv, index.html and {} plots ({}, ...)",
                 args.out.display(),
                 files.len(),
                 files[0]

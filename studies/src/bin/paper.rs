@@ -8,7 +8,7 @@ use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use wmr_studies::paper::{claims, figure, table, LawRun};
-use wmr_studies::{output, StudyError};
+use wmr_studies::{output, report, StudyError};
 
 #[derive(Parser)]
 #[command(about = "Reproduce Koubaa et al. (2015): Figs 3 and 4, window metrics, the four claims")]
@@ -31,6 +31,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: &Args) -> Result<bool, StudyError> {
+    let started = std::time::Instant::now();
     let smdc = LawRun::new("paper-smdc")?;
     let atan = LawRun::new("paper-smdc-atan")?;
     let asmdc = LawRun::new("paper-asmdc")?;
@@ -55,6 +56,8 @@ fn run(args: &Args) -> Result<bool, StudyError> {
             c.detail
         );
     }
+    report::paper(&args.out, &[&smdc, &atan, &asmdc], &checked, started)?;
+    files.push("index.html".into());
     println!("\nwrote to {}: {}", args.out.display(), files.join(", "));
     Ok(checked.iter().all(|c| c.pass))
 }

@@ -7,7 +7,7 @@
 use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use wmr_studies::{builtin, montecarlo};
+use wmr_studies::{builtin, montecarlo, report};
 
 #[derive(Parser)]
 #[command(about = "Monte Carlo robustness of the paper's SMDC and ASMDC")]
@@ -26,8 +26,9 @@ struct Args {
 }
 
 fn main() -> ExitCode {
+    let started = std::time::Instant::now();
     let a = Args::parse();
-    let mut studies = Vec::new();
+    let (mut studies, mut scenarios) = (Vec::new(), Vec::new());
     for name in ["paper-smdc", "paper-asmdc"] {
         let s = builtin::builtin(name).expect("a built-in");
         let spec = montecarlo::spec_with(&s, Some(a.runs), Some(a.seed), Some(a.threshold), None);
@@ -44,6 +45,7 @@ fn main() -> ExitCode {
         }
         print!("{}", study.summary().text());
         studies.push(study);
+        scenarios.push(s);
     }
     let (smdc, asmdc) = (&studies[0], &studies[1]);
     let (s, t) = (smdc.summary(), asmdc.summary());
@@ -68,5 +70,9 @@ fn main() -> ExitCode {
         "verdict: {verdict} (SMDC {:.3} [{:.3}, {:.3}], ASMDC {:.3} [{:.3}, {:.3}])",
         s.success_probability, s.ci95.0, s.ci95.1, t.success_probability, t.ci95.0, t.ci95.1
     );
+    if let Err(e) = report::robustness(&a.out, &scenarios, &studies, &verdict, started) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
     ExitCode::SUCCESS
 }

@@ -7,7 +7,7 @@ use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use wmr_studies::{builtin, cli, montecarlo, output};
+use wmr_studies::{builtin, cli, montecarlo, output, report};
 
 #[derive(Parser)]
 #[command(
@@ -64,6 +64,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    let started = std::time::Instant::now();
     match Args::parse().command {
         Command::Run { scenario, out } => {
             let s = match cli::load(&scenario) {
@@ -121,12 +122,21 @@ fn main() -> ExitCode {
             if let Err(e) = montecarlo::write(&dir, &study) {
                 return refuse(&e);
             }
+            let entry = report::McEntry {
+                scenario: &s,
+                study: &study,
+                subdir: "",
+            };
+            if let Err(e) = report::montecarlo(&dir, "wmr montecarlo", &[entry], None, started) {
+                return refuse(&e);
+            }
             print!("{}", study.summary().text());
             println!(
-                "wrote {}, {} and {}",
+                "wrote {}, {}, {} and {}",
                 dir.join("runs.csv").display(),
                 dir.join("summary.json").display(),
-                dir.join("histogram.svg").display()
+                dir.join("histogram.svg").display(),
+                dir.join("index.html").display()
             );
             ExitCode::SUCCESS
         }
