@@ -409,6 +409,12 @@ fn interval_svg(rows: &[(String, f64, (f64, f64))]) -> String {
         let (xl, xh, xp) = (x(*lo), x(*hi), x(*p));
         let (tx, ty, a, b, c) = (left - 10.0, y + 5.0, y - 7.0, y + 7.0, y - 10.0);
         let name = super::escape(name);
+        // The label centred on the point, or ending at it near the right edge.
+        let (tx2, anchor) = if xp > w - right - 90.0 {
+            (xp + 6.0, "end")
+        } else {
+            (xp, "middle")
+        };
         let _ = write!(
             o,
             "<text x=\"{tx:.1}\" y=\"{ty:.1}\" text-anchor=\"end\">{name}</text>\
@@ -416,7 +422,7 @@ fn interval_svg(rows: &[(String, f64, (f64, f64))]) -> String {
              <line x1=\"{xl:.1}\" y1=\"{a:.1}\" x2=\"{xl:.1}\" y2=\"{b:.1}\" stroke=\"{col}\" stroke-width=\"2\"/>\
              <line x1=\"{xh:.1}\" y1=\"{a:.1}\" x2=\"{xh:.1}\" y2=\"{b:.1}\" stroke=\"{col}\" stroke-width=\"2\"/>\
              <circle cx=\"{xp:.1}\" cy=\"{y:.1}\" r=\"5\" fill=\"{col}\"/>\
-             <text x=\"{xp:.1}\" y=\"{c:.1}\" text-anchor=\"middle\" font-size=\"12\">{p:.3} [{lo:.3}, {hi:.3}]</text>"
+             <text x=\"{tx2:.1}\" y=\"{c:.1}\" text-anchor=\"{anchor}\" font-size=\"12\">{p:.3} [{lo:.3}, {hi:.3}]</text>"
         );
     }
     o.push_str("</svg>");
