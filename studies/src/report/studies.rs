@@ -225,9 +225,11 @@ pub fn compare(
                 row
             })
             .collect();
+        // Each file once (a file may be listed more than once).
+        let mut seen = std::collections::HashSet::new();
         let figures = plots
             .iter()
-            .filter(|f| f.starts_with(&format!("{}-", case.name)))
+            .filter(|f| f.starts_with(&format!("{}-", case.name)) && seen.insert(f.as_str()))
             .map(|f| Ok((f.clone(), read_svg(&dir.join(f))?)))
             .collect::<Result<Vec<_>, StudyError>>()?;
         report = report
@@ -376,7 +378,7 @@ pub fn robustness(
 /// Success probabilities with their intervals on a 0-1 axis, one line each.
 fn interval_svg(rows: &[(String, f64, (f64, f64))]) -> String {
     let (w, left, right) = (900.0, 200.0, 30.0);
-    let h = 60.0 + 34.0 * rows.len() as f64;
+    let h = 60.0 + 44.0 * rows.len() as f64;
     let x = |p: f64| left + (w - left - right) * p.clamp(0.0, 1.0);
     let mut o = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" \
@@ -397,13 +399,13 @@ fn interval_svg(rows: &[(String, f64, (f64, f64))]) -> String {
     let _ = write!(
         o,
         "<line x1=\"{left}\" y1=\"{axis:.1}\" x2=\"{:.1}\" y2=\"{axis:.1}\" stroke=\"#666\"/>\
-         <text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">P(success) (1)</text>",
+         <text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">P(success)</text>",
         w - right,
         (left + w - right) / 2.0,
         axis + 32.0
     );
     for (i, (name, p, (lo, hi))) in rows.iter().enumerate() {
-        let y = 28.0 + 34.0 * i as f64;
+        let y = 30.0 + 44.0 * i as f64;
         let c = PALETTE[i % PALETTE.len()];
         let col = format!("rgb({},{},{})", c.0, c.1, c.2);
         let (xl, xh, xp) = (x(*lo), x(*hi), x(*p));
