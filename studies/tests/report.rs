@@ -52,7 +52,7 @@ fn browser() -> Option<PathBuf> {
 }
 
 /// Runs headless Chromium on `page` with the network off; its stdout.
-fn run_chromium(exe: &Path, page: &Path, extra: &[String]) -> String {
+fn run_chromium(exe: &Path, page: &Path, fragment: &str, extra: &[String]) -> String {
     let profile = tempfile::tempdir().unwrap();
     let mut cmd = Command::new(exe);
     cmd.args([
@@ -73,7 +73,10 @@ fn run_chromium(exe: &Path, page: &Path, extra: &[String]) -> String {
     ])
     .arg(format!("--user-data-dir={}", profile.path().display()))
     .args(extra)
-    .arg(format!("file://{}", page.canonicalize().unwrap().display()))
+    .arg(format!(
+        "file://{}{fragment}",
+        page.canonicalize().unwrap().display()
+    ))
     .stdin(Stdio::null())
     .stdout(Stdio::piped())
     .stderr(Stdio::piped());
@@ -207,7 +210,16 @@ fn screenshot_dir() -> PathBuf {
 /// non-empty) and a screenshot `name.png`; returns the DOM.
 fn in_browser(exe: &Path, page: &Path, min_svgs: usize, name: &str) -> String {
     let t = Instant::now();
-    let dom = run_chromium(exe, page, &["--dump-dom".to_string()]);
+    // `#check`: the page measures its animation too; the virtual time lets its timers run.
+    let dom = run_chromium(
+        exe,
+        page,
+        "#check",
+        &[
+            "--dump-dom".to_string(),
+            "--virtual-time-budget=3000".to_string(),
+        ],
+    );
     assert!(dom.contains("</html>"), "no DOM dumped: {dom}");
     if let Some(errors) = text_of(&dom, "report-errors") {
         assert!(
@@ -233,6 +245,7 @@ fn in_browser(exe: &Path, page: &Path, min_svgs: usize, name: &str) -> String {
     run_chromium(
         exe,
         page,
+        "",
         &[
             format!("--screenshot={}", png.display()),
             "--window-size=1200,3000".to_string(),
@@ -292,6 +305,12 @@ fn the_paper_report_renders_and_matches_its_json() {
     let Some(browser) = browser else { return };
     // 11 panels of Figs 3 and 4 and the animation.
     let dom = in_browser(&browser, &page, 12, "paper");
+    // The animation plays: the first robot has moved on screen between t = 0 and 15 s.
+    let anim = text_of(&dom, "animation-check").expect("the animation check ran");
+    let anim: Value = serde_json::from_str(&anim).unwrap();
+    let at = |k: &str, i: usize| anim[k][i].as_f64().unwrap();
+    let moved = (at("t15", 0) - at("t0", 0)).hypot(at("t15", 1) - at("t0", 1));
+    assert!(moved > 50.0, "the robot moved {moved} px in 15 s: {anim}");
     assert_eq!(numbers_match_the_json(&dom, &out), 21);
 }
 

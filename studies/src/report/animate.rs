@@ -319,6 +319,28 @@ const CLOCK: &str = r#"
     window.requestAnimationFrame(tick);
   }
   tick();
+  // With `#check` in the address (the browser test), the robot's on-screen position at
+  // t = 0 and t = 15 s goes into #animation-check, then the animation restarts.
+  // (After the load event: the animations' timeline starts with the document.)
+  if (window.location.hash === '#check') window.addEventListener('load', function () {
+    var robot = svg.querySelector('polygon[fill-opacity]');
+    var out = document.createElement('pre');
+    out.id = 'animation-check';
+    out.hidden = true;
+    document.body.appendChild(out);
+    svg.pauseAnimations();
+    svg.setCurrentTime(0);
+    setTimeout(function () {
+      var a = robot.getBoundingClientRect();
+      svg.setCurrentTime(15);
+      setTimeout(function () {
+        var b = robot.getBoundingClientRect();
+        out.textContent = JSON.stringify({ t0: [a.x, a.y], t15: [b.x, b.y] });
+        svg.setCurrentTime(0);
+        svg.unpauseAnimations();
+      }, 100);
+    }, 100);
+  });
 })();
 "#;
 
