@@ -70,7 +70,7 @@ fn main() -> ExitCode {
         "verdict: {verdict} (SMDC {:.3} [{:.3}, {:.3}], ASMDC {:.3} [{:.3}, {:.3}])",
         s.success_probability, s.ci95.0, s.ci95.1, t.success_probability, t.ci95.0, t.ci95.1
     );
-    if let Err(e) = report::robustness(&a.out, &scenarios, &studies, &verdict, started) {
+    if let Err(e) = report::robustness(&a.out, &scenarios, &studies, verdict, started) {
         eprintln!("error: {e}");
         return ExitCode::from(2);
     }
