@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use wmr_studies::cli::{self, complain, say};
 use wmr_studies::results::ResultDir;
-use wmr_studies::{compare, StudyError};
+use wmr_studies::{compare, report, StudyError};
 
 #[derive(Parser)]
 #[command(
@@ -36,6 +36,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: &Args) -> Result<String, StudyError> {
+    let started = std::time::Instant::now();
     // The folder is checked and locked before two minutes of work, not after.
     let dir = ResultDir::begin(&args.out)?;
     let cases = compare::cases();
@@ -49,9 +50,10 @@ fn run(args: &Args) -> Result<String, StudyError> {
     compare::write_csv(&rows, &mut f).map_err(StudyError::io(f.path().to_path_buf()))?;
     f.finish()?;
     let files = compare::plots(&cases, &rows, &dir.staged(""))?;
+    report::compare(&dir.staged(""), &cases, &rows, &files, started)?;
     let out = dir.commit()?;
     text += &format!(
-        "\nwrote {}/compare.csv and {} plots ({}, ...)\n",
+        "\nwrote {}/compare.csv, index.html and {} plots ({}, ...)\n",
         out.display(),
         files.len(),
         files.first().map(String::as_str).unwrap_or("none")

@@ -11,7 +11,7 @@ use std::process::ExitCode;
 use wmr_studies::cli::{self, complain, say};
 use wmr_studies::paper::{claims, figure, table, LawRun};
 use wmr_studies::results::ResultDir;
-use wmr_studies::{output, StudyError};
+use wmr_studies::{output, report, StudyError};
 
 #[derive(Parser)]
 #[command(about = "Reproduce Koubaa et al. (2015): Figs 3 and 4, window metrics, the four claims")]
@@ -34,6 +34,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: &Args) -> Result<bool, StudyError> {
+    let started = std::time::Instant::now();
     let dir = ResultDir::begin(&args.out)?;
     let smdc = LawRun::new("paper-smdc")?;
     let atan = LawRun::new("paper-smdc-atan")?;
@@ -59,6 +60,8 @@ fn run(args: &Args) -> Result<bool, StudyError> {
             c.detail
         );
     }
+    report::paper(&dir.staged(""), &[&smdc, &atan, &asmdc], &checked, started)?;
+    files.push("index.html".into());
     let out = dir.commit()?;
     let _ = writeln!(text, "\nwrote to {}: {}", out.display(), files.join(", "));
     say(&text).map_err(|_| StudyError::io("standard output")(std::io::Error::other("closed")))?;

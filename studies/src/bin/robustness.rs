@@ -11,7 +11,7 @@ use std::process::ExitCode;
 use wmr_studies::cli::{self, complain, say};
 use wmr_studies::montecarlo::{self, Flags};
 use wmr_studies::results::ResultDir;
-use wmr_studies::{builtin, StudyError};
+use wmr_studies::{builtin, report, StudyError};
 
 #[derive(Parser)]
 #[command(about = "Monte Carlo robustness of the paper's SMDC and ASMDC")]
@@ -44,10 +44,11 @@ fn main() -> ExitCode {
 }
 
 fn run(a: &Args) -> Result<String, StudyError> {
+    let started = std::time::Instant::now();
     montecarlo::check_threads(a.threads)?;
     let dir = ResultDir::begin(&a.out)?;
     let mut text = String::new();
-    let mut studies = Vec::new();
+    let (mut studies, mut scenarios) = (Vec::new(), Vec::new());
     for name in ["paper-smdc", "paper-asmdc"] {
         let s = builtin::builtin(name).ok_or_else(|| cli::unknown_builtin(name))?;
         let flags = Flags {
@@ -61,6 +62,7 @@ fn run(a: &Args) -> Result<String, StudyError> {
         montecarlo::write(&dir, name, &study)?;
         text += &study.summary().text();
         studies.push(study);
+        scenarios.push(s);
     }
     let (smdc, asmdc) = (&studies[0], &studies[1]);
     let (s, t) = (smdc.summary(), asmdc.summary());
@@ -87,6 +89,7 @@ fn run(a: &Args) -> Result<String, StudyError> {
         "verdict: {verdict} (SMDC {:.3} [{:.3}, {:.3}], ASMDC {:.3} [{:.3}, {:.3}])",
         s.success_probability, s.ci95.0, s.ci95.1, t.success_probability, t.ci95.0, t.ci95.1
     );
+    report::robustness(&dir.staged(""), &scenarios, &studies, verdict, started)?;
     let out = dir.commit()?;
     let _ = writeln!(text, "wrote to {}", out.display());
     Ok(text)

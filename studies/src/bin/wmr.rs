@@ -10,7 +10,7 @@ use std::process::ExitCode;
 use wmr_studies::cli::{self, complain, say};
 use wmr_studies::montecarlo::{self, Flags};
 use wmr_studies::results::ResultDir;
-use wmr_studies::{builtin, output, StudyError};
+use wmr_studies::{builtin, output, report, StudyError};
 
 #[derive(Parser)]
 #[command(
@@ -165,14 +165,21 @@ fn monte_carlo(
         let target =
             out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-montecarlo", s.name)));
         let dir = ResultDir::begin(&target)?;
+        let started = std::time::Instant::now();
         let study = montecarlo::run(&s, &spec, threads, !quiet)?;
         montecarlo::write(&dir, "", &study)?;
+        let entry = report::McEntry {
+            scenario: &s,
+            study: &study,
+            subdir: "",
+        };
+        report::montecarlo(&dir.staged(""), "wmr montecarlo", &[entry], None, started)?;
         Ok::<_, StudyError>((study, dir.commit()?))
     })();
     match result {
         Ok((study, dir)) => {
             let text = format!(
-                "{}wrote runs.csv, summary.json and histogram.svg to {}\n",
+                "{}wrote runs.csv, summary.json, histogram.svg and index.html to {}\n",
                 study.summary().text(),
                 dir.display()
             );
