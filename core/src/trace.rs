@@ -60,34 +60,55 @@ impl Trace {
     }
 
     /// Writes the trace as CSV: one header row, then one row per sample, every number in the
-    /// shortest form that reads back to the same `f64` (`ryu`), through one buffer; a
-    /// non-finite value as `NaN`, `inf` or `-inf`.
+    /// shortest form that reads back to the same `f64` (`zmij`); a non-finite value as `NaN`,
+    /// `inf` or `-inf`. Rows are formatted in parallel, one block per core, and written in
+    /// order through `w`.
     pub fn write_csv<W: Write>(&self, mut w: W) -> io::Result<()> {
         w.write_all(self.columns.join(",").as_bytes())?;
         w.write_all(b"\n")?;
-        let mut buf = Vec::with_capacity(1 << 16);
-        let mut ryu = ryu::Buffer::new();
-        let n = self.columns.len();
-        for row in self.data.chunks_exact(n.max(1)) {
-            for (j, v) in row.iter().enumerate() {
-                if j > 0 {
-                    buf.push(b',');
-                }
-                if v.is_finite() {
-                    buf.extend_from_slice(ryu.format_finite(*v).as_bytes());
-                } else {
-                    buf.extend_from_slice(format!("{v}").as_bytes());
-                }
-            }
-            buf.push(b'\n');
-            if buf.len() >= 1 << 16 {
-                w.write_all(&buf)?;
-                buf.clear();
-            }
+        let n = self.columns.len().max(1);
+        let rows = self.data.len() / n;
+        let threads = std::thread::available_parallelism()
+            .map_or(1, |t| t.get())
+            .clamp(1, 8)
+            .min(rows.div_ceil(4096).max(1));
+        let per = rows.div_ceil(threads).max(1);
+        let blocks: Vec<Vec<u8>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = self
+                .data
+                .chunks(per * n)
+                .map(|block| scope.spawn(move || format_rows(block, n)))
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().unwrap_or_default())
+                .collect()
+        });
+        for b in &blocks {
+            w.write_all(b)?;
         }
-        w.write_all(&buf)?;
         w.flush()
     }
+}
+
+/// CSV text of whole rows of `n` values.
+fn format_rows(data: &[f64], n: usize) -> Vec<u8> {
+    let mut buf = Vec::with_capacity(data.len() * 20);
+    let mut fmt = zmij::Buffer::new();
+    for row in data.chunks_exact(n) {
+        for (j, v) in row.iter().enumerate() {
+            if j > 0 {
+                buf.push(b',');
+            }
+            if v.is_finite() {
+                buf.extend_from_slice(fmt.format_finite(*v).as_bytes());
+            } else {
+                buf.extend_from_slice(format!("{v}").as_bytes());
+            }
+        }
+        buf.push(b'\n');
+    }
+    buf
 }
 
 impl Observer for Trace {
