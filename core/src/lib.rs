@@ -26,6 +26,7 @@ pub mod schedule;
 pub mod sensor;
 pub mod sim;
 pub mod trace;
+pub mod tune;
 
 pub use disturbance::{Disturbance, Harmonic, Level, Perturbation, Variable, Variation};
 pub use draw::Draw;
@@ -41,6 +42,7 @@ pub use schedule::Schedule;
 pub use sensor::Sensor;
 pub use sim::{Observer, RunError, RunInfo, Sample, SimSettings, Simulator};
 pub use trace::Trace;
+pub use tune::{Aggregate, Constraint, Objective, Parameter, Scale, Tune, Validation};
 pub use wmr_controllers::{
     wrap_angle, Build, BuildError, Channels, CurvePoint, DynamicController, DynamicInput,
     DynamicOutput, InputKind, KinematicController, KinematicInput, KinematicOutput, Mat2,

@@ -10,6 +10,7 @@ use crate::montecarlo::MonteCarlo;
 use crate::plant::{Initial, Plant};
 use crate::reference::Reference;
 use crate::sim::{self, Observer, RunError, RunInfo, SimSettings, Simulator};
+use crate::tune::Tune;
 use serde::{Deserialize, Serialize};
 use std::io::Read;
 use std::path::Path;
@@ -39,6 +40,9 @@ pub struct Scenario {
     /// The uncertainty set of `wmr montecarlo`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub montecarlo: Option<MonteCarlo>,
+    /// The gain-tuning problem of `wmr tune`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tune: Option<Tune>,
 }
 
 /// Why a scenario could not be loaded.
@@ -227,6 +231,9 @@ impl Scenario {
         if let Some(mc) = &self.montecarlo {
             mc.validate(self.sim.t_end, &*self.plant, &self.disturbances)
                 .map_err(|e| e.within("montecarlo"))?;
+        }
+        if let Some(t) = &self.tune {
+            t.validate(self).map_err(|e| e.within("tune"))?;
         }
         self.controllers().map(|_| ())
     }

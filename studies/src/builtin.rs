@@ -6,7 +6,71 @@ use wmr_laws::{Asmdc, Backstepping, Law, Smdc};
 use wmr_plants::DifferentialDrive;
 
 /// Names of the built-in scenarios, in the order `wmr list` shows them.
-pub const NAMES: [&str; 3] = ["paper-smdc", "paper-smdc-atan", "paper-asmdc"];
+pub const NAMES: [&str; 5] = [
+    "paper-smdc",
+    "paper-smdc-atan",
+    "paper-asmdc",
+    "tune-smdc",
+    "tune-asmdc-100hz",
+];
+
+/// The `[tune]` table of `tune-smdc`: the switching gain K (both channels tied) and the
+/// surface gain beta of the paper's SMDC, for tracking after the disturbance with a torque
+/// total-variation penalty, over the default Monte Carlo set.
+const TUNE_SMDC: &str = r#"
+runs = 16
+seed = 1
+budget = 200
+validation = { runs = 32, seed = 2 }
+[[parameters]]
+path = "dynamic.k"
+low = 0.5
+high = 20.0
+scale = "log"
+[[parameters]]
+path = "dynamic.beta"
+low = 1.0
+high = 50.0
+scale = "log"
+[objective]
+window = "15-30s"
+aggregate = "mean"
+weights = { rms_position = 1000.0, torque_tv = 1e-4 }
+[[constraints]]
+metric = "success_probability"
+min = 0.9
+"#;
+
+/// The `[tune]` table of `tune-asmdc-100hz`: ASMDC's boundary layer, adaptation gain and
+/// surface gain at 100 Hz control, where the paper's values chatter.
+const TUNE_ASMDC_100HZ: &str = r#"
+runs = 16
+seed = 1
+budget = 200
+validation = { runs = 32, seed = 2 }
+[[parameters]]
+path = "dynamic.eps"
+low = 0.01
+high = 2.0
+scale = "log"
+[[parameters]]
+path = "dynamic.rho"
+low = 1.0
+high = 200.0
+scale = "log"
+[[parameters]]
+path = "dynamic.beta"
+low = 0.5
+high = 20.0
+scale = "log"
+[objective]
+window = "15-30s"
+aggregate = "mean"
+weights = { rms_position = 1000.0, torque_tv = 1e-3 }
+[[constraints]]
+metric = "success_probability"
+min = 0.9
+"#;
 
 /// The paper's metric windows: before the disturbance (after the initial transient) and after
 /// the disturbance's transient.
@@ -40,6 +104,7 @@ pub fn paper(name: &str, description: &str, dynamic: Box<dyn DynamicLaw>) -> Sce
         disturbances: vec![Box::new(Harmonic::default())],
         windows: paper_windows(),
         montecarlo: None,
+        tune: None,
     }
 }
 
@@ -61,6 +126,25 @@ pub fn builtin(name: &str) -> Option<Scenario> {
             "Koubaa et al. 2015, Fig. 4: backstepping + ASMDC (eqs 24-25), eps = 0.05, rho = 50, gamma(0) = 0",
             Box::new(Law(Asmdc::PAPER)),
         ),
+        "tune-smdc" => {
+            let mut s = paper(
+                name,
+                "The paper's SMDC (sgn) with a [tune] table over K and beta: `wmr tune tune-smdc`",
+                Box::new(Law(Smdc::PAPER)),
+            );
+            s.tune = Some(toml::from_str(TUNE_SMDC).expect("the built-in [tune] table parses"));
+            s
+        }
+        "tune-asmdc-100hz" => {
+            let mut s = paper(
+                name,
+                "The paper's ASMDC at 100 Hz control with a [tune] table over eps, rho and beta: `wmr tune tune-asmdc-100hz`",
+                Box::new(Law(Asmdc::PAPER)),
+            );
+            s.sim.control_every = 10;
+            s.tune = Some(toml::from_str(TUNE_ASMDC_100HZ).expect("the built-in [tune] table parses"));
+            s
+        }
         _ => return None,
     })
 }

@@ -17,3 +17,4 @@ pub use wmr_plants;
 pub mod paper;
 pub mod plot;
 pub mod stats;
+pub mod tune;

@@ -59,6 +59,24 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Tune the scenario's `[tune]` parameters by CMA-ES over Monte Carlo draws; write
+    /// DIR/tuned.toml, DIR/history.csv, DIR/report.json and DIR/convergence.svg.
+    Tune {
+        /// A built-in name or a path to a TOML scenario file with a `[tune]` table.
+        scenario: String,
+        /// Objective evaluations [default: the table's].
+        #[arg(long)]
+        budget: Option<u64>,
+        /// Seed of the training draws and the optimizer [default: the table's].
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Worker threads [default: one per core]; results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Output folder [default: out/NAME-tune].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// List every registered plug-in with its parameters and defaults, and the built-ins.
     List,
 }
@@ -130,6 +148,26 @@ fn main() -> ExitCode {
             );
             ExitCode::SUCCESS
         }
+        Command::Tune {
+            scenario,
+            budget,
+            seed,
+            threads,
+            out,
+        } => match wmr_studies::tune::command(
+            &scenario,
+            budget,
+            seed,
+            threads,
+            out,
+            std::io::stderr().is_terminal(),
+        ) {
+            Ok(text) => {
+                print!("{text}");
+                ExitCode::SUCCESS
+            }
+            Err(e) => refuse(&e),
+        },
         Command::List => {
             print!("{}", cli::list());
             ExitCode::SUCCESS
