@@ -802,8 +802,8 @@ impl TuneObserver for Progress {
 
 /// `wmr tune SCENARIO [--budget N] [--seed S] [--threads T] [--out DIR]`: tunes, writes the
 /// four files and returns the text to print (the initial-vs-tuned table on validation draws).
-/// `progress` shows the search on stderr. Ctrl-C (when `handle_ctrl_c`) stops after the
-/// generation under way and still writes the best so far.
+/// `progress` shows the search on stderr. Ctrl-C stops after the generation under way and
+/// still writes the best so far.
 pub fn command(
     scenario: &str,
     budget: Option<u64>,
@@ -825,6 +825,14 @@ pub fn command(
         }
     }
     let problem = Problem::new(&s)?;
+    // The first Ctrl-C stops after the generation under way (the best so far is still
+    // written); a second one ends the program at once.
+    let _ = ctrlc::set_handler(|| {
+        if STOP.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!("\nstopping after this generation (Ctrl-C again to quit now)");
+    });
     let mut bar = Progress;
     let mut tuner = Tuner::new(&problem).threads(threads).stop_on(&STOP);
     if progress {

@@ -64,7 +64,7 @@ transient = 1.0
 [tune]
 runs = 2
 seed = 3
-budget = 150
+budget = 300
 [[tune.parameters]]
 path = "kinematic.v"
 low = 0.01
@@ -85,12 +85,13 @@ fn the_known_optimum_of_an_open_loop_command_is_found() {
     let problem = Problem::new(&s).unwrap();
     assert_eq!(problem.initial, [0.3, 0.2]);
     let out = Tuner::new(&problem).threads(Some(2)).run().unwrap();
-    assert_eq!(out.history.len(), 150);
+    assert_eq!(out.history.len(), 300);
     let best = out.best();
     let [v, w] = best.parameters[..] else {
         panic!()
     };
-    // The optimum is (0.1, 0) with objective 0; an error of 1% in v leaves an RMS error of
+    // The optimum is (0.1, 0) with objective 0 (CMA-ES gets there linearly: 0.005 after 120
+    // evaluations, 4e-5 after 290); an error of 1% in v leaves an RMS error of
     // about 0.001 * rms(t) ~ 1.2 mm.
     assert!((v - 0.1).abs() < 1e-3, "v = {v}");
     assert!(w.abs() < 2e-3, "w = {w}");
@@ -408,4 +409,15 @@ fn the_built_in_tuning_examples_load_and_start_from_the_papers_values() {
     }
     let p = Problem::new(&builtin::builtin("tune-smdc").unwrap()).unwrap();
     assert_eq!(p.initial, [2.0, 5.0]);
+}
+
+#[test]
+fn a_stop_request_ends_the_search_after_the_generation_under_way() {
+    let s = short_asmdc(50);
+    let problem = Problem::new(&s).unwrap();
+    let stop = std::sync::atomic::AtomicBool::new(true);
+    let out = Tuner::new(&problem).stop_on(&stop).run().unwrap();
+    assert!(out.stopped_early);
+    assert_eq!(out.history.len(), 1, "only the scenario's own values");
+    assert_eq!(out.best, 0);
 }
