@@ -421,3 +421,41 @@ fn a_stop_request_ends_the_search_after_the_generation_under_way() {
     assert_eq!(out.history.len(), 1, "only the scenario's own values");
     assert_eq!(out.best, 0);
 }
+
+#[test]
+fn paths_reach_nested_tables_single_elements_and_arrays_of_tables() {
+    let mut s = builtin::builtin("paper-smdc-atan").unwrap();
+    let tune: Tune = toml::from_str(
+        r#"
+[[parameters]]
+path = "dynamic.switching.eps"
+low = 0.01
+high = 1.0
+scale = "log"
+[[parameters]]
+path = "dynamic.k[1]"
+low = 0.5
+high = 10.0
+[[parameters]]
+path = "disturbances[0].onset"
+low = 5.0
+high = 20.0
+[objective]
+window = "15-30s"
+weights = { rms_position = 1.0 }
+"#,
+    )
+    .unwrap();
+    s.tune = Some(tune.clone());
+    s.validate().unwrap();
+    assert_eq!(tune.initial(&s).unwrap(), [0.05, 2.0, 10.0]);
+    let t = tune.apply(&s, &[0.2, 3.5, 12.0], false).unwrap();
+    assert!(t.tune.is_none());
+    let text = t.to_toml();
+    assert!(text.contains("eps = [0.2, 0.2]"), "{text}");
+    assert!(text.contains("k = [2.0, 3.5]"), "{text}");
+    assert!(text.contains("onset = 12.0"), "{text}");
+    // A candidate that breaks a law's condition is refused by the law, naming the field.
+    let e = tune.apply(&s, &[-0.1, 3.5, 12.0], false).unwrap_err();
+    assert_eq!(e.field(), "dynamic.switching.eps[0]", "{e}");
+}
