@@ -147,7 +147,17 @@ impl Problem {
         spec.validate(scenario.sim.t_end, &*scenario.plant, &scenario.disturbances)
             .map_err(|e| e.within("montecarlo"))?;
         let initial = tune.initial(scenario).map_err(|e| e.within("tune"))?;
-        let mut windows = scenario.windows.clone();
+        // Only the windows the problem reads, then the post-transient window of the success
+        // test (always last, so a user window of the same name cannot shadow it).
+        let used: Vec<&str> = std::iter::once(tune.objective.window.as_str())
+            .chain(tune.constraints.iter().filter_map(|c| c.window.as_deref()))
+            .collect();
+        let mut windows: Vec<Window> = scenario
+            .windows
+            .iter()
+            .filter(|w| used.contains(&w.name.as_str()))
+            .cloned()
+            .collect();
         windows.push(Window::new(POST, spec.transient, scenario.sim.t_end));
         Ok(Self {
             scenario: scenario.clone(),
@@ -239,7 +249,8 @@ impl Problem {
         draws
             .iter()
             .map(|d| {
-                d.windows
+                // Every window but the last (the post-transient one) by name.
+                d.windows[..d.windows.len() - 1]
                     .iter()
                     .find(|w| w.name == window)
                     .and_then(|w| metric(name, w))
@@ -254,8 +265,7 @@ impl Problem {
             .filter(|d| {
                 !d.diverged
                     && d.windows
-                        .iter()
-                        .find(|w| w.name == POST)
+                        .last()
                         .is_some_and(|w| w.samples > 0 && w.position.max < self.spec.threshold)
             })
             .count();

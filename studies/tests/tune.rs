@@ -286,10 +286,13 @@ fn wmr_tune_writes_a_tuned_scenario_that_wmr_run_accepts() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("`tune`"));
 }
 
+/// An edit of a valid `[tune]` table.
+type Edit = Box<dyn Fn(&mut Tune)>;
+
 #[test]
 fn every_bad_tune_input_is_refused_naming_its_field() {
     let base = short_asmdc(10);
-    let cases: Vec<(&str, Box<dyn Fn(&mut Tune)>, &str)> = vec![
+    let cases: Vec<(&str, Edit, &str)> = vec![
         (
             "unknown path",
             Box::new(|t| t.parameters[0].path = "kinematic.k9".into()),
