@@ -20,3 +20,4 @@ pub mod paper;
 pub mod plot;
 pub mod report;
 pub mod stats;
+pub mod tune;

@@ -68,6 +68,27 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Tune the scenario's `[tune]` parameters by CMA-ES over Monte Carlo draws; write
+    /// DIR/tuned.toml, DIR/history.csv, DIR/report.json and DIR/convergence.svg.
+    Tune {
+        /// A built-in name or a path to a TOML scenario file with a `[tune]` table.
+        scenario: String,
+        /// Objective evaluations [default: the table's].
+        #[arg(long)]
+        budget: Option<u64>,
+        /// Seed of the training draws and the optimizer [default: the table's].
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Worker threads, 1 to 256 [default: one per core]; results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Output folder [default: out/NAME-tune].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No progress line.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// List every registered plug-in with its parameters and defaults, and the built-ins.
     List,
 }
@@ -104,6 +125,20 @@ fn main() -> ExitCode {
             out,
             quiet,
         ),
+        Command::Tune {
+            scenario,
+            budget,
+            seed,
+            threads,
+            out,
+            quiet,
+        } => {
+            let progress = !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr());
+            match wmr_studies::tune::command(&scenario, budget, seed, threads, out, progress) {
+                Ok(text) => say(&text).err().unwrap_or(cli::DONE),
+                Err(e) => fail(&e),
+            }
+        }
         Command::List => say(&cli::list()).err().unwrap_or(cli::DONE),
     };
     ExitCode::from(code)
