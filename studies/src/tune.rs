@@ -788,6 +788,72 @@ pub fn write(
     plot::render(&panel, &dir.staged("convergence.svg"), (900, 500))
 }
 
+/// Stages `index.html`: the initial and tuned parameters and metrics on the training and
+/// validation draws (each number pointing at `report.json`), the convergence figure and the
+/// provenance.
+pub fn write_report(
+    dir: &ResultDir,
+    problem: &Problem,
+    outcome: &Outcome,
+    report: &Report,
+    started: std::time::Instant,
+) -> Result<(), StudyError> {
+    use crate::report::{self, Cell, Provenance};
+    let file = "report.json";
+    let mut params = Vec::new();
+    for (i, name) in report.names.iter().enumerate() {
+        let key = name.replace('~', "~0").replace('/', "~1");
+        params.push(vec![
+            Cell::text(name.clone()),
+            Cell::metric(report.initial.0[i], 6, 1.0, file, &format!("/initial/parameters/{key}")),
+            Cell::metric(report.tuned.0[i], 6, 1.0, file, &format!("/tuned/parameters/{key}")),
+        ]);
+    }
+    let mut metrics = Vec::new();
+    for (draws, pick) in [("training", 1usize), ("validation", 2usize)] {
+        let score = |side: &(Vec<f64>, Scores, Scores)| -> Scores {
+            if pick == 1 { side.1.clone() } else { side.2.clone() }
+        };
+        let (a, b) = (score(&report.initial), score(&report.tuned));
+        metrics.push(vec![
+            Cell::text(format!("objective ({draws})")),
+            Cell::metric(a.objective, 6, 1.0, file, &format!("/initial/{draws}/objective")),
+            Cell::metric(b.objective, 6, 1.0, file, &format!("/tuned/{draws}/objective")),
+        ]);
+        for (k, name) in metric_names().iter().enumerate() {
+            metrics.push(vec![
+                Cell::text(format!("{name} ({draws})")),
+                Cell::metric(a.metrics[k], 6, 1.0, file, &format!("/initial/{draws}/metrics/{name}")),
+                Cell::metric(b.metrics[k], 6, 1.0, file, &format!("/tuned/{draws}/metrics/{name}")),
+            ]);
+        }
+    }
+    let svg = report::read_svg(&dir.staged("convergence.svg"))?;
+    let best = outcome.best();
+    report::Report::new(format!("wmr tune: {}", problem.scenario.name))
+        .paragraph(format!(
+            "CMA-ES over {} evaluations ({} budget{}); best: evaluation {} of generation {}. \
+             Every candidate ran on the same {} training draws; the table also scores the \
+             initial and the tuned values on held-out validation draws.",
+            outcome.history.len(),
+            problem.tune.budget,
+            if outcome.stopped_early { ", stopped early" } else { "" },
+            best.index,
+            best.generation,
+            problem.tune.runs,
+        ))
+        .table(Some("Parameters"), &["parameter", "initial", "tuned"], params)
+        .table(Some("Objective and metrics (aggregated over the draws)"), &["", "initial", "tuned"], metrics)
+        .figure("Objective of each feasible evaluation and the best so far", &svg)
+        .provenance(
+            Provenance::collect("wmr tune", started)
+                .scenario(&problem.scenario)
+                .seed(format!("training and optimizer seed {}", problem.tune.seed)),
+        )
+        .write(&dir.staged(""))
+        .map(|_| ())
+}
+
 /// Shows the search on stderr, one line rewritten per evaluation.
 struct Progress;
 
@@ -819,6 +885,7 @@ pub fn command(
     out: Option<PathBuf>,
     progress: bool,
 ) -> Result<String, StudyError> {
+    let started = std::time::Instant::now();
     crate::montecarlo::check_threads(threads)?;
     let mut s = crate::cli::load(scenario)?;
     if let Some(t) = s.tune.as_mut() {
@@ -853,6 +920,7 @@ pub fn command(
     }
     let report = Report::new(&problem, &outcome, threads)?;
     write(&dir, &problem, &outcome, &report)?;
+    write_report(&dir, &problem, &outcome, &report, started)?;
     let dir = dir.commit()?;
     let best = outcome.best();
     let mut text = format!(

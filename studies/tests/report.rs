@@ -349,3 +349,30 @@ fn the_montecarlo_report_renders_and_matches_its_json() {
     let dom = in_browser(&browser, &page, 2, "montecarlo");
     assert_eq!(numbers_match_the_json(&dom, &out), 13);
 }
+
+#[test]
+fn the_tune_report_renders_and_matches_its_json() {
+    let browser = browser();
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("tune");
+    let o = Command::new(env!("CARGO_BIN_EXE_wmr"))
+        .args(["tune", "tune-smdc", "--budget", "6", "--threads", "2", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "wmr tune failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let page = out.join("index.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    self_contained(&html);
+    assert!(html.contains("[tune]"), "the scenario's TOML is in the provenance");
+    // Two parameters x (initial, tuned), and (objective + 8 metrics) x 2 draw sets x 2.
+    let n = numbers_match_the_json(&html, &out);
+    assert!(n >= 4 + 2 * 2 * 8, "{n} numbers checked");
+    let Some(browser) = browser else { return };
+    let dom = in_browser(&browser, &page, 1, "tune");
+    assert_eq!(numbers_match_the_json(&dom, &out), n);
+}
