@@ -109,13 +109,16 @@ pub enum Rule {
 impl fmt::Display for Rule {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Rule::Finite { value } => write!(f, "must be a finite number, got {value}"),
+            Rule::Finite { value } => write!(f, "must be a finite number, got {value:?}"),
             Rule::Positive { what, value } => {
-                write!(f, "{what} must be > 0, got {value}; give a positive value")
+                write!(
+                    f,
+                    "{what} must be > 0, got {value:?}; give a positive value"
+                )
             }
             Rule::NonNegative { what, value } => write!(
                 f,
-                "{what} must be >= 0, got {value}; give zero or a positive value"
+                "{what} must be >= 0, got {value:?}; give zero or a positive value"
             ),
             Rule::Exceeds {
                 condition,
@@ -124,11 +127,11 @@ impl fmt::Display for Rule {
                 fix,
             } => write!(
                 f,
-                "the condition {condition} fails: {value} <= {bound:.6}; {fix}"
+                "the condition {condition} fails: {value:?} <= {bound:.6}; {fix}"
             ),
             Rule::Interval { what, low, high } => write!(
                 f,
-                "{what} needs [low, high] with low < high, got [{low}, {high}]"
+                "{what} needs [low, high] with low < high, got [{low:?}, {high:?}]"
             ),
             Rule::Count {
                 what,

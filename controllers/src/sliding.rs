@@ -33,13 +33,53 @@ pub fn atan_switch(s: f64, eps: f64) -> f64 {
 #[cfg_attr(
     feature = "serde",
     derive(Serialize, Deserialize),
-    serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)
+    serde(
+        tag = "kind",
+        rename_all = "snake_case",
+        deny_unknown_fields,
+        try_from = "RawSwitching"
+    )
 )]
 pub enum Switching {
     /// `sgn(s)` (eq 22): exact sliding, chattering under sampling.
     Sgn,
     /// `(2/pi) atan(s / eps)` (eq 23), with a boundary-layer width per channel (m/s, rad/s).
     Atan { eps: [f64; 2] },
+}
+
+/// The table a scenario file gives for [`Switching`], before it is checked: a boundary layer
+/// `eps` given with `kind = "sgn"` is refused (it would silently do nothing).
+#[cfg(feature = "serde")]
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSwitching {
+    kind: SwitchingKind,
+    eps: Option<[f64; 2]>,
+}
+
+#[cfg(feature = "serde")]
+#[derive(Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum SwitchingKind {
+    Sgn,
+    Atan,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawSwitching> for Switching {
+    type Error = &'static str;
+    fn try_from(raw: RawSwitching) -> Result<Self, Self::Error> {
+        match (raw.kind, raw.eps) {
+            (SwitchingKind::Sgn, None) => Ok(Switching::Sgn),
+            (SwitchingKind::Sgn, Some(_)) => Err(
+                "`eps` has no effect with kind = \"sgn\" (eq 22 has no boundary layer); remove it, or use kind = \"atan\" (eq 23)",
+            ),
+            (SwitchingKind::Atan, Some(eps)) => Ok(Switching::Atan { eps }),
+            (SwitchingKind::Atan, None) => {
+                Err("kind = \"atan\" needs `eps = [eps_v, eps_w]`, its boundary-layer widths")
+            }
+        }
+    }
 }
 
 impl Switching {

@@ -14,6 +14,7 @@ pub mod disturbance;
 mod draw;
 pub mod dynamic;
 pub mod error;
+pub mod exact;
 pub mod kinematic;
 pub mod metrics;
 pub mod montecarlo;

@@ -38,9 +38,9 @@ pub enum Spread {
     /// Always this value.
     Fixed(f64),
     /// Uniform on `[low, high]`.
-    Uniform([f64; 2]),
+    Uniform(#[serde(deserialize_with = "crate::exact::array")] [f64; 2]),
     /// Gaussian with `[mean, standard deviation]`.
-    Normal([f64; 2]),
+    Normal(#[serde(deserialize_with = "crate::exact::array")] [f64; 2]),
 }
 
 impl Spread {

@@ -56,7 +56,7 @@ pub enum ScenarioError {
     },
     /// Malformed TOML, a missing or unknown field, a wrong type or an unknown `type` tag; the
     /// message carries the line and column.
-    #[error("{origin}: {}", .source.to_string().trim_end())]
+    #[error("{origin}: {}", shorten(.source.to_string().trim_end()))]
     Parse {
         origin: String,
         #[source]
@@ -72,6 +72,22 @@ pub enum ScenarioError {
     /// Larger than a scenario file may be.
     #[error("{origin}: larger than the {limit} bytes a scenario file may have")]
     TooLarge { origin: String, limit: u64 },
+}
+
+/// A parse error's text with every line cut to 200 characters (the error quotes the line of
+/// the file, which may be megabytes long).
+fn shorten(message: &str) -> String {
+    message
+        .lines()
+        .map(|l| {
+            if l.chars().count() > 200 {
+                l.chars().take(200).collect::<String>() + " [...]"
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// The largest scenario file read (bytes).

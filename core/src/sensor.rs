@@ -25,10 +25,10 @@ pub const MAX_DELAY: u32 = 64;
 #[serde(deny_unknown_fields)]
 pub struct Sensor {
     /// Standard deviation of the noise on the measured `x, y` (m) and `phi` (rad).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::exact::array")]
     pub pose_std: [f64; 3],
     /// Standard deviation of the noise on the measured `v` (m/s) and `w` (rad/s).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::exact::array")]
     pub velocity_std: [f64; 2],
     /// The controller at sample k sees the measurement taken at sample `k - delay` (the
     /// first measurement until then).

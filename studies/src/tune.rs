@@ -805,26 +805,66 @@ pub fn write_report(
         let key = name.replace('~', "~0").replace('/', "~1");
         params.push(vec![
             Cell::text(name.clone()),
-            Cell::metric(report.initial.0[i], 6, 1.0, file, &format!("/initial/parameters/{key}")),
-            Cell::metric(report.tuned.0[i], 6, 1.0, file, &format!("/tuned/parameters/{key}")),
+            Cell::metric(
+                report.initial.0[i],
+                6,
+                1.0,
+                file,
+                &format!("/initial/parameters/{key}"),
+            ),
+            Cell::metric(
+                report.tuned.0[i],
+                6,
+                1.0,
+                file,
+                &format!("/tuned/parameters/{key}"),
+            ),
         ]);
     }
     let mut metrics = Vec::new();
     for (draws, pick) in [("training", 1usize), ("validation", 2usize)] {
         let score = |side: &(Vec<f64>, Scores, Scores)| -> Scores {
-            if pick == 1 { side.1.clone() } else { side.2.clone() }
+            if pick == 1 {
+                side.1.clone()
+            } else {
+                side.2.clone()
+            }
         };
         let (a, b) = (score(&report.initial), score(&report.tuned));
         metrics.push(vec![
             Cell::text(format!("objective ({draws})")),
-            Cell::metric(a.objective, 6, 1.0, file, &format!("/initial/{draws}/objective")),
-            Cell::metric(b.objective, 6, 1.0, file, &format!("/tuned/{draws}/objective")),
+            Cell::metric(
+                a.objective,
+                6,
+                1.0,
+                file,
+                &format!("/initial/{draws}/objective"),
+            ),
+            Cell::metric(
+                b.objective,
+                6,
+                1.0,
+                file,
+                &format!("/tuned/{draws}/objective"),
+            ),
         ]);
         for (k, name) in metric_names().iter().enumerate() {
             metrics.push(vec![
                 Cell::text(format!("{name} ({draws})")),
-                Cell::metric(a.metrics[k], 6, 1.0, file, &format!("/initial/{draws}/metrics/{name}")),
-                Cell::metric(b.metrics[k], 6, 1.0, file, &format!("/tuned/{draws}/metrics/{name}")),
+                Cell::metric(
+                    a.metrics[k],
+                    6,
+                    1.0,
+                    file,
+                    &format!("/initial/{draws}/metrics/{name}"),
+                ),
+                Cell::metric(
+                    b.metrics[k],
+                    6,
+                    1.0,
+                    file,
+                    &format!("/tuned/{draws}/metrics/{name}"),
+                ),
             ]);
         }
     }
@@ -837,14 +877,29 @@ pub fn write_report(
              initial and the tuned values on held-out validation draws.",
             outcome.history.len(),
             problem.tune.budget,
-            if outcome.stopped_early { ", stopped early" } else { "" },
+            if outcome.stopped_early {
+                ", stopped early"
+            } else {
+                ""
+            },
             best.index,
             best.generation,
             problem.tune.runs,
         ))
-        .table(Some("Parameters"), &["parameter", "initial", "tuned"], params)
-        .table(Some("Objective and metrics (aggregated over the draws)"), &["", "initial", "tuned"], metrics)
-        .figure("Objective of each feasible evaluation and the best so far", &svg)
+        .table(
+            Some("Parameters"),
+            &["parameter", "initial", "tuned"],
+            params,
+        )
+        .table(
+            Some("Objective and metrics (aggregated over the draws)"),
+            &["", "initial", "tuned"],
+            metrics,
+        )
+        .figure(
+            "Objective of each feasible evaluation and the best so far",
+            &svg,
+        )
         .provenance(
             Provenance::collect("wmr tune", started)
                 .scenario(&problem.scenario)

@@ -356,7 +356,15 @@ fn the_tune_report_renders_and_matches_its_json() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("tune");
     let o = Command::new(env!("CARGO_BIN_EXE_wmr"))
-        .args(["tune", "tune-smdc", "--budget", "6", "--threads", "2", "--out"])
+        .args([
+            "tune",
+            "tune-smdc",
+            "--budget",
+            "6",
+            "--threads",
+            "2",
+            "--out",
+        ])
         .arg(&out)
         .output()
         .unwrap();
@@ -368,7 +376,10 @@ fn the_tune_report_renders_and_matches_its_json() {
     let page = out.join("index.html");
     let html = std::fs::read_to_string(&page).unwrap();
     self_contained(&html);
-    assert!(html.contains("[tune]"), "the scenario's TOML is in the provenance");
+    assert!(
+        html.contains("[tune]"),
+        "the scenario's TOML is in the provenance"
+    );
     // Two parameters x (initial, tuned), and (objective + 8 metrics) x 2 draw sets x 2.
     let n = numbers_match_the_json(&html, &out);
     assert!(n >= 4 + 2 * 2 * 8, "{n} numbers checked");

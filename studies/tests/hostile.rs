@@ -1,0 +1,417 @@
+//! Hostile input and faults, one table per class: no input or environment makes a program
+//! crash, write outside its folder, leave a result that lies, bypass a size guard, accept a
+//! value silently, report a figure that looks like success, or give a message that does not
+//! name what the user wrote.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn wmr() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_wmr"))
+}
+
+fn run_in(dir: &Path, args: &[&str]) -> Output {
+    wmr().current_dir(dir).args(args).output().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn paper() -> String {
+    String::from_utf8(wmr().args(["show", "paper-asmdc"]).output().unwrap().stdout).unwrap()
+}
+
+/// The paper scenario with `from` replaced by `to` (which must apply).
+fn edited(from: &str, to: &str) -> String {
+    let text = paper();
+    assert!(text.contains(from), "the case does not apply: {from}");
+    text.replacen(from, to, 1)
+}
+
+/// Runs `wmr <args...> FILE` on `text` in a fresh folder; returns the output and the folder.
+fn with_file(text: &str, args: &[&str]) -> (Output, tempfile::TempDir) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("s.toml"), text).unwrap();
+    let mut a: Vec<&str> = args.to_vec();
+    a.push("s.toml");
+    (run_in(dir.path(), &a), dir)
+}
+
+/// Entries of `dir` other than the scenario file.
+fn written(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n != "s.toml")
+        .collect()
+}
+
+/// (what, scenario text, subcommand, exit status, stderr must contain)
+type Case = (&'static str, String, &'static str, i32, &'static str);
+
+fn check(cases: Vec<Case>) {
+    for (what, text, cmd, code, says) in cases {
+        let (o, dir) = with_file(&text, &[cmd]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(code), "{what}: {e}");
+        assert!(e.contains(says), "{what}: expected `{says}` in: {e}");
+        assert!(!e.contains("panicked"), "{what}: {e}");
+        if code == 2 {
+            let left: Vec<String> = written(dir.path())
+                .into_iter()
+                .filter(|n| n != "out")
+                .collect();
+            assert!(left.is_empty(), "{what}: refused input wrote {left:?}");
+            let out = dir.path().join("out");
+            assert!(
+                !out.exists() || std::fs::read_dir(&out).unwrap().next().is_none(),
+                "{what}: refused input wrote into out/"
+            );
+        }
+    }
+}
+
+#[test]
+fn class_1_no_crash_on_closed_or_full_outputs_or_overflowing_spreads() {
+    let full = std::fs::File::options().write(true).open("/dev/full");
+    if let Ok(full) = full {
+        let o = wmr()
+            .args(["show", "paper-asmdc"])
+            .stdout(full)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+        assert!(stderr(&o).contains("cannot write to standard output"));
+    } else {
+        eprintln!("no /dev/full here: skipping the full-stdout case");
+    }
+    // A reader that stops after one byte.
+    let tmp = tempfile::tempdir().unwrap();
+    let mut child = wmr()
+        .args(["list"])
+        .current_dir(tmp.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut one = [0u8; 1];
+    child.stdout.take().unwrap().read_exact(&mut one).unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.code() != Some(101), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"));
+    check(vec![(
+        "a spread wider than a number",
+        paper() + "\n[montecarlo]\n[montecarlo.initial]\nx = { uniform = [-1e308, 1e308] }\n",
+        "montecarlo",
+        2,
+        "`montecarlo.initial.x`",
+    )]);
+}
+
+#[test]
+fn class_2_a_scenario_never_chooses_where_files_go() {
+    for name in ["../../x", "/tmp/abs", "", "a b", ".hidden"] {
+        let text = edited("name = \"paper-asmdc\"", &format!("name = {name:?}"));
+        let (o, dir) = with_file(&text, &["run"]);
+        assert_eq!(o.status.code(), Some(2), "{name:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("not a safe name"), "{}", stderr(&o));
+        assert!(written(dir.path()).is_empty(), "{name:?}");
+        assert!(!Path::new("/tmp/abs").exists());
+    }
+    // `--out` is the way to choose a folder.
+    let tmp = tempfile::tempdir().unwrap();
+    let o = run_in(
+        tmp.path(),
+        &["run", "paper-asmdc", "--out", "elsewhere/r", "--no-trace"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(tmp.path().join("elsewhere/r/metrics.json").exists());
+}
+
+/// A scenario that runs for a couple of seconds (LTV-MPC through clarabel).
+fn slow() -> String {
+    let text = edited("type = \"backstepping\"\nk1 = 10.0\nk2 = 25.0\nk3 = 10.0", "type = \"ltv_mpc\"\nhorizon = 20\nstep = 0.1\nq = [10.0, 10.0, 1.0]\nr = [0.1, 0.1]\nv_range = [-1.0, 1.0]\nw_range = [-4.0, 4.0]\naccel_max = [5.0, 20.0]\nsolver = \"clarabel\"");
+    let text = text.replace("t_end = 30.0", "t_end = 4.0");
+    text[..text.find("[[windows]]").unwrap()].to_string()
+}
+
+fn snapshot(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let p = e.unwrap().path();
+            let bytes = std::fs::read(&p).unwrap();
+            (p, bytes)
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn class_3_a_result_folder_is_complete_or_untouched() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join("slow.toml"), slow()).unwrap();
+    // An older, complete result.
+    let o = run_in(tmp.path(), &["run", "paper-asmdc", "--out", "res"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let before = snapshot(&tmp.path().join("res"));
+    // Killed midway: the old result stays as it was, and the next run cleans up.
+    let mut child = wmr()
+        .current_dir(tmp.path())
+        .args(["run", "slow.toml", "--out", "res"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(400));
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert_eq!(
+        snapshot(&tmp.path().join("res")),
+        before,
+        "killed run changed the result"
+    );
+    // Two writers at once: the second is refused at once, the first completes.
+    let mut first = wmr()
+        .current_dir(tmp.path())
+        .args(["run", "slow.toml", "--out", "res"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(400));
+    let second = run_in(tmp.path(), &["run", "paper-asmdc", "--out", "res"]);
+    assert_eq!(second.status.code(), Some(2), "{}", stderr(&second));
+    assert!(stderr(&second).contains("being written by another run"));
+    let first = first.wait_with_output().unwrap();
+    assert!(first.status.success(), "{}", stderr(&first));
+    let metrics = std::fs::read_to_string(tmp.path().join("res/metrics.json")).unwrap();
+    assert!(metrics.contains("\"scenario\": \"paper-asmdc\"") && metrics.contains("complete"));
+    let trace = std::fs::read_to_string(tmp.path().join("res/trace.csv")).unwrap();
+    assert_eq!(trace.lines().count(), 4_002, "a whole trace, not two mixed");
+    assert!(trace
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with("mpc_fallback,mpc_capped"));
+    let hidden: Vec<_> = written(tmp.path())
+        .into_iter()
+        .filter(|n| n.contains("staging"))
+        .collect();
+    assert!(hidden.is_empty(), "{hidden:?}");
+    // An --out under a regular file is refused before the work (compare would run seconds).
+    std::fs::write(tmp.path().join("file"), b"x").unwrap();
+    let start = Instant::now();
+    let o = Command::new(env!("CARGO_BIN_EXE_compare"))
+        .current_dir(tmp.path())
+        .args(["--out", "file/sub", "--quiet"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(
+        start.elapsed() < Duration::from_secs(2),
+        "refused after the work"
+    );
+    assert!(o.stdout.is_empty());
+}
+
+#[test]
+fn class_3_a_full_disk_leaves_nothing_behind() {
+    let tmp = tempfile::tempdir().unwrap();
+    let disk = tmp.path().join("disk");
+    std::fs::create_dir(&disk).unwrap();
+    let mounted = Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=1m", "tmpfs"])
+        .arg(&disk)
+        .status()
+        .is_ok_and(|s| s.success());
+    if !mounted {
+        eprintln!("cannot mount a small tmpfs here (needs root): skipping the full-disk case");
+        return;
+    }
+    let o = run_in(&disk, &["run", "paper-asmdc", "--out", "res"]);
+    let left: Vec<String> = std::fs::read_dir(&disk)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| !n.ends_with(".lock"))
+        .collect();
+    let _ = Command::new("umount").arg(&disk).status();
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(stderr(&o).contains("cannot write"), "{}", stderr(&o));
+    assert!(left.is_empty(), "a full disk left {left:?}");
+}
+
+#[test]
+fn class_4_size_guards_hold() {
+    let many_windows: String = (0..1001)
+        .map(|i| format!("\n[[windows]]\nname = \"w{i}\"\nstart = 1.0\nend = 2.0\n"))
+        .collect();
+    check(vec![
+        (
+            "a huge t_end",
+            edited("t_end = 30.0", "t_end = 1e30"),
+            "run",
+            2,
+            "`sim.t_end`",
+        ),
+        (
+            "a tiny dt",
+            edited("dt = 0.001", "dt = 1e-320"),
+            "run",
+            2,
+            "`sim.t_end`",
+        ),
+        (
+            "too many windows",
+            paper() + &many_windows,
+            "run",
+            2,
+            "`windows`",
+        ),
+    ]);
+    let tmp = tempfile::tempdir().unwrap();
+    let o = run_in(tmp.path(), &["run", "/dev/zero"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("larger than"), "{}", stderr(&o));
+    for (flag, value, says) in [
+        ("--threads", "1000000000", "--threads 1000000000"),
+        ("--runs", "0", "--runs 0"),
+        ("--runs", "100000000", "--runs 100000000"),
+    ] {
+        let o = run_in(tmp.path(), &["montecarlo", "paper-asmdc", flag, value]);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{}", stderr(&o));
+    }
+    assert!(written(tmp.path()).is_empty());
+}
+
+#[test]
+fn class_5_nothing_is_accepted_silently() {
+    check(vec![
+        (
+            "a longer pose_std",
+            edited("[sim]\n", "[sim]\nsensor = { pose_std = [0.0, 0.0, 0.0, 1.0, 99.0] }\n"),
+            "run",
+            2,
+            "exactly 3",
+        ),
+        (
+            "a longer uniform",
+            paper() + "\n[montecarlo]\n[montecarlo.parameters]\nmass = { uniform = [0.5, 1.5, 99.0] }\n",
+            "montecarlo",
+            2,
+            "exactly 2",
+        ),
+        (
+            "eps with sgn",
+            String::from_utf8(wmr().args(["show", "paper-smdc"]).output().unwrap().stdout)
+                .unwrap()
+                .replace("kind = \"sgn\"", "kind = \"sgn\"\neps = [0.1, 0.1]"),
+            "run",
+            2,
+            "no effect",
+        ),
+        (
+            "a negative frequency factor",
+            paper() + "\n[montecarlo]\n[montecarlo.disturbance]\nfrequency = { uniform = [-1.0, 1.0] }\n",
+            "montecarlo",
+            2,
+            "`montecarlo.disturbance.frequency`",
+        ),
+        (
+            "a window called all",
+            edited("name = \"15-30s\"", "name = \"all\""),
+            "run",
+            2,
+            "`windows[1].name`",
+        ),
+        (
+            "a t_end a fraction of a period past a sample",
+            edited("t_end = 30.0", "t_end = 1000.0006"),
+            "run",
+            2,
+            "`sim.t_end`",
+        ),
+    ]);
+}
+
+#[test]
+fn class_6_no_figure_looks_like_success() {
+    check(vec![(
+        "a window between two samples",
+        edited("start = 15.0\nend = 30.0", "start = 29.9995\nend = 29.9999"),
+        "run",
+        2,
+        "holds no control sample",
+    )]);
+    // A window that a divergence cuts off reports no samples, not zeros.
+    let text = edited("max_position_error = 2.0", "max_position_error = 0.1");
+    let (o, dir) = with_file(&text, &["run"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/paper-asmdc/metrics.json")).unwrap(),
+    )
+    .unwrap();
+    let late = &json["windows"][2];
+    assert_eq!(late["status"], "no samples", "{late}");
+    assert!(late.get("position").is_none());
+    // LTV-MPC whose bounds cannot hold falls back at every sample: the run is degraded.
+    let infeasible = edited(
+        "type = \"backstepping\"\nk1 = 10.0\nk2 = 25.0\nk3 = 10.0",
+        "type = \"ltv_mpc\"\nhorizon = 10\nstep = 0.1\nq = [10.0, 10.0, 1.0]\nr = [0.1, 0.1]\nv_range = [0.5, 1.0]\nw_range = [-4.0, 4.0]\naccel_max = [5.0, 20.0]",
+    )
+    .replace("t_end = 30.0", "t_end = 2.0")
+    .replace("start = 15.0\nend = 30.0", "start = 1.0\nend = 2.0")
+    .replace("start = 5.0\nend = 10.0", "start = 0.5\nend = 1.0");
+    let (o, dir) = with_file(&infeasible, &["run"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("degraded"), "{}", stderr(&o));
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/paper-asmdc/metrics.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(json["status"], "degraded");
+    assert!(
+        json["fallbacks"].as_u64().unwrap() > 1000,
+        "{}",
+        json["fallbacks"]
+    );
+}
+
+#[test]
+fn class_7_messages_name_what_the_user_wrote() {
+    let short = edited("t_end = 30.0", "t_end = 10.0")
+        .replace("start = 15.0\nend = 30.0", "start = 5.0\nend = 10.0")
+        .replacen("name = \"15-30s\"", "name = \"late\"", 1);
+    let huge_line = format!("name = \"x\"\n[sim {}\n", "y".repeat(1 << 20));
+    check(vec![
+        (
+            "the default transient past t_end",
+            short,
+            "montecarlo",
+            2,
+            "default transient",
+        ),
+        (
+            "a huge number",
+            edited("k1 = 10.0", "k1 = -1e300"),
+            "run",
+            2,
+            "-1e300",
+        ),
+        ("a very long line", huge_line, "run", 2, "[...]"),
+    ]);
+    let (o, _dir) = with_file(
+        &format!("name = \"x\"\n[sim {}\n", "z".repeat(1 << 20)),
+        &["run"],
+    );
+    assert!(
+        stderr(&o).len() < 4000,
+        "the message echoes the file: {} bytes",
+        stderr(&o).len()
+    );
+}
