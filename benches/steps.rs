@@ -158,6 +158,27 @@ fn laws(c: &mut Criterion) {
             |(k, d), s| pair_step(&mut **k, &mut **d, s),
         )
     });
+    // The same pair fed one operating point a thousand times (the previous benches' setting:
+    // libm on the same arguments, every branch predicted).
+    let one_point = vec![samples[0]; samples.len()];
+    g.bench_function("pair/one_point/backstepping+asmdc", |b| {
+        per_step(
+            b,
+            &one_point,
+            || (kin.build(&setup).unwrap(), dynamic.build(&setup).unwrap()),
+            |(k, d), s| pair_step(&mut **k, &mut **d, s),
+        )
+    });
+    g.bench_function("pair/one_point/fast_inlined_backstepping+asmdc", |b| {
+        per_step(b, &one_point, inlined::State::default, |st, s| {
+            inlined::step(st, &pose(s), &reference(s))
+        })
+    });
+    // As the benches before the recorded stretch timed it: one point, `b.iter`, no rebuild.
+    g.bench_function("pair/iter_one_point/backstepping+asmdc", |b| {
+        let (mut k, mut d) = (kin.build(&setup).unwrap(), dynamic.build(&setup).unwrap());
+        b.iter(|| pair_step(&mut *k, &mut *d, black_box(&samples[0])))
+    });
     g.bench_function("pair/static/backstepping+asmdc", |b| {
         per_step(
             b,
