@@ -86,11 +86,7 @@ fn setup() -> Setup {
 
 /// Every example of every law of `kind` in the catalog, by name.
 fn catalog_laws<T: serde::de::DeserializeOwned>(kind: Kind) -> Vec<(&'static str, T)> {
-    catalog::of_kind(kind)
-        .into_iter()
-        .flat_map(|p| (p.examples)())
-        .map(|e| (e.name, toml::Value::Table(e.table).try_into().unwrap()))
-        .collect()
+    catalog::examples(kind).unwrap()
 }
 
 /// The catalog's torque laws, plus the QP law with a 0.05 N m limit that binds at every

@@ -63,13 +63,9 @@ fn allowed(name: &str, n: u64) -> bool {
     }
 }
 
-/// Every example of every law of `kind` in the catalog, by example name.
+/// Every example of every law of `kind` in the catalog, by name.
 fn catalog_laws<T: serde::de::DeserializeOwned>(kind: Kind) -> Vec<(&'static str, T)> {
-    catalog::of_kind(kind)
-        .into_iter()
-        .flat_map(|p| (p.examples)())
-        .map(|e| (e.name, toml::Value::Table(e.table).try_into().unwrap()))
-        .collect()
+    catalog::examples(kind).unwrap()
 }
 
 /// Every dynamic law of the catalog, plus the clarabel option of the QP law, with a 0.05 N m

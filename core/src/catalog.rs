@@ -61,6 +61,8 @@ impl PluginInfo {
     }
 }
 
+use crate::error::ConfigError;
+
 inventory::collect!(PluginInfo);
 
 /// Every registered plug-in, sorted by kind and tag.
@@ -73,6 +75,27 @@ pub fn plugins() -> Vec<&'static PluginInfo> {
 /// Every registered plug-in of one kind, sorted by tag.
 pub fn of_kind(kind: Kind) -> Vec<&'static PluginInfo> {
     plugins().into_iter().filter(|p| p.kind == kind).collect()
+}
+
+/// Every example of every plug-in of `kind`, by example name, loaded as `T` (a
+/// `Box<dyn DynamicLaw>`, say): the laws a study or a bench iterates over. The error names an
+/// example that does not load back (a broken registration).
+pub fn examples<T: serde::de::DeserializeOwned>(
+    kind: Kind,
+) -> Result<Vec<(&'static str, T)>, ConfigError> {
+    let mut out = Vec::new();
+    for p in of_kind(kind) {
+        for e in (p.examples)() {
+            let value = toml::Value::Table(e.table).try_into().map_err(|err| {
+                ConfigError::whole(format!(
+                    "the catalog's example `{}` does not load: {err}",
+                    e.name
+                ))
+            })?;
+            out.push((e.name, value));
+        }
+    }
+    Ok(out)
 }
 
 /// Serializes an example (behind its trait object, so with its `type` tag) to a TOML table.

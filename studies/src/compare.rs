@@ -14,8 +14,8 @@ use std::path::Path;
 use std::time::Instant;
 use wmr_core::catalog::{self, Kind};
 use wmr_core::{
-    ConfigError, DynamicInput, DynamicLaw, KinematicInput, KinematicLaw, Metrics, Observer,
-    RunError, Sample, Scenario, Sensor, Trace, Window,
+    DynamicInput, DynamicLaw, KinematicInput, KinematicLaw, Metrics, Observer, RunError, Sample,
+    Scenario, Sensor, Trace, Window,
 };
 use wmr_plants::{DifferentialDrive, NominalParameters};
 
@@ -90,35 +90,16 @@ pub fn cases() -> Vec<Case> {
     ]
 }
 
-/// Every example of every plug-in of `kind` in the catalog, by example name.
-fn examples<T: serde::de::DeserializeOwned>(
-    kind: Kind,
-) -> Result<Vec<(&'static str, T)>, StudyError> {
-    let mut out = Vec::new();
-    for p in catalog::of_kind(kind) {
-        for e in (p.examples)() {
-            let law = toml::Value::Table(e.table).try_into().map_err(|err| {
-                ConfigError::whole(format!(
-                    "the catalog's example `{}` does not load: {err}",
-                    e.name
-                ))
-            })?;
-            out.push((e.name, law));
-        }
-    }
-    Ok(out)
-}
-
 /// The kinematic laws of the study: every example of every kinematic law in the catalog.
 pub fn kinematic_laws() -> Result<Vec<(&'static str, Box<dyn KinematicLaw>)>, StudyError> {
-    examples(Kind::KinematicLaw)
+    Ok(catalog::examples(Kind::KinematicLaw)?)
 }
 
 /// The torque laws of the study: every example of every dynamic law in the catalog that
 /// drives the paper's torque plant (paper gains where the paper gives them).
 pub fn dynamic_laws() -> Result<Vec<(&'static str, Box<dyn DynamicLaw>)>, StudyError> {
     let setup = builtin::builtin("paper-asmdc").expect("a built-in").setup();
-    Ok(examples::<Box<dyn DynamicLaw>>(Kind::DynamicLaw)?
+    Ok(catalog::examples::<Box<dyn DynamicLaw>>(Kind::DynamicLaw)?
         .into_iter()
         .filter(|(_, law)| law.build(&setup).is_ok())
         .collect())

@@ -176,7 +176,7 @@ fn class_3_a_result_folder_is_complete_or_untouched() {
         "killed run changed the result"
     );
     // Two writers at once: the second is refused at once, the first completes.
-    let mut first = wmr()
+    let first = wmr()
         .current_dir(tmp.path())
         .args(["run", "slow.toml", "--out", "res"])
         .stdout(Stdio::null())
