@@ -387,3 +387,50 @@ fn the_tune_report_renders_and_matches_its_json() {
     let dom = in_browser(&browser, &page, 1, "tune");
     assert_eq!(numbers_match_the_json(&dom, &out), n);
 }
+
+/// Runs a study program with `args` into a fresh folder; its `index.html` must be
+/// self-contained, hold the numbers of its JSON files (`min_numbers` of them at least) and
+/// render in the browser with at least `min_svgs` figures.
+fn study_report(exe: &str, args: &[&str], min_numbers: usize, min_svgs: usize, name: &str) {
+    let browser = browser();
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join(name);
+    let o = Command::new(exe)
+        .args(args)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{name} failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let page = out.join("index.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    self_contained(&html);
+    let n = numbers_match_the_json(&html, &out);
+    assert!(n >= min_numbers, "{name}: {n} numbers checked");
+    let Some(browser) = browser else { return };
+    let dom = in_browser(&browser, &page, min_svgs, name);
+    assert_eq!(numbers_match_the_json(&dom, &out), n);
+}
+
+#[test]
+fn the_compare_and_robustness_reports_render() {
+    // 15 figures, one per scenario and kinematic law; its numbers come from compare.csv.
+    study_report(
+        env!("CARGO_BIN_EXE_compare"),
+        &["--quiet"],
+        0,
+        15,
+        "compare",
+    );
+    study_report(
+        env!("CARGO_BIN_EXE_robustness"),
+        &["--runs", "8", "--threads", "2", "--quiet"],
+        2,
+        2,
+        "robustness",
+    );
+}
