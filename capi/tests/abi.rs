@@ -583,7 +583,7 @@ fn refused_parameters_give_code_field_and_message() {
         &SETUP,
         WMR_ERROR_PARAMETER,
         "rho[1]",
-        "`rho[1]`: the adaptation gain rho of eq 24 must be > 0, got -50; give a positive value",
+        "`rho[1]`: the adaptation gain rho of eq 24 must be > 0, got -50.0; give a positive value",
     );
     let rust = Asmdc {
         rho: [50.0, -50.0],
@@ -623,7 +623,7 @@ fn refused_parameters_give_code_field_and_message() {
         &SETUP,
         WMR_ERROR_PARAMETER,
         "motor.free_speed",
-        "`motor.free_speed`: the no-load wheel speed (rad/s) must be > 0, got -1",
+        "`motor.free_speed`: the no-load wheel speed (rad/s) must be > 0, got -1.0",
     );
     // A disabled motor's values are not read.
     p.motor.enabled = 0;
@@ -702,7 +702,7 @@ fn refused_parameters_give_code_field_and_message() {
         &SETUP,
         WMR_ERROR_PARAMETER,
         "k_s",
-        "`k_s`: the along-track gain (1/s) must be >= 0, got -1",
+        "`k_s`: the along-track gain (1/s) must be >= 0, got -1.0",
     );
 
     // The setup.
@@ -711,7 +711,7 @@ fn refused_parameters_give_code_field_and_message() {
         &WmrSetup { mass: 0.0, ..SETUP },
         WMR_ERROR_PARAMETER,
         "setup.mass",
-        "`setup.mass`: the nominal mass m (kg) must be > 0, got 0",
+        "`setup.mass`: the nominal mass m (kg) must be > 0, got 0.0",
     );
     refused(
         Law::Backstepping(WmrBacksteppingParams {

@@ -178,7 +178,7 @@ fn c_example_reproduces_the_frameworks_paper_asmdc_numbers() {
     );
     // The error path is shown: the refused rho[1] with BuildError's sentence.
     assert!(
-        stdout.lines().any(|l| l.starts_with("refused code 1 field rho[1] message `rho[1]`: the adaptation gain rho of eq 24 must be > 0, got -50; give a positive value")),
+        stdout.lines().any(|l| l.starts_with("refused code 1 field rho[1] message `rho[1]`: the adaptation gain rho of eq 24 must be > 0, got -50.0; give a positive value")),
         "{stdout}"
     );
 
