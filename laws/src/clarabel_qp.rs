@@ -3,12 +3,29 @@
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT,
+    SolverStatus,
 };
 use std::fmt;
 use wmr_controllers::box_qp::{self, BoxQpSolver};
 use wmr_controllers::error::{BuildError, Field};
 use wmr_controllers::{Mat2, Vec2};
+
+/// The settings of every clarabel solver of the laws, the reference options: quiet, presolve
+/// off (so that a solver set up once can be updated in place), tolerances tightened to 1e-12
+/// (the defaults, and even 1e-10, leave ~1e-6 errors on badly scaled instances).
+pub(crate) fn reference_settings() -> Result<DefaultSettings<f64>, String> {
+    DefaultSettingsBuilder::default()
+        .verbose(false)
+        .presolve_enable(false)
+        .input_sparse_dropzeros(false)
+        .tol_gap_abs(1e-12)
+        .tol_gap_rel(1e-12)
+        .tol_feas(1e-12)
+        .tol_ktratio(1e-10)
+        .build()
+        .map_err(|e| e.to_string())
+}
 
 /// A clarabel solver of `min 1/2 tau' H tau - g' tau  s.t.  [I; -I] tau <= [l; l]` for one
 /// `H`. Should the interior point fail to converge on a step, the exact answer is used.
@@ -48,16 +65,7 @@ impl ClarabelBoxQp {
             vec![0, 2, 1, 3],
             vec![1.0, -1.0, 1.0, -1.0],
         );
-        let settings = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .presolve_enable(false)
-            .input_sparse_dropzeros(false)
-            .tol_gap_abs(1e-12)
-            .tol_gap_rel(1e-12)
-            .tol_feas(1e-12)
-            .tol_ktratio(1e-10)
-            .build()
-            .map_err(|e| refuse(e.to_string()))?;
+        let settings = reference_settings().map_err(refuse)?;
         let solver = DefaultSolver::new(
             &p,
             &[0.0, 0.0],

@@ -3,9 +3,7 @@
 //! each step only `P`'s values, `q` and `b` are updated (no new solver).
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
-};
+use clarabel::solver::{DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
 use faer::Mat;
 
 /// clarabel set up once per run for the MPC's QP, updated in place each step.
@@ -42,16 +40,7 @@ impl MpcQp {
             }
         }
         let a = CscMatrix::new_from_triplets(g.len(), nv, i_idx, j_idx, v);
-        let settings = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .presolve_enable(false)
-            .input_sparse_dropzeros(false)
-            .tol_gap_abs(1e-12)
-            .tol_gap_rel(1e-12)
-            .tol_feas(1e-12)
-            .tol_ktratio(1e-10)
-            .build()
-            .map_err(|e| e.to_string())?;
+        let settings = crate::clarabel_qp::reference_settings()?;
         let q = vec![0.0; nv];
         let solver = DefaultSolver::new(&pm, &q, &a, b, &[NonnegativeConeT(g.len())], settings)
             .map_err(|e| e.to_string())?;
