@@ -1,5 +1,9 @@
 //! The trace: one row per control sample, preallocated at the start of the run.
 
+mod stream;
+
+pub use stream::{stream_csv, TraceStream};
+
 use crate::sim::{Observer, RunInfo, Sample};
 use std::io::{self, Write};
 
@@ -64,8 +68,7 @@ impl Trace {
     /// `inf` or `-inf`. Rows are formatted in parallel, one block per core, and written in
     /// order through `w`.
     pub fn write_csv<W: Write>(&self, mut w: W) -> io::Result<()> {
-        w.write_all(self.columns.join(",").as_bytes())?;
-        w.write_all(b"\n")?;
+        w.write_all(&self.header())?;
         let n = self.columns.len().max(1);
         let rows = self.data.len() / n;
         let threads = std::thread::available_parallelism()
@@ -91,6 +94,42 @@ impl Trace {
     }
 }
 
+impl Trace {
+    /// The CSV header line (with its newline).
+    fn header(&self) -> Vec<u8> {
+        let mut h = self.columns.join(",").into_bytes();
+        h.push(b'\n');
+        h
+    }
+
+    /// Sets the columns for a run and reserves `rows` rows.
+    fn begin(&mut self, info: &RunInfo, rows: usize) {
+        let applied: &[&str] = if info.actuators {
+            &info.input.applied_columns()
+        } else {
+            &[]
+        };
+        self.columns = STATE_COLUMNS
+            .iter()
+            .chain(info.input.columns().iter())
+            .chain(applied)
+            .chain(info.channels.iter())
+            .map(|s| s.to_string())
+            .collect();
+        self.applied = info.actuators;
+        self.data.clear();
+        self.data.reserve_exact(rows * self.columns.len());
+    }
+
+    /// The rows recorded so far, leaving room for `rows` more.
+    fn take_rows(&mut self, rows: usize) -> Vec<f64> {
+        std::mem::replace(
+            &mut self.data,
+            Vec::with_capacity(rows * self.columns.len()),
+        )
+    }
+}
+
 /// CSV text of whole rows of `n` values.
 fn format_rows(data: &[f64], n: usize) -> Vec<u8> {
     let mut buf = Vec::with_capacity(data.len() * 20);
@@ -113,21 +152,7 @@ fn format_rows(data: &[f64], n: usize) -> Vec<u8> {
 
 impl Observer for Trace {
     fn start(&mut self, info: &RunInfo) {
-        let applied: &[&str] = if info.actuators {
-            &info.input.applied_columns()
-        } else {
-            &[]
-        };
-        self.columns = STATE_COLUMNS
-            .iter()
-            .chain(info.input.columns().iter())
-            .chain(applied)
-            .chain(info.channels.iter())
-            .map(|s| s.to_string())
-            .collect();
-        self.applied = info.actuators;
-        self.data.clear();
-        self.data.reserve_exact(info.samples * self.columns.len());
+        self.begin(info, info.samples);
     }
 
     fn observe(&mut self, s: &Sample) {

@@ -4,6 +4,7 @@
 use crate::error::StudyError;
 use crate::results::ResultDir;
 use serde::Serialize;
+use wmr_core::trace::stream_csv;
 use wmr_core::{Metrics, RunError, RunInfo, Scenario, SimError, Trace, WindowMetrics};
 
 /// A run is `degraded` when more than this fraction of its samples fell back to a degraded
@@ -105,6 +106,36 @@ pub fn run(scenario: &Scenario, trace: bool) -> Outcome {
     }
 }
 
+/// Runs a scenario with its metric windows, writing `prefix/trace.csv` into `dir` while it
+/// runs (formatting overlaps the simulation; see [`wmr_core::trace::stream_csv`]). The
+/// outcome holds no trace: [`write`] then writes `metrics.json` only.
+pub fn run_streaming(
+    dir: &ResultDir,
+    prefix: &str,
+    scenario: &Scenario,
+) -> Result<Outcome, StudyError> {
+    let name = staged_name(prefix, "trace.csv");
+    let file = dir.create(&name)?;
+    let path = file.path().to_path_buf();
+    let mut metrics = Metrics::new(&scenario.windows);
+    let (result, file) = stream_csv(file, |trace| scenario.run(&mut (trace, &mut metrics)));
+    file.map_err(StudyError::io(path))?.finish()?;
+    Ok(Outcome {
+        trace: None,
+        metrics,
+        result,
+    })
+}
+
+/// The path of `file` under `prefix` in a result folder (`prefix` empty for the folder itself).
+fn staged_name(prefix: &str, file: &str) -> String {
+    if prefix.is_empty() {
+        file.to_string()
+    } else {
+        format!("{prefix}/{file}")
+    }
+}
+
 /// Stages `prefix/trace.csv` (if traced) and then `prefix/metrics.json` into `dir` (`prefix`
 /// empty for the folder itself).
 pub fn write(
@@ -113,13 +144,7 @@ pub fn write(
     scenario: &Scenario,
     outcome: &Outcome,
 ) -> Result<(), StudyError> {
-    let name = |file: &str| {
-        if prefix.is_empty() {
-            file.to_string()
-        } else {
-            format!("{prefix}/{file}")
-        }
-    };
+    let name = |file: &str| staged_name(prefix, file);
     if let Some(trace) = &outcome.trace {
         let mut f = dir.create(&name("trace.csv"))?;
         trace

@@ -153,7 +153,11 @@ fn run(scenario: &str, out: Option<PathBuf>, no_trace: bool) -> u8 {
     let result = (|| {
         let s = cli::load(scenario)?;
         let dir = ResultDir::begin(&out.unwrap_or_else(|| PathBuf::from("out").join(&s.name)))?;
-        let outcome = output::run(&s, !no_trace);
+        let outcome = if no_trace {
+            output::run(&s, false)
+        } else {
+            output::run_streaming(&dir, "", &s)?
+        };
         output::write(&dir, "", &s, &outcome)?;
         let target = dir.commit()?;
         Ok::<_, StudyError>((s, outcome, target))
