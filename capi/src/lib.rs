@@ -797,6 +797,44 @@ unsafe fn arg<'a, T>(p: *const T, name: &'static str) -> Result<&'a T, Failure> 
     unsafe { p.as_ref() }.ok_or(Failure::Null(name))
 }
 
+/// A controller handle, built from its law and the C setup.
+trait Handle: Sized {
+    type Law;
+    fn build(law: Self::Law, setup: &WmrSetup) -> Result<Self, Failure>;
+}
+
+impl Handle for WmrKinematic {
+    type Law = KinematicLaw;
+    fn build(law: KinematicLaw, setup: &WmrSetup) -> Result<Self, Failure> {
+        Ok(Self::new(law, kinematic_setup(setup)?)?)
+    }
+}
+
+impl Handle for WmrDynamic {
+    type Law = DynamicLaw;
+    fn build(law: DynamicLaw, setup: &WmrSetup) -> Result<Self, Failure> {
+        Ok(Self::new(law, dynamic_setup(setup)?)?)
+    }
+}
+
+/// The body of every `wmr_<law>_new`: reads both arguments (NULL named), builds the law from
+/// its parameters, then the controller for the setup.
+///
+/// # Safety
+/// As [`arg`] for `setup` and `params`; `err` is NULL or points to a writable `WmrError`.
+unsafe fn construct<P, H: Handle>(
+    setup: *const WmrSetup,
+    params: *const P,
+    err: *mut WmrError,
+    law: impl FnOnce(&P) -> Result<H::Law, BuildError>,
+) -> *mut H {
+    create(err, || {
+        // SAFETY: the caller's contract on `setup` and `params`.
+        let (s, p) = unsafe { (arg(setup, "setup")?, arg(params, "params")?) };
+        H::build(law(p)?, s)
+    })
+}
+
 /// The status code of a step-like call's failure.
 fn status(r: Result<(), Failure>) -> i32 {
     match r {
@@ -846,16 +884,16 @@ pub unsafe extern "C" fn wmr_backstepping_new(
     params: *const WmrBacksteppingParams,
     err: *mut WmrError,
 ) -> *mut WmrKinematic {
-    create(err, || {
-        // SAFETY: the caller's contract on `setup` and `params`.
-        let (s, p) = unsafe { (arg(setup, "setup")?, arg(params, "params")?) };
-        let law = KinematicLaw::Backstepping(Backstepping {
-            k1: p.k1,
-            k2: p.k2,
-            k3: p.k3,
-        });
-        Ok(WmrKinematic::new(law, kinematic_setup(s)?)?)
-    })
+    // SAFETY: forwarded from this function's contract.
+    unsafe {
+        construct(setup, params, err, |p: &WmrBacksteppingParams| {
+            Ok(KinematicLaw::Backstepping(Backstepping {
+                k1: p.k1,
+                k2: p.k2,
+                k3: p.k3,
+            }))
+        })
+    }
 }
 
 /// Creates a pure-pursuit kinematic controller for `setup` (only `control_period` is read).
@@ -869,15 +907,15 @@ pub unsafe extern "C" fn wmr_pure_pursuit_new(
     params: *const WmrPurePursuitParams,
     err: *mut WmrError,
 ) -> *mut WmrKinematic {
-    create(err, || {
-        // SAFETY: the caller's contract on `setup` and `params`.
-        let (s, p) = unsafe { (arg(setup, "setup")?, arg(params, "params")?) };
-        let law = KinematicLaw::PurePursuit(PurePursuit {
-            lookahead: p.lookahead,
-            k_s: p.k_s,
-        });
-        Ok(WmrKinematic::new(law, kinematic_setup(s)?)?)
-    })
+    // SAFETY: forwarded from this function's contract.
+    unsafe {
+        construct(setup, params, err, |p: &WmrPurePursuitParams| {
+            Ok(KinematicLaw::PurePursuit(PurePursuit {
+                lookahead: p.lookahead,
+                k_s: p.k_s,
+            }))
+        })
+    }
 }
 
 /// Creates a sliding-mode dynamic controller (SMDC, eq 22 or 23) for the nominal model of
@@ -891,14 +929,8 @@ pub unsafe extern "C" fn wmr_smdc_new(
     params: *const WmrSmdcParams,
     err: *mut WmrError,
 ) -> *mut WmrDynamic {
-    create(err, || {
-        // SAFETY: the caller's contract on `setup` and `params`.
-        let (s, p) = unsafe { (arg(setup, "setup")?, arg(params, "params")?) };
-        Ok(WmrDynamic::new(
-            DynamicLaw::Smdc(smdc(p)?),
-            dynamic_setup(s)?,
-        )?)
-    })
+    // SAFETY: forwarded from this function's contract.
+    unsafe { construct(setup, params, err, |p| Ok(DynamicLaw::Smdc(smdc(p)?))) }
 }
 
 /// Creates an adaptive sliding-mode dynamic controller (ASMDC, eqs 24-25) for the nominal
@@ -912,14 +944,8 @@ pub unsafe extern "C" fn wmr_asmdc_new(
     params: *const WmrAsmdcParams,
     err: *mut WmrError,
 ) -> *mut WmrDynamic {
-    create(err, || {
-        // SAFETY: the caller's contract on `setup` and `params`.
-        let (s, p) = unsafe { (arg(setup, "setup")?, arg(params, "params")?) };
-        Ok(WmrDynamic::new(
-            DynamicLaw::Asmdc(asmdc(p)),
-            dynamic_setup(s)?,
-        )?)
-    })
+    // SAFETY: forwarded from this function's contract.
+    unsafe { construct(setup, params, err, |p| Ok(DynamicLaw::Asmdc(asmdc(p)))) }
 }
 
 /// Creates a super-twisting dynamic controller for the nominal model of `setup`. Returns the
@@ -933,16 +959,16 @@ pub unsafe extern "C" fn wmr_super_twisting_new(
     params: *const WmrSuperTwistingParams,
     err: *mut WmrError,
 ) -> *mut WmrDynamic {
-    create(err, || {
-        // SAFETY: the caller's contract on `setup` and `params`.
-        let (s, p) = unsafe { (arg(setup, "setup")?, arg(params, "params")?) };
-        let law = DynamicLaw::SuperTwisting(SuperTwisting {
-            beta: p.beta,
-            k1: p.k1,
-            k2: p.k2,
-        });
-        Ok(WmrDynamic::new(law, dynamic_setup(s)?)?)
-    })
+    // SAFETY: forwarded from this function's contract.
+    unsafe {
+        construct(setup, params, err, |p: &WmrSuperTwistingParams| {
+            Ok(DynamicLaw::SuperTwisting(SuperTwisting {
+                beta: p.beta,
+                k1: p.k1,
+                k2: p.k2,
+            }))
+        })
+    }
 }
 
 /// Creates a computed-torque dynamic controller for the nominal model of `setup`. Returns the
@@ -956,12 +982,15 @@ pub unsafe extern "C" fn wmr_computed_torque_new(
     params: *const WmrComputedTorqueParams,
     err: *mut WmrError,
 ) -> *mut WmrDynamic {
-    create(err, || {
-        // SAFETY: the caller's contract on `setup` and `params`.
-        let (s, p) = unsafe { (arg(setup, "setup")?, arg(params, "params")?) };
-        let law = DynamicLaw::ComputedTorque(ComputedTorque { kp: p.kp, ki: p.ki });
-        Ok(WmrDynamic::new(law, dynamic_setup(s)?)?)
-    })
+    // SAFETY: forwarded from this function's contract.
+    unsafe {
+        construct(setup, params, err, |p: &WmrComputedTorqueParams| {
+            Ok(DynamicLaw::ComputedTorque(ComputedTorque {
+                kp: p.kp,
+                ki: p.ki,
+            }))
+        })
+    }
 }
 
 /// Creates a torque-limited sliding controller (an SMDC or ASMDC shaped by the exact box QP)
@@ -976,14 +1005,12 @@ pub unsafe extern "C" fn wmr_torque_qp_new(
     params: *const WmrTorqueQpParams,
     err: *mut WmrError,
 ) -> *mut WmrDynamic {
-    create(err, || {
-        // SAFETY: the caller's contract on `setup` and `params`.
-        let (s, p) = unsafe { (arg(setup, "setup")?, arg(params, "params")?) };
-        Ok(WmrDynamic::new(
-            DynamicLaw::TorqueQp(torque_qp(p)?),
-            dynamic_setup(s)?,
-        )?)
-    })
+    // SAFETY: forwarded from this function's contract.
+    unsafe {
+        construct(setup, params, err, |p| {
+            Ok(DynamicLaw::TorqueQp(torque_qp(p)?))
+        })
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
