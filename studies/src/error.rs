@@ -37,6 +37,10 @@ pub enum StudyError {
     /// A figure that cannot be drawn.
     #[error("cannot draw {}: {message}", path.display())]
     Plot { path: PathBuf, message: String },
+    /// Parts of a study (shards, chunks) that do not fit together, or a part that does not
+    /// read back; says which part and what to do.
+    #[error("{0}")]
+    Parts(String),
     /// The worker threads could not start.
     #[error("cannot start worker threads: {0}")]
     Threads(#[from] rayon::ThreadPoolBuildError),

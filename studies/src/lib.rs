@@ -7,6 +7,7 @@ pub mod builtin;
 pub mod cli;
 pub mod compare;
 pub mod error;
+pub mod exact;
 pub mod montecarlo;
 pub mod output;
 pub mod progress;

@@ -1,7 +1,15 @@
 //! The Monte Carlo runner: draws every run of a [`MonteCarlo`] specification, spreads the
 //! runs over a rayon pool, and summarizes them. Run `i` depends only on `(seed, i)`, and
 //! results are kept in run order, so the same seed gives the same results whatever the
-//! thread count.
+//! thread count, and a study can be cut into parts ([`run_range`], [`Shard`]) run anywhere and
+//! merged back ([`Study::merge`]) into exactly the study run whole.
+
+mod encode;
+pub mod folder;
+mod merge;
+mod shard;
+
+pub use shard::Shard;
 
 use crate::error::StudyError;
 use crate::results::ResultDir;
@@ -10,9 +18,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::io::Write;
-use wmr_core::{
-    ConfigError, Metrics, MonteCarlo, RunError, Scenario, SimError, Window, WindowMetrics,
-};
+use std::ops::Range;
+use wmr_core::{ConfigError, Metrics, MonteCarlo, RunError, Scenario, Window, WindowMetrics};
 
 /// The window name of the post-transient metrics.
 pub const POST: &str = "post-transient";
@@ -23,8 +30,9 @@ pub struct RunResult {
     pub run: u64,
     /// The drawn values, in [`MonteCarlo::columns`] order.
     pub values: Vec<f64>,
-    /// The divergence, when the run stopped early.
-    pub diverged: Option<SimError>,
+    /// Why the run stopped early (the simulator's divergence, as it reads: time, quantity,
+    /// value), when it did.
+    pub diverged: Option<String>,
     /// Metrics over `[transient, t_end]` (up to the divergence, if any).
     pub post: WindowMetrics,
     /// Metrics over the whole run.
@@ -38,12 +46,18 @@ impl RunResult {
     }
 }
 
-/// Every run of one study, in run order.
-#[derive(Clone, Debug)]
+/// The runs of one study (all of them, or a contiguous part), in run order.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Study {
+    /// The base scenario's name.
     pub scenario: String,
     pub spec: MonteCarlo,
     pub columns: Vec<String>,
+    /// The complete base scenario with `spec` as its `[montecarlo]` table, as TOML: what the
+    /// runs depend on, compared by [`Study::merge`].
+    pub definition: String,
+    /// The run indices this study holds (`0..spec.runs` for a whole study).
+    pub range: Range<u64>,
     pub runs: Vec<RunResult>,
 }
 
@@ -77,25 +91,44 @@ pub fn run(
     threads: Option<usize>,
     progress: bool,
 ) -> Result<Study, StudyError> {
+    run_range(base, spec, 0..spec.runs, threads, progress)
+}
+
+/// Runs the draws `runs` (a part of `0..spec.runs`) of `spec` on `base`, like [`run`]. Run `i`
+/// depends only on `(seed, i)`, so the parts of a study, run anywhere, merge
+/// ([`Study::merge`]) into the study [`run`] gives. A range outside `0..spec.runs` is refused.
+pub fn run_range(
+    base: &Scenario,
+    spec: &MonteCarlo,
+    runs: Range<u64>,
+    threads: Option<usize>,
+    progress: bool,
+) -> Result<Study, StudyError> {
     spec.validate(base.sim.t_end, &*base.plant, &base.disturbances)
         .map_err(|e| e.within("montecarlo"))?;
+    if runs.start > runs.end || runs.end > spec.runs {
+        return Err(StudyError::Parts(format!(
+            "runs {}..{} are not a part of the study's runs 0..{}; give a range inside it",
+            runs.start, runs.end, spec.runs
+        )));
+    }
     check_threads(threads)?;
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(t) = threads {
         pool = pool.num_threads(t);
     }
     let pool = pool.build()?;
-    let bar = crate::progress::bar(spec.runs, "runs", progress);
+    let bar = crate::progress::bar(runs.end - runs.start, "runs", progress);
     let windows = [Window::new(POST, spec.transient, base.sim.t_end)];
-    let runs: Result<Vec<RunResult>, StudyError> = pool.install(|| {
-        (0..spec.runs)
+    let results: Result<Vec<RunResult>, StudyError> = pool.install(|| {
+        runs.clone()
             .into_par_iter()
             .map(|i| {
                 let draw = base.draw(spec, i).map_err(|e| e.within("montecarlo"))?;
                 let mut metrics = Metrics::new(&windows);
                 let diverged = match draw.scenario.run(&mut metrics) {
                     Ok(_) => None,
-                    Err(RunError::Diverged(e)) => Some(e),
+                    Err(RunError::Diverged(e)) => Some(e.to_string()),
                     Err(RunError::Config(e)) => return Err(e.into()),
                 };
                 bar.inc(1);
@@ -110,17 +143,30 @@ pub fn run(
             .collect()
     });
     bar.finish_and_clear();
+    let mut full = base.clone();
+    full.montecarlo = Some(spec.clone());
     Ok(Study {
         scenario: base.name.clone(),
         spec: spec.clone(),
         columns: spec.columns(),
-        runs: runs?,
+        definition: full.to_toml(),
+        range: runs,
+        runs: results?,
     })
 }
 
 impl Study {
+    /// The base scenario the runs were drawn on, with the study's specification as its
+    /// `[montecarlo]` table (read back from [`Study::definition`]).
+    pub fn base(&self) -> Result<Scenario, StudyError> {
+        Ok(Scenario::from_toml(
+            &self.definition,
+            &format!("the study of `{}`", self.scenario),
+        )?)
+    }
+
     /// Mean and quantiles of the post-transient error, divergences, and the success
-    /// probability with its Clopper-Pearson 95% interval.
+    /// probability with its Clopper-Pearson 95% interval (of the runs this study holds).
     pub fn summary(&self) -> Summary {
         let mut post: Vec<f64> = self
             .runs
@@ -149,7 +195,12 @@ impl Study {
             transient: self.spec.transient,
             successes,
             success_probability: successes as f64 / n as f64,
-            ci95: clopper_pearson(successes, n, 0.95),
+            // An empty part (a shard of no runs) knows nothing: the whole interval.
+            ci95: if n == 0 {
+                (0.0, 1.0)
+            } else {
+                clopper_pearson(successes, n, 0.95)
+            },
         }
     }
 

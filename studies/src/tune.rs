@@ -10,12 +10,15 @@
 //! those that only break a constraint rank by how far.
 
 pub mod cmaes;
+mod encode;
+mod search;
+
+pub use search::Search;
 
 use crate::error::StudyError;
 use crate::montecarlo::POST;
 use crate::plot::{self, Panel, Series, PALETTE};
 use crate::results::ResultDir;
-use cmaes::Cmaes;
 use rayon::prelude::*;
 use serde::{Serialize, Serializer};
 use std::collections::BTreeMap;
@@ -424,104 +427,23 @@ impl<'a> Tuner<'a> {
         self.search(&pool)
     }
 
+    /// Drives a [`Search`]: each generation scored on the pool, the observers told, the
+    /// stop flag read before each generation after the first.
     fn search(&mut self, pool: &rayon::ThreadPool) -> Result<Outcome, StudyError> {
         let pb = self.problem;
-        let params = &pb.tune.parameters;
-        let budget = pb.tune.budget as usize;
         let training = pb.training();
-        let mut history: Vec<Evaluation> = Vec::with_capacity(budget);
-        let mut best = 0usize;
-        let start: Vec<f64> = params
-            .iter()
-            .zip(&pb.initial)
-            .map(|(p, x)| to_unit(p, *x))
-            .collect();
-        let lambda = self
-            .lambda
-            .unwrap_or_else(|| Cmaes::default_lambda(params.len()));
-        let mut es = Cmaes::new(&start, SIGMA0, lambda, pb.tune.seed, OPTIMIZER_STREAM);
-        let mut stopped_early = false;
-        // Generation 0: the scenario's own values.
-        let first = pool
-            .install(|| pb.evaluate(std::slice::from_ref(&pb.initial), training))
-            .remove(0);
-        record(
-            &mut history,
-            &mut best,
-            &mut self.observers,
-            0,
-            pb.initial.clone(),
-            first,
-        );
-        while history.len() < budget {
-            if self.stop.is_some_and(|f| f.load(Ordering::Relaxed)) || es.spread() < 1e-12 {
-                stopped_early = true;
+        let mut search = Search::new(pb, self.lambda);
+        loop {
+            if self.stop.is_some_and(|f| f.load(Ordering::Relaxed)) {
+                search.stop();
+            }
+            let Some(candidates) = search.ask() else {
                 break;
-            }
-            let ys = es.ask();
-            let take = ys.len().min(budget - history.len());
-            let xs: Vec<Vec<f64>> = ys[..take]
-                .iter()
-                .map(|y| {
-                    params
-                        .iter()
-                        .zip(y)
-                        .map(|(p, v)| from_search(p, *v))
-                        .collect()
-                })
-                .collect();
-            let scores = pool.install(|| pb.evaluate(&xs, training));
-            let generation = es.generation() + 1;
-            let mut order: Vec<usize> = (0..take).collect();
-            order.sort_by(|&a, &b| {
-                let (ka, kb) = (scores[a].key(), scores[b].key());
-                ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1)).then(a.cmp(&b))
-            });
-            for (x, s) in xs.into_iter().zip(scores) {
-                record(
-                    &mut history,
-                    &mut best,
-                    &mut self.observers,
-                    generation,
-                    x,
-                    s,
-                );
-            }
-            if take == ys.len() {
-                es.tell(&ys, &order);
-            }
+            };
+            let scores = pool.install(|| pb.evaluate(&candidates, training));
+            search.tell_observed(scores, &mut self.observers)?;
         }
-        Ok(Outcome {
-            history,
-            best,
-            stopped_early,
-            lambda,
-        })
-    }
-}
-
-/// Appends an evaluation, updates the best (strictly better only, so ties keep the earlier)
-/// and tells the observers.
-fn record(
-    history: &mut Vec<Evaluation>,
-    best: &mut usize,
-    observers: &mut [&mut dyn TuneObserver],
-    generation: u64,
-    parameters: Vec<f64>,
-    scores: Scores,
-) {
-    history.push(Evaluation {
-        index: history.len() as u64,
-        generation,
-        parameters,
-        scores,
-    });
-    let last = history.len() - 1;
-    if last > 0 && history[last].scores.better_than(&history[*best].scores) {
-        *best = last;
-    }
-    for o in observers.iter_mut() {
-        o.evaluated(&history[last], &history[*best]);
+        Ok(search.outcome())
     }
 }
 

@@ -9,7 +9,7 @@ use wmr_core::{
     MonteCarlo, Scenario, Setup, Tune, Vec2, VelocityCommand,
 };
 use wmr_studies::builtin;
-use wmr_studies::tune::{Problem, Tuner};
+use wmr_studies::tune::{Problem, Scores, Search, Tuner};
 
 /// An open-loop law: a constant velocity command.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -412,6 +412,84 @@ fn the_built_in_tuning_examples_load_and_start_from_the_papers_values() {
     }
     let p = Problem::new(&builtin::builtin("tune-smdc").unwrap()).unwrap();
     assert_eq!(p.initial, [2.0, 5.0]);
+}
+
+/// Every evaluation's generation, parameters and scores, bit for bit.
+fn bits(history: &[wmr_studies::tune::Evaluation]) -> Vec<(u64, u64, Vec<u64>, String)> {
+    history
+        .iter()
+        .map(|e| {
+            let p = e.parameters.iter().map(|v| v.to_bits()).collect();
+            (e.index, e.generation, p, e.scores.encode())
+        })
+        .collect()
+}
+
+#[test]
+fn a_search_scored_one_candidate_at_a_time_elsewhere_gives_the_tuners_outcome() {
+    // 20 evaluations of lambda = 6: the initial values, three whole generations, one cut to 1.
+    let problem = Problem::new(&short_asmdc(20)).unwrap();
+    let tuner = Tuner::new(&problem).threads(Some(2)).run().unwrap();
+    let mut search = Search::new(&problem, None);
+    assert_eq!(search.lambda(), 6);
+    assert!(search.tell(vec![]).is_err(), "nothing asked yet");
+    let mut sizes = Vec::new();
+    while let Some(candidates) = search.ask() {
+        assert_eq!(
+            search.ask().as_ref(),
+            Some(&candidates),
+            "asked again: the same"
+        );
+        let e = search.tell(vec![]).unwrap_err().to_string();
+        assert!(
+            e.contains(&format!("0 scores for the {} candidates", candidates.len())),
+            "{e}"
+        );
+        sizes.push(candidates.len());
+        // Each candidate alone, its scores shipped as text, as a cluster worker would.
+        let scores: Vec<Scores> = candidates
+            .iter()
+            .map(|x| {
+                let s = problem.evaluate(std::slice::from_ref(x), problem.training());
+                Scores::decode(&s[0].encode()).unwrap()
+            })
+            .collect();
+        search.tell(scores).unwrap();
+        assert_eq!(search.best().unwrap().index as usize, {
+            let h = search.history();
+            (1..h.len()).fold(0, |b, i| {
+                if h[i].scores.better_than(&h[b].scores) {
+                    i
+                } else {
+                    b
+                }
+            })
+        });
+    }
+    assert_eq!(sizes, [1, 6, 6, 6, 1]);
+    assert_eq!(search.ask(), None, "spent stays spent");
+    let hand = search.outcome();
+    assert_eq!(bits(&hand.history), bits(&tuner.history));
+    assert_eq!(
+        (hand.best, hand.stopped_early, hand.lambda),
+        (tuner.best, tuner.stopped_early, tuner.lambda)
+    );
+    assert!(!hand.stopped_early);
+    // A stop after the first generation: the scenario's values and one generation.
+    let mut search = Search::new(&problem, Some(3));
+    for round in 0..3 {
+        let Some(c) = search.ask() else { break };
+        let scores = problem.evaluate(&c, problem.training());
+        search.tell(scores).unwrap();
+        if round == 1 {
+            search.stop();
+        }
+    }
+    let out = search.outcome();
+    assert_eq!(
+        (out.history.len(), out.stopped_early, out.lambda),
+        (4, true, 3)
+    );
 }
 
 #[test]

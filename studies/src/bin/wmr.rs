@@ -1,4 +1,5 @@
-//! The `wmr` program: run a scenario, show a built-in, list the plug-ins, Monte Carlo.
+//! The `wmr` program: run a scenario, show a built-in, list the plug-ins, Monte Carlo (whole,
+//! or in shards merged afterwards), tuning.
 //!
 //! Exit status: 0 done; 1 the results are written but the run diverged or was degraded; 2 the
 //! input (a file, a flag) was refused, nothing is written; 3 the results could not be
@@ -8,7 +9,7 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use wmr_studies::cli::{self, complain, say};
-use wmr_studies::montecarlo::{self, Flags};
+use wmr_studies::montecarlo::{self, Flags, Shard};
 use wmr_studies::results::ResultDir;
 use wmr_studies::{builtin, output, report, StudyError};
 
@@ -61,12 +62,27 @@ enum Command {
         /// Start of the post-transient window, s [default: 15].
         #[arg(long)]
         transient: Option<f64>,
-        /// Output folder [default: out/NAME-montecarlo].
+        /// Run only shard I of N (a contiguous block of the runs) and write a shard folder
+        /// (DIR/runs.csv of its runs, DIR/shard.json) for `wmr merge`.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+        /// Output folder [default: out/NAME-montecarlo, out/NAME-montecarlo-shard-I-of-N].
         #[arg(long)]
         out: Option<PathBuf>,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+    },
+    /// Merge the shard folders of `wmr montecarlo --shard I/N` (all N of them, any order) into
+    /// DIR/runs.csv, DIR/summary.json and DIR/histogram.svg byte-identical to the unsharded run,
+    /// and DIR/index.html.
+    Merge {
+        /// The shard folders.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Output folder [default: out/NAME-montecarlo].
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Tune the scenario's `[tune]` parameters by CMA-ES over Monte Carlo draws; write
     /// DIR/tuned.toml, DIR/history.csv, DIR/report.json and DIR/convergence.svg.
@@ -111,20 +127,23 @@ fn main() -> ExitCode {
             threads,
             threshold,
             transient,
+            shard,
             out,
             quiet,
-        } => monte_carlo(
-            &scenario,
-            &Flags {
+        } => {
+            let flags = Flags {
                 runs,
                 seed,
                 threshold,
                 transient,
-            },
-            threads,
-            out,
-            quiet,
-        ),
+            };
+            match shard.map(|s| s.parse::<Shard>()).transpose() {
+                Ok(Some(shard)) => monte_carlo_shard(&scenario, &flags, shard, threads, out, quiet),
+                Ok(None) => monte_carlo(&scenario, &flags, threads, out, quiet),
+                Err(e) => fail(&e),
+            }
+        }
+        Command::Merge { shards, out } => merge(&shards, out),
         Command::Tune {
             scenario,
             budget,
@@ -216,6 +235,79 @@ fn monte_carlo(
             let text = format!(
                 "{}wrote runs.csv, summary.json, histogram.svg and index.html to {}\n",
                 study.summary().text(),
+                dir.display()
+            );
+            say(&text).err().unwrap_or(cli::DONE)
+        }
+        Err(e) => fail(&e),
+    }
+}
+
+fn monte_carlo_shard(
+    scenario: &str,
+    flags: &Flags,
+    shard: Shard,
+    threads: Option<usize>,
+    out: Option<PathBuf>,
+    quiet: bool,
+) -> u8 {
+    let result = (|| {
+        let s = cli::load(scenario)?;
+        let spec = montecarlo::spec_with(&s, flags)?;
+        montecarlo::check_threads(threads)?;
+        let target = out.unwrap_or_else(|| {
+            PathBuf::from("out").join(format!(
+                "{}-montecarlo-shard-{}-of-{}",
+                s.name, shard.index, shard.count
+            ))
+        });
+        let dir = ResultDir::begin(&target)?;
+        let study = montecarlo::run_range(&s, &spec, shard.range(spec.runs), threads, !quiet)?;
+        montecarlo::folder::write(&dir, shard, &study)?;
+        Ok::<_, StudyError>((study, dir.commit()?))
+    })();
+    match result {
+        Ok((study, dir)) => {
+            let text = format!(
+                "{}: shard {shard}, runs {}..{} of {} (seed {}); wrote runs.csv and {} to {}\n",
+                study.scenario,
+                study.range.start,
+                study.range.end,
+                study.spec.runs,
+                study.spec.seed,
+                montecarlo::folder::MANIFEST,
+                dir.display()
+            );
+            say(&text).err().unwrap_or(cli::DONE)
+        }
+        Err(e) => fail(&e),
+    }
+}
+
+fn merge(shards: &[PathBuf], out: Option<PathBuf>) -> u8 {
+    let result = (|| {
+        let started = std::time::Instant::now();
+        let study = montecarlo::folder::merge(shards)?;
+        let base = study.base()?;
+        let target = out
+            .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-montecarlo", study.scenario)));
+        let dir = ResultDir::begin(&target)?;
+        montecarlo::write(&dir, "", &study)?;
+        let entry = report::McEntry {
+            scenario: &base,
+            study: &study,
+            subdir: "",
+        };
+        report::montecarlo(&dir.staged(""), "wmr merge", &[entry], None, started)?;
+        Ok::<_, StudyError>((study, dir.commit()?))
+    })();
+    match result {
+        Ok((study, dir)) => {
+            let text = format!(
+                "{}merged {} shards; wrote runs.csv, summary.json, histogram.svg and index.html \
+                 to {}\n",
+                study.summary().text(),
+                shards.len(),
                 dir.display()
             );
             say(&text).err().unwrap_or(cli::DONE)

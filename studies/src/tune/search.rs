@@ -1,0 +1,215 @@
+//! The tuning search as an ask/tell state machine: [`Search::ask`] gives the candidates of the
+//! next generation (the scenario's own values first), the caller scores them anywhere (this
+//! process's rayon pool in [`Tuner`](super::Tuner), a cluster of workers) and gives the
+//! scores back with [`Search::tell`]. The search is a function of the problem, the seed and
+//! the scores alone, so wherever the candidates are scored, the outcome is the same.
+
+use super::cmaes::Cmaes;
+use super::{from_search, to_unit, Evaluation, Outcome, Problem, Scores, TuneObserver};
+use super::{OPTIMIZER_STREAM, SIGMA0};
+use crate::error::StudyError;
+use wmr_core::tune::Parameter;
+
+/// The search distribution has shrunk to nothing below this spread (unit-cube coordinates).
+const COLLAPSED: f64 = 1e-12;
+
+/// A CMA-ES search of a [`Problem`], driven from outside.
+#[derive(Debug)]
+pub struct Search {
+    parameters: Vec<Parameter>,
+    initial: Vec<f64>,
+    budget: usize,
+    lambda: usize,
+    es: Cmaes,
+    history: Vec<Evaluation>,
+    best: usize,
+    stop: bool,
+    stopped_early: bool,
+    pending: Option<Pending>,
+}
+
+/// The candidates asked and not yet told.
+#[derive(Debug)]
+struct Pending {
+    generation: u64,
+    /// The candidates in natural units.
+    candidates: Vec<Vec<f64>>,
+    /// The optimizer's points, when the generation is whole (the last one may be cut by the
+    /// budget; the distribution then learns nothing from it).
+    points: Option<Vec<Vec<f64>>>,
+}
+
+impl Search {
+    /// The search of `problem` with population `lambda` [default: `4 + floor(3 ln n)`]: the
+    /// scenario's own values, then CMA-ES generations from them (step [`SIGMA0`] in the unit
+    /// cube of the bounds, seeded by the `[tune]` seed) until the budget is spent.
+    pub fn new(problem: &Problem, lambda: Option<usize>) -> Self {
+        let parameters = problem.tune.parameters.clone();
+        let start: Vec<f64> = parameters
+            .iter()
+            .zip(&problem.initial)
+            .map(|(p, x)| to_unit(p, *x))
+            .collect();
+        let lambda = lambda.unwrap_or_else(|| Cmaes::default_lambda(parameters.len()));
+        Self {
+            es: Cmaes::new(&start, SIGMA0, lambda, problem.tune.seed, OPTIMIZER_STREAM),
+            parameters,
+            initial: problem.initial.clone(),
+            budget: problem.tune.budget as usize,
+            lambda,
+            history: Vec::new(),
+            best: 0,
+            stop: false,
+            stopped_early: false,
+            pending: None,
+        }
+    }
+
+    /// The candidates to score next, in natural units in [`wmr_core::Tune::parameters`]
+    /// order: first the scenario's own values alone, then one CMA-ES generation (the last one
+    /// cut to the budget). The same candidates again until they are told. `None` once the
+    /// budget is spent, the distribution has collapsed, or [`Search::stop`] was called.
+    pub fn ask(&mut self) -> Option<Vec<Vec<f64>>> {
+        if let Some(p) = &self.pending {
+            return Some(p.candidates.clone());
+        }
+        let pending = if self.history.is_empty() {
+            Pending {
+                generation: 0,
+                candidates: vec![self.initial.clone()],
+                points: None,
+            }
+        } else {
+            if self.history.len() >= self.budget {
+                return None;
+            }
+            if self.stop || self.es.spread() < COLLAPSED {
+                self.stopped_early = true;
+                return None;
+            }
+            let points = self.es.ask();
+            let take = points.len().min(self.budget - self.history.len());
+            let candidates = points[..take]
+                .iter()
+                .map(|y| {
+                    self.parameters
+                        .iter()
+                        .zip(y)
+                        .map(|(p, v)| from_search(p, *v))
+                        .collect()
+                })
+                .collect();
+            Pending {
+                generation: self.es.generation() + 1,
+                candidates,
+                points: (take == points.len()).then_some(points),
+            }
+        };
+        let candidates = pending.candidates.clone();
+        self.pending = Some(pending);
+        Some(candidates)
+    }
+
+    /// Takes the scores of the candidates of the last [`Search::ask`], in their order.
+    /// Refused (the search unchanged) without candidates asked or with another number of
+    /// scores.
+    pub fn tell(&mut self, scores: Vec<Scores>) -> Result<(), StudyError> {
+        self.tell_observed(scores, &mut [])
+    }
+
+    /// [`Search::tell`], showing each new evaluation to `observers` with the best so far.
+    pub fn tell_observed(
+        &mut self,
+        scores: Vec<Scores>,
+        observers: &mut [&mut dyn TuneObserver],
+    ) -> Result<(), StudyError> {
+        let Some(pending) = self.pending.take() else {
+            return Err(StudyError::Parts(
+                "tell without candidates: ask for them first".into(),
+            ));
+        };
+        if scores.len() != pending.candidates.len() {
+            let e = StudyError::Parts(format!(
+                "{} scores for the {} candidates asked; give one per candidate, in their order",
+                scores.len(),
+                pending.candidates.len()
+            ));
+            self.pending = Some(pending);
+            return Err(e);
+        }
+        let mut order: Vec<usize> = (0..scores.len()).collect();
+        order.sort_by(|&a, &b| {
+            let (ka, kb) = (scores[a].key(), scores[b].key());
+            ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1)).then(a.cmp(&b))
+        });
+        for (x, s) in pending.candidates.into_iter().zip(scores) {
+            self.record(pending.generation, x, s, observers);
+        }
+        if let Some(points) = pending.points {
+            self.es.tell(&points, &order);
+        }
+        Ok(())
+    }
+
+    /// Appends an evaluation, updates the best (strictly better only, so ties keep the
+    /// earlier) and tells the observers.
+    fn record(
+        &mut self,
+        generation: u64,
+        parameters: Vec<f64>,
+        scores: Scores,
+        observers: &mut [&mut dyn TuneObserver],
+    ) {
+        self.history.push(Evaluation {
+            index: self.history.len() as u64,
+            generation,
+            parameters,
+            scores,
+        });
+        let last = self.history.len() - 1;
+        if last > 0
+            && self.history[last]
+                .scores
+                .better_than(&self.history[self.best].scores)
+        {
+            self.best = last;
+        }
+        for o in observers.iter_mut() {
+            o.evaluated(&self.history[last], &self.history[self.best]);
+        }
+    }
+
+    /// Ends the search after the generation under way: the next [`Search::ask`] (after the
+    /// scenario's own values, which are always scored) gives `None` and the outcome says it
+    /// stopped early.
+    pub fn stop(&mut self) {
+        self.stop = true;
+    }
+
+    /// Every evaluation so far, in order.
+    pub fn history(&self) -> &[Evaluation] {
+        &self.history
+    }
+
+    /// The best evaluation so far, once any is told.
+    pub fn best(&self) -> Option<&Evaluation> {
+        self.history.get(self.best)
+    }
+
+    /// The population size.
+    pub fn lambda(&self) -> usize {
+        self.lambda
+    }
+
+    /// The search's result. Call it once `ask` gives `None` (or earlier, for the search so
+    /// far); at least the scenario's own values must have been told, or [`Outcome::best`]
+    /// has nothing to give (it panics).
+    pub fn outcome(self) -> Outcome {
+        Outcome {
+            history: self.history,
+            best: self.best,
+            stopped_early: self.stopped_early,
+            lambda: self.lambda,
+        }
+    }
+}
