@@ -8,8 +8,9 @@
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use wmr_core::{MonteCarlo, Scenario};
 use wmr_studies::cli::{self, complain, say};
-use wmr_studies::montecarlo::{self, Flags, Shard};
+use wmr_studies::montecarlo::{self, Flags, Shard, Study};
 use wmr_studies::results::ResultDir;
 use wmr_studies::{builtin, output, report, StudyError};
 
@@ -213,27 +214,58 @@ fn monte_carlo(
     quiet: bool,
 ) -> u8 {
     let result = (|| {
-        let s = cli::load(scenario)?;
-        let spec = montecarlo::spec_with(&s, flags)?;
-        montecarlo::check_threads(threads)?;
-        let target =
-            out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-montecarlo", s.name)));
-        let dir = ResultDir::begin(&target)?;
+        let (s, spec, dir) = begin(scenario, flags, threads, out, "")?;
         let started = std::time::Instant::now();
         let study = montecarlo::run(&s, &spec, threads, !quiet)?;
-        montecarlo::write(&dir, "", &study)?;
-        let entry = report::McEntry {
-            scenario: &s,
-            study: &study,
-            subdir: "",
-        };
-        report::montecarlo(&dir.staged(""), "wmr montecarlo", &[entry], None, started)?;
-        Ok::<_, StudyError>((study, dir.commit()?))
+        let target = write_study(dir, &s, &study, "wmr montecarlo", started)?;
+        Ok::<_, StudyError>((study, target))
     })();
+    written(result, "")
+}
+
+/// The scenario and its Monte Carlo specification, checked, and the output folder begun
+/// [default: `out/NAME-montecarlo` + `suffix`].
+fn begin(
+    scenario: &str,
+    flags: &Flags,
+    threads: Option<usize>,
+    out: Option<PathBuf>,
+    suffix: &str,
+) -> Result<(Scenario, MonteCarlo, ResultDir), StudyError> {
+    let s = cli::load(scenario)?;
+    let spec = montecarlo::spec_with(&s, flags)?;
+    montecarlo::check_threads(threads)?;
+    let target =
+        out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-montecarlo{suffix}", s.name)));
+    let dir = ResultDir::begin(&target)?;
+    Ok((s, spec, dir))
+}
+
+/// Stages a whole study's runs.csv, summary.json, histogram.svg and index.html into `dir` and
+/// commits it.
+fn write_study(
+    dir: ResultDir,
+    base: &Scenario,
+    study: &Study,
+    program: &str,
+    started: std::time::Instant,
+) -> Result<PathBuf, StudyError> {
+    montecarlo::write(&dir, "", study)?;
+    let entry = report::McEntry {
+        scenario: base,
+        study,
+        subdir: "",
+    };
+    report::montecarlo(&dir.staged(""), program, &[entry], None, started)?;
+    dir.commit()
+}
+
+/// Prints the summary of a written study (after `what`) and gives the exit status.
+fn written(result: Result<(Study, PathBuf), StudyError>, what: &str) -> u8 {
     match result {
         Ok((study, dir)) => {
             let text = format!(
-                "{}wrote runs.csv, summary.json, histogram.svg and index.html to {}\n",
+                "{}{what}wrote runs.csv, summary.json, histogram.svg and index.html to {}\n",
                 study.summary().text(),
                 dir.display()
             );
@@ -252,16 +284,8 @@ fn monte_carlo_shard(
     quiet: bool,
 ) -> u8 {
     let result = (|| {
-        let s = cli::load(scenario)?;
-        let spec = montecarlo::spec_with(&s, flags)?;
-        montecarlo::check_threads(threads)?;
-        let target = out.unwrap_or_else(|| {
-            PathBuf::from("out").join(format!(
-                "{}-montecarlo-shard-{}-of-{}",
-                s.name, shard.index, shard.count
-            ))
-        });
-        let dir = ResultDir::begin(&target)?;
+        let suffix = format!("-shard-{}-of-{}", shard.index, shard.count);
+        let (s, spec, dir) = begin(scenario, flags, threads, out, &suffix)?;
         let study = montecarlo::run_range(&s, &spec, shard.range(spec.runs), threads, !quiet)?;
         montecarlo::folder::write(&dir, shard, &study)?;
         Ok::<_, StudyError>((study, dir.commit()?))
@@ -292,26 +316,8 @@ fn merge(shards: &[PathBuf], out: Option<PathBuf>) -> u8 {
         let target = out
             .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-montecarlo", study.scenario)));
         let dir = ResultDir::begin(&target)?;
-        montecarlo::write(&dir, "", &study)?;
-        let entry = report::McEntry {
-            scenario: &base,
-            study: &study,
-            subdir: "",
-        };
-        report::montecarlo(&dir.staged(""), "wmr merge", &[entry], None, started)?;
-        Ok::<_, StudyError>((study, dir.commit()?))
+        let target = write_study(dir, &base, &study, "wmr merge", started)?;
+        Ok::<_, StudyError>((study, target))
     })();
-    match result {
-        Ok((study, dir)) => {
-            let text = format!(
-                "{}merged {} shards; wrote runs.csv, summary.json, histogram.svg and index.html \
-                 to {}\n",
-                study.summary().text(),
-                shards.len(),
-                dir.display()
-            );
-            say(&text).err().unwrap_or(cli::DONE)
-        }
-        Err(e) => fail(&e),
-    }
+    written(result, &format!("merged {} shards; ", shards.len()))
 }

@@ -34,6 +34,30 @@ struct RunText {
     all: WindowText,
 }
 
+impl From<&RunResult> for RunText {
+    fn from(r: &RunResult) -> Self {
+        Self {
+            run: r.run,
+            values: exact::all(&r.values),
+            diverged: r.diverged.clone(),
+            post: (&r.post).into(),
+            all: (&r.all).into(),
+        }
+    }
+}
+
+impl From<RunText> for RunResult {
+    fn from(r: RunText) -> Self {
+        Self {
+            run: r.run,
+            values: exact::values(&r.values),
+            diverged: r.diverged,
+            post: r.post.into(),
+            all: r.all.into(),
+        }
+    }
+}
+
 /// A window's metrics: `position` and `heading` as `[rms, max, iae, ise]`, `commanded` and
 /// `applied` as `[tv, energy, peak]`.
 #[derive(Serialize, Deserialize)]
@@ -102,17 +126,7 @@ impl Study {
             definition: self.definition.clone(),
             range: [self.range.start, self.range.end],
             columns: self.columns.clone(),
-            runs: self
-                .runs
-                .iter()
-                .map(|r| RunText {
-                    run: r.run,
-                    values: exact::all(&r.values),
-                    diverged: r.diverged.clone(),
-                    post: (&r.post).into(),
-                    all: (&r.all).into(),
-                })
-                .collect(),
+            runs: self.runs.iter().map(RunText::from).collect(),
         };
         serde_json::to_string(&text).expect("a part is plain strings and integers")
     }
@@ -188,17 +202,7 @@ impl Study {
             columns: p.columns,
             definition: p.definition,
             range: start..end,
-            runs: p
-                .runs
-                .into_iter()
-                .map(|r| RunResult {
-                    run: r.run,
-                    values: exact::values(&r.values),
-                    diverged: r.diverged,
-                    post: r.post.into(),
-                    all: r.all.into(),
-                })
-                .collect(),
+            runs: p.runs.into_iter().map(RunResult::from).collect(),
         })
     }
 }

@@ -10,7 +10,9 @@ use std::str::FromStr;
 /// Shard `index` of `count` (1-based: `1..=count`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Shard {
+    /// `I`, from 1.
     pub index: u64,
+    /// `N`, the number of shards.
     pub count: u64,
 }
 
