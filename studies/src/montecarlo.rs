@@ -51,13 +51,16 @@ impl RunResult {
 pub struct Study {
     /// The base scenario's name.
     pub scenario: String,
+    /// The specification the runs were drawn from (with the flags applied).
     pub spec: MonteCarlo,
+    /// The names of each run's drawn values ([`MonteCarlo::columns`]).
     pub columns: Vec<String>,
     /// The complete base scenario with `spec` as its `[montecarlo]` table, as TOML: what the
     /// runs depend on, compared by [`Study::merge`].
     pub definition: String,
     /// The run indices this study holds (`0..spec.runs` for a whole study).
     pub range: Range<u64>,
+    /// The runs of `range`, in order.
     pub runs: Vec<RunResult>,
 }
 

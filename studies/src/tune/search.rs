@@ -40,7 +40,8 @@ struct Pending {
 }
 
 impl Search {
-    /// The search of `problem` with population `lambda` [default: `4 + floor(3 ln n)`]: the
+    /// The search of `problem` with population `lambda` (at least 2) [default: `4 + floor(3
+    /// ln n)`]: the
     /// scenario's own values, then CMA-ES generations from them (step [`SIGMA0`] in the unit
     /// cube of the bounds, seeded by the `[tune]` seed) until the budget is spent.
     pub fn new(problem: &Problem, lambda: Option<usize>) -> Self {
@@ -51,12 +52,14 @@ impl Search {
             .map(|(p, x)| to_unit(p, *x))
             .collect();
         let lambda = lambda.unwrap_or_else(|| Cmaes::default_lambda(parameters.len()));
+        let es = Cmaes::new(&start, SIGMA0, lambda, problem.tune.seed, OPTIMIZER_STREAM);
         Self {
-            es: Cmaes::new(&start, SIGMA0, lambda, problem.tune.seed, OPTIMIZER_STREAM),
+            // The population as run (at least 2).
+            lambda: es.lambda(),
+            es,
             parameters,
             initial: problem.initial.clone(),
             budget: problem.tune.budget as usize,
-            lambda,
             history: Vec::new(),
             best: 0,
             stop: false,
