@@ -278,6 +278,12 @@ fn merge_refuses_parts_of_other_studies_overlaps_and_gaps_naming_the_part() {
     }
     // Empty parts (more shards than runs) fit anywhere.
     let empty = part(&base, &spec, 5..5);
+    let nothing = empty.summary();
+    assert_eq!(
+        (nothing.runs, nothing.ci95),
+        (0, (0.0, 1.0)),
+        "an empty part knows nothing"
+    );
     assert_eq!(
         Study::merge(vec![rest(), empty, first]).unwrap().runs.len() as u64,
         RUNS
