@@ -1,7 +1,11 @@
 //! The comparison study: every sensible kinematic x dynamic pair of the library on a matrix
 //! of scenarios (nominal; the paper's uncertain and disturbed robot; a 5 N m actuator limit;
 //! noisy sensors; 100 Hz control), on equal terms: same plant, reference, initial state,
-//! disturbance, sample rate and metrics.
+//! disturbance, sample rate and metrics. [`tuned`] compares the torque laws tuned rather than
+//! at their defaults.
+
+pub mod tunable;
+pub mod tuned;
 
 use crate::builtin;
 use crate::error::StudyError;

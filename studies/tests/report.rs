@@ -433,4 +433,21 @@ fn the_compare_and_robustness_reports_render() {
         2,
         "robustness",
     );
+    // No figure; every number of its tables comes from tuned.json.
+    study_report(
+        env!("CARGO_BIN_EXE_compare"),
+        &[
+            "--tuned",
+            "--budget",
+            "2",
+            "--runs",
+            "1",
+            "--validation-runs",
+            "1",
+            "--quiet",
+        ],
+        100,
+        0,
+        "compare-tuned",
+    );
 }

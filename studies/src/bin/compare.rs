@@ -4,29 +4,60 @@
 //! paper's; 5 N m actuators; noisy sensors; 100 Hz control), prints a markdown table per
 //! scenario, and writes `DIR/compare.csv` and one SVG per scenario and kinematic law
 //! (default `out/compare`). README.md explains how to read it.
+//!
+//! `--tuned [--budget N] [--runs R] [--validation-runs V] [--seed S] [--threads T]` instead
+//! tunes every torque law (with backstepping) on the `paper` and `limited` scenarios with one
+//! objective, budget and set of training draws, and compares default and tuned gains on
+//! held-out draws (default `out/compare-tuned`).
 
 use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use wmr_studies::cli::{self, complain, say};
+use wmr_studies::compare::tuned::{self, Settings};
 use wmr_studies::results::ResultDir;
 use wmr_studies::{compare, report, StudyError};
 
 #[derive(Parser)]
 #[command(
-    about = "Compare every law pair on nominal, uncertain, torque-limited, noisy and 100 Hz scenarios"
+    about = "Compare every law pair on nominal, uncertain, torque-limited, noisy and 100 Hz scenarios, or (--tuned) every torque law tuned"
 )]
 struct Args {
-    #[arg(long, default_value = "out/compare")]
-    out: PathBuf,
+    /// Output folder [default: out/compare, or out/compare-tuned with --tuned].
+    #[arg(long)]
+    out: Option<PathBuf>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Tune every torque law on the paper and limited scenarios, then compare default and
+    /// tuned gains on held-out draws.
+    #[arg(long)]
+    tuned: bool,
+    /// Objective evaluations per law and scenario, the default gains first [default: 100].
+    #[arg(long, requires = "tuned")]
+    budget: Option<u64>,
+    /// Training draws, the same for every law [default: 16].
+    #[arg(long, requires = "tuned")]
+    runs: Option<u64>,
+    /// Held-out validation draws [default: 32].
+    #[arg(long, requires = "tuned")]
+    validation_runs: Option<u64>,
+    /// Seed of the training draws and the optimizer; validation uses seed + 1 [default: 1].
+    #[arg(long, requires = "tuned")]
+    seed: Option<u64>,
+    /// Worker threads, 1 to 256 [default: one per core]; results do not depend on it.
+    #[arg(long, requires = "tuned")]
+    threads: Option<usize>,
 }
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    match run(&args) {
+    let result = if args.tuned {
+        run_tuned(&args)
+    } else {
+        run(&args)
+    };
+    match result {
         Ok(text) => ExitCode::from(say(&text).err().unwrap_or(cli::DONE)),
         Err(e) => {
             complain(&e.to_string());
@@ -38,7 +69,7 @@ fn main() -> ExitCode {
 fn run(args: &Args) -> Result<String, StudyError> {
     let started = std::time::Instant::now();
     // The folder is checked and locked before two minutes of work, not after.
-    let dir = ResultDir::begin(&args.out)?;
+    let dir = ResultDir::begin(args.out.as_deref().unwrap_or("out/compare".as_ref()))?;
     let cases = compare::cases();
     let rows = compare::run(&cases, !args.quiet)?;
     let mut text = format!(
@@ -57,6 +88,36 @@ fn run(args: &Args) -> Result<String, StudyError> {
         out.display(),
         files.len(),
         files.first().map(String::as_str).unwrap_or("none")
+    );
+    Ok(text)
+}
+
+fn run_tuned(args: &Args) -> Result<String, StudyError> {
+    let started = std::time::Instant::now();
+    let d = Settings::default();
+    let settings = Settings {
+        budget: args.budget.unwrap_or(d.budget),
+        runs: args.runs.unwrap_or(d.runs),
+        validation_runs: args.validation_runs.unwrap_or(d.validation_runs),
+        seed: args.seed.unwrap_or(d.seed),
+        threads: args.threads,
+    };
+    // Flags first, then the folder (checked and locked before the searches, not after).
+    settings.check()?;
+    let dir = ResultDir::begin(args.out.as_deref().unwrap_or("out/compare-tuned".as_ref()))?;
+    let cases = compare::cases();
+    let laws = compare::dynamic_laws()?;
+    let entries = tuned::run(&cases, &laws, &settings, !args.quiet)?;
+    let mut text = format!("# wmr comparison of tuned torque laws\n\n");
+    text += &tuned::markdown(&cases, &entries, &settings);
+    tuned::write(&dir, &cases, &entries, &settings)?;
+    report::compare_tuned(&dir.staged(""), &cases, &entries, &settings, started)?;
+    let out = dir.commit()?;
+    text += &format!(
+        "\nwrote {0}/tuned.csv, gains.csv, tuned.md, tuned.json, index.html, {1} scenario \
+         files in {0}/scenarios and their searches in {0}/history\n",
+        out.display(),
+        entries.len()
     );
     Ok(text)
 }

@@ -26,7 +26,7 @@ mod studies;
 
 pub use animate::{animation, Mover};
 pub use provenance::{utc_date, Provenance};
-pub use studies::{compare, montecarlo, paper, robustness, McEntry};
+pub use studies::{compare, compare_tuned, montecarlo, paper, robustness, McEntry};
 
 use crate::error::StudyError;
 use std::fmt::Write as _;
