@@ -108,7 +108,7 @@ fn run_tuned(args: &Args) -> Result<String, StudyError> {
     let cases = compare::cases();
     let laws = compare::dynamic_laws()?;
     let entries = tuned::run(&cases, &laws, &settings, !args.quiet)?;
-    let mut text = format!("# wmr comparison of tuned torque laws\n\n");
+    let mut text = "# wmr comparison of tuned torque laws\n\n".to_string();
     text += &tuned::markdown(&cases, &entries, &settings);
     tuned::write(&dir, &cases, &entries, &settings)?;
     report::compare_tuned(&dir.staged(""), &cases, &entries, &settings, started)?;
