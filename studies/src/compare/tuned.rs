@@ -112,9 +112,13 @@ impl Settings {
 
 /// One law tuned on one scenario.
 pub struct Entry {
+    /// The scenario's name in [`super::cases`].
     pub case: &'static str,
+    /// The law's example name in the catalog.
     pub law: &'static str,
+    /// The `[tune]` problem (the scenario with the law at its default gains).
     pub problem: Problem,
+    /// Every evaluation of the search, and the best.
     pub outcome: Outcome,
     /// Default (initial) and tuned gains on the training and validation draws.
     pub report: Report,
