@@ -44,6 +44,10 @@ pub struct PluginInfo {
     pub summary: &'static str,
     /// Its examples, the default first.
     pub examples: fn() -> Vec<Example>,
+    /// Reads a table of a scenario file (its `type` tag aside) as this type: `None` if it
+    /// loads, else the refused field with its place (see [`crate::locate`]). Used only after
+    /// a parse has failed, to name the line and the field.
+    pub locate: fn(&toml::Spanned<toml::de::DeValue<'_>>) -> Option<crate::locate::Located>,
 }
 
 impl PluginInfo {
@@ -112,24 +116,37 @@ pub fn example_table<T: serde::Serialize + ?Sized>(value: &T) -> toml::Table {
 ///
 /// The kind is the trait the type implements (`Plant`, `Reference`, `KinematicLaw`,
 /// `DynamicLaw`, `Disturbance`); then a one-line summary; then one or more named examples,
-/// the first of which is what `wmr list` shows.
+/// the first of which is what `wmr list` shows (and whose type the scenario-file reader
+/// names fields with, [`PluginInfo::locate`]).
 #[macro_export]
 macro_rules! register_plugin {
-    ($kind:ident, $summary:expr $(, $name:literal => $example:expr)+ $(,)?) => {
+    ($kind:ident, $summary:expr, $first_name:literal => $first:expr
+     $(, $name:literal => $example:expr)* $(,)?) => {
         const _: () = {
             fn examples() -> ::std::vec::Vec<$crate::catalog::Example> {
-                ::std::vec![$($crate::catalog::Example {
+                ::std::vec![$crate::catalog::Example {
+                    name: $first_name,
+                    table: $crate::catalog::example_table(
+                        &(::std::boxed::Box::new($first) as ::std::boxed::Box<dyn $crate::$kind>),
+                    ),
+                }$(, $crate::catalog::Example {
                     name: $name,
                     table: $crate::catalog::example_table(
                         &(::std::boxed::Box::new($example) as ::std::boxed::Box<dyn $crate::$kind>),
                     ),
-                }),+]
+                })*]
+            }
+            fn locate(
+                table: &$crate::toml::Spanned<$crate::toml::de::DeValue<'_>>,
+            ) -> ::std::option::Option<$crate::locate::Located> {
+                $crate::locate::as_type(|| $first, table)
             }
             $crate::inventory::submit! {
                 $crate::catalog::PluginInfo {
                     kind: $crate::catalog::Kind::$kind,
                     summary: $summary,
                     examples,
+                    locate,
                 }
             }
         };

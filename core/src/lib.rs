@@ -16,6 +16,7 @@ pub mod dynamic;
 pub mod error;
 pub mod exact;
 pub mod kinematic;
+pub mod locate;
 pub mod metrics;
 pub mod montecarlo;
 pub mod plant;

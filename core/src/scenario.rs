@@ -5,6 +5,7 @@ use crate::disturbance::Disturbance;
 use crate::dynamic::DynamicLaw;
 use crate::error::ConfigError;
 use crate::kinematic::KinematicLaw;
+use crate::locate;
 use crate::metrics::{Window, MAX_WINDOWS};
 use crate::montecarlo::MonteCarlo;
 use crate::plant::{Initial, Plant};
@@ -54,13 +55,26 @@ pub enum ScenarioError {
         #[source]
         source: std::io::Error,
     },
-    /// Malformed TOML, a missing or unknown field, a wrong type or an unknown `type` tag; the
-    /// message carries the line and column.
+    /// Malformed TOML, or a missing or unknown field or a wrong type outside the plug-in
+    /// sections; the message carries the line and column.
     #[error("{origin}: {}", shorten(.source.to_string().trim_end()))]
     Parse {
         origin: String,
         #[source]
         source: toml::de::Error,
+    },
+    /// A value inside a plug-in section (`[plant]`, `[dynamic.law]`, `[[disturbances]]`...)
+    /// that its type refuses, an unknown `type` or none: the line and column, the full path
+    /// of the field (`plant.actual.mass`) with the fix, and the line itself.
+    #[error("{origin}: line {line}, column {column}: {error}\n{line:>5} | {}", shorten(.text))]
+    Field {
+        origin: String,
+        line: usize,
+        column: usize,
+        /// The line of the file, as written.
+        text: String,
+        #[source]
+        error: ConfigError,
     },
     /// Well-formed but refused by validation; names the field.
     #[error("{origin}: {error}")]
@@ -88,6 +102,31 @@ fn shorten(message: &str) -> String {
         })
         .collect::<Vec<_>>()
         .join("\n")
+}
+
+/// The error of a failed parse: the field inside a plug-in section where the parser's
+/// error points into one (found again by [`locate::plugin_section`], as typetag hides it),
+/// else the parser's own error.
+fn parse_error(text: &str, origin: &str, source: toml::de::Error) -> ScenarioError {
+    let Some(found) = locate::plugin_section(text, source.span()) else {
+        return ScenarioError::Parse {
+            origin: origin.to_string(),
+            source,
+        };
+    };
+    let start = found.span.start.min(text.len());
+    let before = &text[..start];
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
+    ScenarioError::Field {
+        origin: origin.to_string(),
+        line: before.matches('\n').count() + 1,
+        column: before[line_start..].chars().count() + 1,
+        text: text[line_start..line_end]
+            .trim_end_matches('\r')
+            .to_string(),
+        error: found.error,
+    }
 }
 
 /// The largest scenario file read (bytes).
@@ -139,10 +178,8 @@ pub struct Controllers {
 impl Scenario {
     /// Parses and validates a scenario; `origin` (a file name) prefixes every error.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, ScenarioError> {
-        let s: Scenario = toml::from_str(text).map_err(|source| ScenarioError::Parse {
-            origin: origin.to_string(),
-            source,
-        })?;
+        let s: Scenario =
+            toml::from_str(text).map_err(|source| parse_error(text, origin, source))?;
         s.validate().map_err(|error| ScenarioError::Invalid {
             origin: origin.to_string(),
             error,
