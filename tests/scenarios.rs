@@ -56,7 +56,9 @@ fn every_catalog_entry_loads_back_from_its_example() {
             let text = toml::to_string(&doc).unwrap();
             // Parsing must succeed; validation may refuse a pairing (e.g. a unicycle under a
             // torque law).
-            if let Err(e @ ScenarioError::Parse { .. }) = Scenario::from_toml(&text, "example") {
+            if let Err(e @ (ScenarioError::Parse { .. } | ScenarioError::Field { .. })) =
+                Scenario::from_toml(&text, "example")
+            {
                 panic!("`{}` example `{}` does not load back: {e}", p.tag(), e);
             }
         }
@@ -112,7 +114,9 @@ fn unknown_tag_lists_the_known_ones_with_the_line() {
     let e = refuse(&text);
     assert!(e.contains("bad.toml") && e.contains("line"), "{e}");
     assert!(
-        e.contains("unknown variant `asmc`") && e.contains("`asmdc`") && e.contains("`smdc`"),
+        e.contains("`dynamic.type`: `asmc` is not a known `dynamic` plug-in")
+            && e.contains("`asmdc`")
+            && e.contains("`smdc`"),
         "{e}"
     );
     let text = paper_toml().replace("type = \"sinusoid\"", "type = \"spiral\"");
@@ -126,11 +130,14 @@ fn unknown_tag_lists_the_known_ones_with_the_line() {
 #[test]
 fn missing_unknown_and_mistyped_fields_are_named() {
     let e = refuse(&paper_toml().replace("k2 = 25.0\n", ""));
-    assert!(e.contains("missing field `k2`"), "{e}");
+    assert!(e.contains("`kinematic.k2`: missing: add `k2 = ...`"), "{e}");
     let e = refuse(&paper_toml().replace("k3 = 10.0\n", "k3 = 10.0\nk4 = 1.0\n"));
-    assert!(e.contains("unknown field `k4`"), "{e}");
+    assert!(e.contains("`kinematic.k4`: unknown field"), "{e}");
     let e = refuse(&paper_toml().replace("beta = 5.0", "beta = \"five\""));
-    assert!(e.contains("invalid type: string \"five\""), "{e}");
+    assert!(
+        e.contains("`dynamic.beta`: string \"five\" where a number is expected"),
+        "{e}"
+    );
     let e = refuse(&paper_toml().replace("t_end = 30.0", "t_end = 30.0\nt_stop = 1.0"));
     assert!(e.contains("unknown field `t_stop`"), "{e}");
     let e = refuse("name = \"x\"\n[sim]\nt_end = 1.0\ndt = 0.001\n");

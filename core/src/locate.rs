@@ -86,11 +86,7 @@ fn section(value: &Spanned<DeValue<'_>>, kind: Kind) -> Option<Located> {
         return None;
     };
     let plugins = catalog::of_kind(kind);
-    let known = plugins
-        .iter()
-        .map(|p| format!("`{}`", p.tag()))
-        .collect::<Vec<_>>()
-        .join(", ");
+    let known = quoted(&plugins.iter().map(|p| p.tag()).collect::<Vec<_>>());
     let refuse = |span: Range<usize>, message: String| Located {
         span,
         error: ConfigError::at("type", message),
@@ -236,10 +232,11 @@ fn values(n: usize) -> String {
     }
 }
 
-fn quoted(names: &[&str]) -> String {
+/// Names in backquotes, separated by commas.
+fn quoted<S: AsRef<str>>(names: &[S]) -> String {
     names
         .iter()
-        .map(|n| format!("`{n}`"))
+        .map(|n| format!("`{}`", n.as_ref()))
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -257,10 +254,7 @@ impl de::Error for Fault {
     }
 
     fn invalid_value(unexpected: Unexpected<'_>, expected: &dyn Expected) -> Self {
-        Self::custom(format_args!(
-            "{unexpected} where {} is expected",
-            plain(expected)
-        ))
+        Self::invalid_type(unexpected, expected)
     }
 
     fn invalid_length(len: usize, expected: &dyn Expected) -> Self {
