@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every test of wmr, as CI runs them: the Rust workspace (unit, integration, property and
-# doc tests; the C example through the C ABI), the no_std build of the controllers, and a
-# build of the benches. Run from anywhere: ./test.sh
+# doc tests; the C example through the C ABI), the no_std build of the controllers, a build
+# of the benches, and the Python package's tests (pytest, in a virtual environment under
+# target/venv). Run from anywhere: ./test.sh
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -17,4 +18,13 @@ fi
 
 echo "== the benches build"
 cargo bench --workspace --no-run
+echo "== the Python package (pip install ./python, pytest)"
+# One virtual environment, reused; the pinned dependencies of python/requirements-dev.txt.
+# The extension builds into the workspace's target folder, reusing what cargo test compiled.
+venv=target/venv
+[ -x "$venv/bin/python" ] || python3 -m venv "$venv"
+"$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r python/requirements-dev.txt
+PATH="$PWD/$venv/bin:$PATH" CARGO_TARGET_DIR="$PWD/target" "$venv/bin/python" -m pip install --quiet --disable-pip-version-check \
+    --no-build-isolation --force-reinstall --no-deps ./python
+WMR_BIN="$PWD/target/release/wmr" "$venv/bin/python" -m pytest -q python/tests
 echo "all tests passed"

@@ -253,8 +253,9 @@ fn parse_path(path: &str) -> Result<Vec<Step<'_>>, String> {
         .collect()
 }
 
-/// The value at `path` in `root`.
-fn locate<'v>(root: &'v mut Value, path: &str) -> Result<&'v mut Value, String> {
+/// The value at `path` (`dynamic.rho`, `disturbances[0].amplitude[1]`) in `root`, a scenario's
+/// TOML value tree; the error says which step of the path is missing and what is there.
+pub fn locate<'v>(root: &'v mut Value, path: &str) -> Result<&'v mut Value, String> {
     let steps = parse_path(path)?;
     let mut v = root;
     let mut at = String::new();
@@ -616,7 +617,7 @@ fn param_error(i: usize, field: &str, message: impl Into<String>) -> ConfigError
     ConfigError::at(field, message).within(&format!("parameters[{i}]"))
 }
 
-/// The scenario's TOML value tree.
-fn tree(scenario: &Scenario) -> Value {
+/// The scenario's TOML value tree, which [`locate`] reads and edits.
+pub fn tree(scenario: &Scenario) -> Value {
     Value::try_from(scenario).expect("a scenario always serializes to a TOML table")
 }

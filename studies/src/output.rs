@@ -4,7 +4,10 @@
 use crate::error::StudyError;
 use crate::results::ResultDir;
 use serde::Serialize;
-use wmr_core::{Metrics, RunError, RunInfo, Scenario, SimError, Trace, WindowMetrics};
+use wmr_core::{
+    DynamicController, KinematicController, Metrics, Observer, RunError, RunInfo, Scenario,
+    SimError, Trace, WindowMetrics,
+};
 
 /// A run is `degraded` when more than this fraction of its samples fell back to a degraded
 /// controller output (a solver without a solution, say).
@@ -90,13 +93,34 @@ pub struct Report<'a> {
 
 /// Runs a scenario with its metric windows and, if `trace`, a trace.
 pub fn run(scenario: &Scenario, trace: bool) -> Outcome {
+    observe(scenario, trace, |o| scenario.run(o))
+}
+
+/// Runs a scenario's plant, reference and disturbances with the given controllers (built for
+/// [`Scenario::setup`], laws written elsewhere: in Python, say), with its metric windows and,
+/// if `trace`, a trace.
+pub fn run_with(
+    scenario: &Scenario,
+    kinematic: &mut dyn KinematicController,
+    dynamic: &mut dyn DynamicController,
+    trace: bool,
+) -> Outcome {
+    observe(scenario, trace, |o| scenario.run_with(kinematic, dynamic, o))
+}
+
+/// Feeds `go`'s run to the scenario's metrics and, if `trace`, a trace.
+fn observe(
+    scenario: &Scenario,
+    trace: bool,
+    go: impl FnOnce(&mut dyn Observer) -> Result<RunInfo, RunError>,
+) -> Outcome {
     let mut metrics = Metrics::new(&scenario.windows);
     let (trace, result) = if trace {
         let mut t = Trace::new();
-        let r = scenario.run(&mut (&mut t, &mut metrics));
+        let r = go(&mut (&mut t, &mut metrics));
         (Some(t), r)
     } else {
-        (None, scenario.run(&mut metrics))
+        (None, go(&mut metrics))
     };
     Outcome {
         trace,
@@ -127,6 +151,13 @@ pub fn write(
             .map_err(StudyError::io(f.path().to_path_buf()))?;
         f.finish()?;
     }
+    let report = report(scenario, outcome)?;
+    let json = serde_json::to_string_pretty(&report).expect("a report is plain data");
+    dir.write(&name("metrics.json"), (json + "\n").as_bytes())
+}
+
+/// What `metrics.json` says about `outcome`; refused when the run never started.
+pub fn report<'a>(scenario: &'a Scenario, outcome: &Outcome) -> Result<Report<'a>, StudyError> {
     let status = outcome.status().map_err(|e| StudyError::Run {
         what: scenario.name.clone(),
         error: e.clone(),
@@ -140,14 +171,12 @@ pub fn write(
             MAX_FALLBACK_FRACTION * 100.0
         )),
     };
-    let report = Report {
+    Ok(Report {
         scenario: &scenario.name,
         status: status.name(),
         error,
         fallbacks: outcome.fallbacks(),
         samples: outcome.samples(),
         windows: outcome.metrics.results(),
-    };
-    let json = serde_json::to_string_pretty(&report).expect("a report is plain data");
-    dir.write(&name("metrics.json"), (json + "\n").as_bytes())
+    })
 }

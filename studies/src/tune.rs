@@ -662,7 +662,8 @@ impl Report {
         s
     }
 
-    fn json(&self, problem: &Problem, outcome: &Outcome) -> String {
+    /// `report.json`: the search, and the initial and tuned candidates on both sets of draws.
+    pub fn json(&self, problem: &Problem, outcome: &Outcome) -> String {
         let scores = |sc: &Scores| ScoresJson {
             feasible: sc.feasible(),
             objective: Num(sc.objective),

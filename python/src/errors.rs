@@ -1,0 +1,96 @@
+//! The Python exceptions of Rust errors: a refused scenario or setting is `wmr.ConfigError`
+//! (a `ValueError`) whose `.field` names the field, a file that cannot be read an `OSError`,
+//! anything else a `RuntimeError`; the message is the Rust error's, which says the fix.
+
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use wmr_core::{RunError, ScenarioError};
+use wmr_studies::StudyError;
+
+pyo3::create_exception!(
+    wmr,
+    ConfigError,
+    PyValueError,
+    "A scenario or a setting that wmr refuses. `field` is the path of the field in the \
+     scenario (`dynamic.rho[1]`, `sim.t_end`), or None when the error is not about one field \
+     (a flag, a malformed file without a recognisable key); the message names it and the fix."
+);
+
+/// A `ConfigError` with `message` and `.field` set to `field`.
+pub fn config_error(field: Option<String>, message: String) -> PyErr {
+    Python::attach(|py| {
+        let e = ConfigError::new_err(message);
+        let field = field.filter(|f| !f.is_empty());
+        match e.value(py).setattr("field", field) {
+            Ok(()) => e,
+            Err(other) => other,
+        }
+    })
+}
+
+/// The `ConfigError` of a refused value.
+pub fn config(e: &wmr_core::ConfigError) -> PyErr {
+    config_error(Some(e.field()), e.to_string())
+}
+
+/// The exception of a scenario that does not load; `text` is the TOML it was parsed from,
+/// which places a parse error at its field.
+pub fn scenario(e: &ScenarioError, text: Option<&str>) -> PyErr {
+    match e {
+        ScenarioError::Io { .. } => PyOSError::new_err(e.to_string()),
+        ScenarioError::Parse { source, .. } => {
+            let field = text
+                .zip(source.span())
+                .and_then(|(t, s)| field_at(t, s.start));
+            config_error(field, e.to_string())
+        }
+        ScenarioError::Invalid { error, .. } => config_error(Some(error.field()), e.to_string()),
+        ScenarioError::TooLarge { .. } => config_error(None, e.to_string()),
+    }
+}
+
+/// The exception of a study that could not run.
+pub fn study(e: &StudyError) -> PyErr {
+    match e {
+        StudyError::Scenario(s) => scenario(s, None),
+        StudyError::Config(c) => config(c),
+        StudyError::Run {
+            error: RunError::Config(c),
+            ..
+        } => config(c),
+        StudyError::UnknownScenario { .. } => config_error(None, e.to_string()),
+        StudyError::Io { .. } => PyOSError::new_err(e.to_string()),
+        _ => PyRuntimeError::new_err(e.to_string()),
+    }
+}
+
+/// The dotted path of the key whose line holds byte `offset` of the TOML `text`: the last
+/// table header above it (`[dynamic]`, or `[[disturbances]]` counted as `disturbances[i]`)
+/// joined with the line's key. None when the line holds no `key =`.
+pub fn field_at(text: &str, offset: usize) -> Option<String> {
+    let offset = offset.min(text.len());
+    let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let line = text[start..].lines().next().unwrap_or("");
+    let key = line.split_once('=').map(|(k, _)| k.trim())?;
+    if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
+        return None;
+    }
+    let mut header = String::new();
+    let mut counts = std::collections::HashMap::<String, usize>::new();
+    for l in text[..start].lines().map(str::trim) {
+        if let Some(name) = l.strip_prefix("[[").and_then(|r| r.split_once("]]")) {
+            let name = name.0.trim().to_string();
+            let i = counts.entry(name.clone()).or_insert(0);
+            header = format!("{name}[{i}]");
+            *i += 1;
+        } else if let Some(name) = l.strip_prefix('[').and_then(|r| r.split_once(']')) {
+            header = name.0.trim().to_string();
+        }
+    }
+    let key = key.trim_matches('"');
+    Some(if header.is_empty() {
+        key.to_string()
+    } else {
+        format!("{header}.{key}")
+    })
+}

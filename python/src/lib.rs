@@ -1,0 +1,26 @@
+//! `wmr._native`: the Rust side of the `wmr` Python package. Scenarios, runs, Monte Carlo
+//! studies and tuning call the `wmr` crates directly, with the GIL released while Rust runs;
+//! laws written in Python run inside the same simulator through the controller adapters of
+//! [`laws`]. The package's Python layer (`python/wmr/__init__.py`) turns the raw results
+//! (numpy columns, the JSON and CSV text of the result files) into its documented classes.
+
+mod errors;
+mod laws;
+mod scenario;
+mod studies;
+
+use pyo3::prelude::*;
+
+/// The extension module.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("ConfigError", m.py().get_type::<errors::ConfigError>())?;
+    m.add_class::<scenario::PyScenario>()?;
+    m.add_class::<laws::PySetup>()?;
+    m.add_function(wrap_pyfunction!(studies::run, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::montecarlo, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::tune, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::plugins, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::builtins, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,212 @@
+//! The studies, called with the GIL released: one run (Rust laws or Python ones), a Monte
+//! Carlo study, a tuning; and the catalog of plug-ins and built-in scenarios. Results come
+//! back as the CLI writes them (numpy columns of the trace, the text of `metrics.json`,
+//! `runs.csv`, `summary.json`, `report.json`, `history.csv`), so they equal its files.
+
+use crate::errors;
+use crate::laws::{self, PyDynamic, PyKinematic};
+use crate::scenario::{to_python, PyScenario};
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use toml::Value;
+use wmr_core::catalog;
+use wmr_core::{DynamicController, KinematicController};
+use wmr_studies::montecarlo::{self as mc, Flags};
+use wmr_studies::tune::{write_history, Problem, Report, Tuner};
+use wmr_studies::{builtin, output, StudyError};
+
+/// One run's trace columns (names and values) and `metrics.json`.
+pub type RunResult<'py> = (Vec<String>, Vec<Bound<'py, PyArray1<f64>>>, String);
+
+/// Runs `scenario`, with the Python laws `kinematic` / `dynamic` in place of its own when
+/// given; returns the trace columns and the text of `metrics.json`.
+#[pyfunction]
+#[pyo3(signature = (scenario, kinematic=None, dynamic=None))]
+pub fn run<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    kinematic: Option<Bound<'py, PyAny>>,
+    dynamic: Option<Bound<'py, PyAny>>,
+) -> PyResult<RunResult<'py>> {
+    let s = scenario.load()?;
+    let setup = s.setup();
+    let mut py_kin = match &kinematic {
+        Some(k) => {
+            laws::check(k, "command", "kinematic")?;
+            laws::build(py, k, &setup)?;
+            Some(PyKinematic::new(k.clone().unbind()))
+        }
+        None => None,
+    };
+    let mut py_dyn = match &dynamic {
+        Some(d) => {
+            laws::check(d, "control", "dynamic")?;
+            laws::build(py, d, &setup)?;
+            Some(PyDynamic::new(d.clone().unbind()))
+        }
+        None => None,
+    };
+    let (outcome, columns) = py
+        .detach(|| {
+            let outcome = match s.controllers() {
+                Ok(mut own) => {
+                    let k: &mut dyn KinematicController = match &mut py_kin {
+                        Some(k) => k,
+                        None => &mut *own.kinematic,
+                    };
+                    let d: &mut dyn DynamicController = match &mut py_dyn {
+                        Some(d) => d,
+                        None => &mut *own.dynamic,
+                    };
+                    output::run_with(&s, k, d, true)
+                }
+                Err(e) => return Err(e),
+            };
+            let columns: Vec<(String, Vec<f64>)> = outcome
+                .trace
+                .as_ref()
+                .map(|t| {
+                    t.columns()
+                        .iter()
+                        .map(|c| (c.clone(), t.column(c).unwrap_or_default()))
+                        .collect()
+                })
+                .unwrap_or_default();
+            Ok((outcome, columns))
+        })
+        .map_err(|e: wmr_core::ConfigError| errors::config(&e))?;
+    let failure = [
+        py_kin.and_then(|k| k.failure),
+        py_dyn.and_then(|d| d.failure),
+    ]
+    .into_iter()
+    .flatten()
+    .min_by(|a, b| a.t.total_cmp(&b.t));
+    if let Some(f) = failure {
+        return Err(f.into_err(py));
+    }
+    let report = output::report(&s, &outcome).map_err(|e| errors::study(&e))?;
+    let json = serde_json::to_string_pretty(&report).expect("a report is plain data") + "\n";
+    let (names, arrays) = columns
+        .into_iter()
+        .map(|(n, v)| (n, PyArray1::from_vec(py, v)))
+        .unzip();
+    Ok((names, arrays, json))
+}
+
+/// Runs a Monte Carlo study of `scenario` (its `[montecarlo]` table with `runs` and `seed`
+/// overridden when given) on `threads` worker threads; returns the text of `runs.csv` and of
+/// `summary.json`.
+#[pyfunction]
+#[pyo3(signature = (scenario, runs=None, seed=None, threads=None))]
+pub fn montecarlo(
+    py: Python<'_>,
+    scenario: &PyScenario,
+    runs: Option<u64>,
+    seed: Option<u64>,
+    threads: Option<usize>,
+) -> PyResult<(String, String)> {
+    let s = scenario.load()?;
+    py.detach(|| {
+        let flags = Flags {
+            runs,
+            seed,
+            ..Flags::default()
+        };
+        let spec = mc::spec_with(&s, &flags)?;
+        let study = mc::run(&s, &spec, threads, false)?;
+        Ok(study_files(&study))
+    })
+    .map_err(|e: StudyError| errors::study(&e))
+}
+
+/// The text of `runs.csv` and `summary.json` of a study.
+pub fn study_files(study: &mc::Study) -> (String, String) {
+    let mut csv = Vec::new();
+    study
+        .write_csv(&mut csv)
+        .expect("writing CSV into memory cannot fail");
+    let summary = serde_json::to_string_pretty(&study.summary())
+        .expect("a summary is plain numbers and strings")
+        + "\n";
+    (
+        String::from_utf8(csv).expect("the CSV writer writes UTF-8"),
+        summary,
+    )
+}
+
+/// Tunes `scenario`'s `[tune]` problem (with `budget` and `seed` overridden when given);
+/// returns the tuned scenario and the text of `report.json` and `history.csv`.
+#[pyfunction]
+#[pyo3(signature = (scenario, budget=None, seed=None, threads=None))]
+pub fn tune(
+    py: Python<'_>,
+    scenario: &PyScenario,
+    budget: Option<u64>,
+    seed: Option<u64>,
+    threads: Option<usize>,
+) -> PyResult<(PyScenario, String, String)> {
+    let mut s = scenario.load()?;
+    py.detach(|| {
+        mc::check_threads(threads)?;
+        if let Some(t) = s.tune.as_mut() {
+            t.budget = budget.unwrap_or(t.budget);
+            t.seed = seed.unwrap_or(t.seed);
+        }
+        let problem = Problem::new(&s)?;
+        let outcome = Tuner::new(&problem).threads(threads).run()?;
+        let report = Report::new(&problem, &outcome, threads)?;
+        let tuned = problem
+            .scenario_at(&outcome.best().parameters)
+            .map_err(|e| e.within("tune"))?;
+        let mut history = Vec::new();
+        write_history(&problem, &outcome, &mut history).expect("writing CSV into memory");
+        Ok((
+            PyScenario::of(&tuned),
+            report.json(&problem, &outcome),
+            String::from_utf8(history).expect("the CSV writer writes UTF-8"),
+        ))
+    })
+    .map_err(|e: StudyError| errors::study(&e))
+}
+
+/// Every registered plug-in, as `wmr list` shows them: section, kind, `type` tag, summary,
+/// default parameters and named examples.
+#[pyfunction]
+pub fn plugins(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
+    catalog::plugins()
+        .into_iter()
+        .map(|p| {
+            let d = PyDict::new(py);
+            d.set_item("section", p.kind.section())?;
+            d.set_item("kind", format!("{:?}", p.kind))?;
+            d.set_item("type", p.tag())?;
+            d.set_item("summary", p.summary)?;
+            let examples = (p.examples)();
+            let mut defaults = examples
+                .first()
+                .map(|e| e.table.clone())
+                .unwrap_or_default();
+            defaults.remove("type");
+            d.set_item("parameters", to_python(py, &Value::Table(defaults))?)?;
+            let named = PyDict::new(py);
+            for e in examples {
+                named.set_item(e.name, to_python(py, &Value::Table(e.table))?)?;
+            }
+            d.set_item("examples", named)?;
+            Ok(d)
+        })
+        .collect()
+}
+
+/// The built-in scenarios' names and descriptions, in `wmr list` order.
+#[pyfunction]
+pub fn builtins(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    for n in builtin::NAMES {
+        let s = builtin::builtin(n).expect("every listed built-in exists");
+        d.set_item(n, s.description)?;
+    }
+    Ok(d)
+}

@@ -1,0 +1,90 @@
+"""Type stubs of ``wmr._native``, the Rust extension of the ``wmr`` package. The public API is
+``wmr`` (``wmr/__init__.py``), which wraps these raw functions."""
+
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+class ConfigError(ValueError):
+    """A scenario or a setting that wmr refuses; the message names the field and the fix."""
+
+    field: str | None
+    """The path of the field in the scenario (``dynamic.rho[1]``), or None."""
+
+class Scenario:
+    """A closed-loop experiment, held as its TOML value tree: item access reads and edits any
+    field by its TOML path (``s["dynamic.rho"] = [60.0, 60.0]``); edits are checked when the
+    scenario is run or validated."""
+
+    @staticmethod
+    def builtin(name: str) -> Scenario:
+        """A built-in scenario by name (``wmr.builtins()`` lists them)."""
+    @staticmethod
+    def from_file(path: str | Any) -> Scenario:
+        """Reads, parses and validates a TOML scenario file."""
+    @staticmethod
+    def from_toml(text: str) -> Scenario:
+        """Parses and validates a scenario from TOML text."""
+    def to_toml(self) -> str:
+        """The scenario as TOML, which ``from_toml`` reads back to the same scenario."""
+    def validate(self) -> None:
+        """Loads and validates the scenario as a run would; raises ``ConfigError``."""
+    @property
+    def name(self) -> str:
+        """The scenario's name."""
+    def __getitem__(self, path: str) -> Any:
+        """The value at a TOML path, as floats, ints, strings, bools, lists and dicts."""
+    def __setitem__(self, path: str, value: Any) -> None:
+        """Sets the value at a TOML path (a new key may be added to an existing table)."""
+    def copy(self) -> Scenario:
+        """A copy, whose edits do not change this scenario."""
+    def __copy__(self) -> Scenario: ...
+    def __deepcopy__(self, memo: Any) -> Scenario: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __reduce__(self) -> tuple[Any, tuple[str]]: ...
+    @staticmethod
+    def _from_tree(text: str) -> Scenario: ...
+
+class Setup:
+    """What a law written in Python is built for, as ``build(self, setup)`` sees it."""
+
+    @property
+    def control_period(self) -> float:
+        """The control period h (s)."""
+    @property
+    def input(self) -> str:
+        """``"torque"`` (wheel torques, N m) or ``"velocity"``."""
+    @property
+    def e0(self) -> npt.NDArray[np.float64] | None:
+        """``E0`` of the nominal model ``nu' = E0 tau`` (2x2), or None."""
+    @property
+    def e0_inv(self) -> npt.NDArray[np.float64] | None:
+        """``E0^-1`` (2x2), or None."""
+
+def run(
+    scenario: Scenario, kinematic: Any = None, dynamic: Any = None
+) -> tuple[list[str], list[npt.NDArray[np.float64]], str]:
+    """The trace columns (names, arrays) and the text of ``metrics.json``."""
+
+def montecarlo(
+    scenario: Scenario,
+    runs: int | None = None,
+    seed: int | None = None,
+    threads: int | None = None,
+) -> tuple[str, str]:
+    """The text of ``runs.csv`` and ``summary.json``."""
+
+def tune(
+    scenario: Scenario,
+    budget: int | None = None,
+    seed: int | None = None,
+    threads: int | None = None,
+) -> tuple[Scenario, str, str]:
+    """The tuned scenario, the text of ``report.json`` and of ``history.csv``."""
+
+def plugins() -> list[dict[str, Any]]:
+    """Every registered plug-in as a dict."""
+
+def builtins() -> dict[str, str]:
+    """Built-in scenario names and descriptions."""
