@@ -13,7 +13,7 @@ use toml::Value;
 use wmr_core::catalog;
 use wmr_core::{DynamicController, KinematicController};
 use wmr_studies::montecarlo::{self as mc, Flags};
-use wmr_studies::tune::{write_history, Problem, Report, Tuner};
+use wmr_studies::tune::{write_history, Outcome, Problem, Report, Tuner};
 use wmr_studies::{builtin, output, StudyError};
 
 /// One run's trace columns (names and values) and `metrics.json`.
@@ -147,28 +147,42 @@ pub fn tune(
     seed: Option<u64>,
     threads: Option<usize>,
 ) -> PyResult<(PyScenario, String, String)> {
-    let mut s = scenario.load()?;
+    let problem = problem(scenario, budget, seed)?;
     py.detach(|| {
         mc::check_threads(threads)?;
-        if let Some(t) = s.tune.as_mut() {
-            t.budget = budget.unwrap_or(t.budget);
-            t.seed = seed.unwrap_or(t.seed);
-        }
-        let problem = Problem::new(&s)?;
         let outcome = Tuner::new(&problem).threads(threads).run()?;
         let report = Report::new(&problem, &outcome, threads)?;
-        let tuned = problem
-            .scenario_at(&outcome.best().parameters)
-            .map_err(|e| e.within("tune"))?;
-        let mut history = Vec::new();
-        write_history(&problem, &outcome, &mut history).expect("writing CSV into memory");
-        Ok((
-            PyScenario::of(&tuned),
-            report.json(&problem, &outcome),
-            String::from_utf8(history).expect("the CSV writer writes UTF-8"),
-        ))
+        tuning_files(&problem, &outcome, &report)
     })
     .map_err(|e: StudyError| errors::study(&e))
+}
+
+/// The `[tune]` problem of `scenario` with `budget` and `seed` overridden when given.
+pub fn problem(scenario: &PyScenario, budget: Option<u64>, seed: Option<u64>) -> PyResult<Problem> {
+    let mut s = scenario.load()?;
+    if let Some(t) = s.tune.as_mut() {
+        t.budget = budget.unwrap_or(t.budget);
+        t.seed = seed.unwrap_or(t.seed);
+    }
+    Problem::new(&s).map_err(|e| errors::study(&e))
+}
+
+/// The tuned scenario and the text of `report.json` and `history.csv` of a search.
+pub fn tuning_files(
+    problem: &Problem,
+    outcome: &Outcome,
+    report: &Report,
+) -> Result<(PyScenario, String, String), StudyError> {
+    let tuned = problem
+        .scenario_at(&outcome.best().parameters)
+        .map_err(|e| e.within("tune"))?;
+    let mut history = Vec::new();
+    write_history(problem, outcome, &mut history).expect("writing CSV into memory cannot fail");
+    Ok((
+        PyScenario::of(&tuned),
+        report.json(problem, outcome),
+        String::from_utf8(history).expect("the CSV writer writes UTF-8"),
+    ))
 }
 
 /// Every registered plug-in, as `wmr list` shows them: section, kind, `type` tag, summary,

@@ -88,3 +88,39 @@ def plugins() -> list[dict[str, Any]]:
 
 def builtins() -> dict[str, str]:
     """Built-in scenario names and descriptions."""
+
+def montecarlo_runs(scenario: Scenario, runs: int | None = None, seed: int | None = None) -> int:
+    """The number of runs of the study (validated as ``montecarlo`` validates it)."""
+
+def montecarlo_part(
+    scenario: Scenario,
+    runs: int | None,
+    seed: int | None,
+    start: int,
+    stop: int,
+    threads: int | None = None,
+) -> str:
+    """Runs ``start..stop`` of the study; the part, encoded losslessly."""
+
+def montecarlo_merge(parts: list[str]) -> tuple[str, str]:
+    """The whole study of its encoded parts: the text of ``runs.csv`` and ``summary.json``."""
+
+def tune_scores(
+    scenario: Scenario,
+    budget: int | None,
+    seed: int | None,
+    candidates: list[list[float]],
+    threads: int | None = None,
+) -> list[str]:
+    """Each candidate's scores on the training draws, encoded."""
+
+class TuneSearch:
+    """A tuning search driven from Python (ask, score anywhere, tell)."""
+
+    def __init__(self, scenario: Scenario, budget: int | None = None, seed: int | None = None) -> None: ...
+    def ask(self) -> list[list[float]] | None:
+        """The candidates to score next, or None when the search is over."""
+    def tell(self, scores: list[str]) -> None:
+        """The encoded scores of the last ``ask``'s candidates, in their order."""
+    def result(self, threads: int | None = None) -> tuple[Scenario, str, str]:
+        """The tuned scenario, the text of ``report.json`` and of ``history.csv``."""
