@@ -13,7 +13,11 @@ use wmr_studies::tune::{Problem, Report, Scores, Search};
 use wmr_studies::StudyError;
 
 /// The spec of a study of `scenario` with `runs` and `seed` overridden, as `wmr.montecarlo`.
-fn spec(s: &Scenario, runs: Option<u64>, seed: Option<u64>) -> Result<wmr_core::MonteCarlo, StudyError> {
+fn spec(
+    s: &Scenario,
+    runs: Option<u64>,
+    seed: Option<u64>,
+) -> Result<wmr_core::MonteCarlo, StudyError> {
     mc::spec_with(
         s,
         &Flags {
@@ -28,7 +32,11 @@ fn spec(s: &Scenario, runs: Option<u64>, seed: Option<u64>) -> Result<wmr_core::
 /// (naming the field) as `wmr.montecarlo` refuses it.
 #[pyfunction]
 #[pyo3(signature = (scenario, runs=None, seed=None))]
-pub fn montecarlo_runs(scenario: &PyScenario, runs: Option<u64>, seed: Option<u64>) -> PyResult<u64> {
+pub fn montecarlo_runs(
+    scenario: &PyScenario,
+    runs: Option<u64>,
+    seed: Option<u64>,
+) -> PyResult<u64> {
     let s = scenario.load()?;
     spec(&s, runs, seed)
         .map(|m| m.runs)
@@ -137,7 +145,11 @@ impl TuneSearch {
     /// The tuned scenario and the text of `report.json` and `history.csv`, as `wmr.tune`
     /// gives them (the validation draws run here, on `threads` threads). Ends the search.
     #[pyo3(signature = (threads=None))]
-    fn result(&mut self, py: Python<'_>, threads: Option<usize>) -> PyResult<(PyScenario, String, String)> {
+    fn result(
+        &mut self,
+        py: Python<'_>,
+        threads: Option<usize>,
+    ) -> PyResult<(PyScenario, String, String)> {
         if self.search.as_ref().is_some_and(|s| s.history().is_empty()) {
             return Err(pyo3::exceptions::PyRuntimeError::new_err(
                 "no result yet: tell the scores of the scenario's own values (the first ask) first",

@@ -4,6 +4,7 @@
 
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use std::collections::HashMap;
 use wmr_core::{RunError, ScenarioError};
 use wmr_studies::StudyError;
 
@@ -66,18 +67,17 @@ pub fn study(e: &StudyError) -> PyErr {
 
 /// The dotted path of the key whose line holds byte `offset` of the TOML `text`: the last
 /// table header above it (`[dynamic]`, or `[[disturbances]]` counted as `disturbances[i]`)
-/// joined with the line's key. None when the line holds no `key =`.
+/// joined with the line's key, or the table itself when the line is its header. None when
+/// the line holds neither.
 pub fn field_at(text: &str, offset: usize) -> Option<String> {
     let offset = offset.min(text.len());
     let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
-    let line = text[start..].lines().next().unwrap_or("");
-    let key = line.split_once('=').map(|(k, _)| k.trim())?;
-    if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
-        return None;
-    }
-    let mut header = String::new();
-    let mut counts = std::collections::HashMap::<String, usize>::new();
-    for l in text[..start].lines().map(str::trim) {
+    let end = text[start..]
+        .find('\n')
+        .map_or(text.len(), |i| start + i + 1);
+    let line = text[start..end].trim();
+    let (mut header, mut counts) = (String::new(), HashMap::<String, usize>::new());
+    for l in text[..end].lines().map(str::trim) {
         if let Some(name) = l.strip_prefix("[[").and_then(|r| r.split_once("]]")) {
             let name = name.0.trim().to_string();
             let i = counts.entry(name.clone()).or_insert(0);
@@ -87,7 +87,15 @@ pub fn field_at(text: &str, offset: usize) -> Option<String> {
             header = name.0.trim().to_string();
         }
     }
-    let key = key.trim_matches('"');
+    if line.starts_with('[') {
+        return Some(header).filter(|h| !h.is_empty());
+    }
+    let key = line
+        .split_once('=')
+        .map(|(k, _)| k.trim().trim_matches('"'))?;
+    if key.is_empty() || key.starts_with('#') {
+        return None;
+    }
     Some(if header.is_empty() {
         key.to_string()
     } else {

@@ -4,6 +4,7 @@
 //! [`laws`]. The package's Python layer (`python/wmr/__init__.py`) turns the raw results
 //! (numpy columns, the JSON and CSV text of the result files) into its documented classes.
 
+mod distributed;
 mod errors;
 mod laws;
 mod scenario;
@@ -22,5 +23,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(studies::tune, m)?)?;
     m.add_function(wrap_pyfunction!(studies::plugins, m)?)?;
     m.add_function(wrap_pyfunction!(studies::builtins, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::montecarlo_runs, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::montecarlo_part, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::montecarlo_merge, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::tune_scores, m)?)?;
+    m.add_class::<distributed::TuneSearch>()?;
     Ok(())
 }

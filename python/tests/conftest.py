@@ -33,8 +33,10 @@ def cli(wmr_bin, tmp_path):
 
     def go(*args: str) -> pathlib.Path:
         out = tmp_path / "out"
-        subprocess.run([str(wmr_bin), *args, "--out", str(out)], check=False, capture_output=True)
-        assert out.is_dir(), f"wmr {' '.join(args)} wrote nothing"
+        done = subprocess.run(
+            [str(wmr_bin), *args, "--out", str(out)], capture_output=True, text=True
+        )
+        assert out.is_dir(), f"wmr {' '.join(args)} wrote nothing: {done.stderr}"
         return out
 
     return go

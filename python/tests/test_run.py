@@ -33,7 +33,7 @@ def test_metrics_equal_the_cli_metrics_json(cli):
 
 def test_an_edited_scenario_runs_as_the_cli_runs_its_toml_file(cli, tmp_path):
     s = wmr.Scenario.builtin("paper-asmdc")
-    s["dynamic.rho"] = 80.0
+    s["dynamic.rho"] = [80.0, 80.0]
     s["sim.t_end"] = 5.0
     s["windows"] = []
     path = tmp_path / "edited.toml"

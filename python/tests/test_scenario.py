@@ -2,6 +2,7 @@
 the field, pickling; `wmr.plugins()` and `wmr.builtins()` against `wmr list`."""
 
 import pickle
+import re
 import subprocess
 
 import pytest
@@ -29,12 +30,13 @@ def test_from_file_reads_a_scenario(tmp_path):
 
 def test_item_access_reads_and_edits_by_tune_paths():
     s = wmr.Scenario.builtin("paper-asmdc")
-    assert s["dynamic.rho"] == 50.0
+    assert s["dynamic.rho"] == [50.0, 50.0]
     assert s["kinematic"]["k2"] == 25.0
     assert s["disturbances[0].level"] == "acceleration"
     s["dynamic.rho"] = [60.0, 60.0]
     assert s["dynamic.rho"] == [60.0, 60.0]
-    s["dynamic.rho"] = 70.0
+    s["dynamic.rho[1]"] = 70.0
+    assert s["dynamic.rho"] == [60.0, 70.0]
     s["kinematic.k1"] = 12.0
     s.validate()
     assert "k1 = 12.0" in s.to_toml()
@@ -53,10 +55,10 @@ def test_item_access_to_a_missing_field_names_what_is_there():
 
 def test_a_refused_edit_raises_config_error_naming_the_field_on_run():
     s = wmr.Scenario.builtin("paper-asmdc")
-    s["dynamic.eps"] = -1.0
+    s["dynamic.eps"] = [0.05, -1.0]
     with pytest.raises(wmr.ConfigError) as info:
         wmr.run(s)
-    assert info.value.field == "dynamic.eps"
+    assert info.value.field == "dynamic.eps[1]"
     assert isinstance(info.value, ValueError)
 
 
@@ -66,6 +68,14 @@ def test_a_wrong_type_raises_config_error_naming_the_field():
     with pytest.raises(wmr.ConfigError) as info:
         s.validate()
     assert info.value.field == "sim.t_end"
+
+
+def test_a_scalar_for_an_array_names_the_law_table():
+    s = wmr.Scenario.builtin("paper-asmdc")
+    s["dynamic.rho"] = 80.0  # ASMDC's rho has one value per channel
+    with pytest.raises(wmr.ConfigError, match="an array of length 2") as info:
+        s.validate()
+    assert info.value.field == "dynamic"
 
 
 def test_from_toml_refusals_name_the_field():
@@ -96,7 +106,7 @@ def test_plugins_and_builtins_are_what_wmr_list_shows(wmr_bin):
         [str(wmr_bin), "list"], capture_output=True, text=True, check=True
     ).stdout
     plugins = wmr.plugins()
-    assert len(plugins) == listed.count('  type = "')
+    assert len(plugins) == len(re.findall('^  type = "', listed, re.MULTILINE))
     for p in plugins:
         assert f'type = "{p["type"]}": {p["summary"]}' in listed
         assert p["section"] in ("plant", "reference", "kinematic", "dynamic", "disturbances")

@@ -105,7 +105,9 @@ pub fn run_with(
     dynamic: &mut dyn DynamicController,
     trace: bool,
 ) -> Outcome {
-    observe(scenario, trace, |o| scenario.run_with(kinematic, dynamic, o))
+    observe(scenario, trace, |o| {
+        scenario.run_with(kinematic, dynamic, o)
+    })
 }
 
 /// Feeds `go`'s run to the scenario's metrics and, if `trace`, a trace.
