@@ -96,7 +96,7 @@ impl Failure {
 }
 
 /// Calls `law.build(setup)` if the law has a `build` method.
-pub fn build(py: Python<'_>, law: &Bound<'_, PyAny>, setup: &Setup) -> PyResult<()> {
+fn build(py: Python<'_>, law: &Bound<'_, PyAny>, setup: &Setup) -> PyResult<()> {
     if law.hasattr(intern!(py, "build"))? {
         law.call_method1(intern!(py, "build"), (PySetup::of(setup),))?;
     }
@@ -104,7 +104,7 @@ pub fn build(py: Python<'_>, law: &Bound<'_, PyAny>, setup: &Setup) -> PyResult<
 }
 
 /// Checks that `law` has the step method `method`, naming the keyword it was passed as.
-pub fn check(law: &Bound<'_, PyAny>, method: &str, keyword: &str) -> PyResult<()> {
+fn check(law: &Bound<'_, PyAny>, method: &str, keyword: &str) -> PyResult<()> {
     if law.getattr(method).is_ok_and(|m| m.is_callable()) {
         return Ok(());
     }
@@ -136,83 +136,87 @@ fn pair(v: Vec2) -> (f64, f64) {
     (v[0], v[1])
 }
 
-/// A dynamic law written in Python: `control(self, t, nu, nu_c, nu_c_dot) -> (u_r, u_l)`.
-pub struct PyDynamic {
+/// A law written in Python and the first exception it raised.
+pub struct PyLaw {
     law: Py<PyAny>,
+    /// `"dynamic law's control()"`, say: where the exception was raised.
+    place: &'static str,
     pub failure: Option<Failure>,
 }
 
-impl PyDynamic {
-    pub fn new(law: Py<PyAny>) -> Self {
-        Self { law, failure: None }
+impl PyLaw {
+    /// Checks that `law` has its step method `method` (named by `keyword=` in the error),
+    /// calls its `build(setup)` if it has one, and adapts it; `None` without a law.
+    pub fn prepare(
+        py: Python<'_>,
+        law: Option<&Bound<'_, PyAny>>,
+        (keyword, method): (&str, &'static str),
+        place: &'static str,
+        setup: &Setup,
+    ) -> PyResult<Option<Self>> {
+        let Some(law) = law else { return Ok(None) };
+        check(law, method, keyword)?;
+        build(py, law, setup)?;
+        Ok(Some(Self {
+            law: law.clone().unbind(),
+            place,
+            failure: None,
+        }))
+    }
+
+    /// `step` on the law at the step of time `t`, attached to the interpreter; `None` once
+    /// the law has raised (the exception kept with `t`).
+    fn call<T>(
+        &mut self,
+        t: f64,
+        step: impl FnOnce(Python<'_>, &Bound<'_, PyAny>) -> PyResult<T>,
+    ) -> Option<T> {
+        if self.failure.is_some() {
+            return None;
+        }
+        match Python::attach(|py| step(py, self.law.bind(py))) {
+            Ok(v) => Some(v),
+            Err(error) => {
+                self.failure = Some(Failure {
+                    error,
+                    place: self.place,
+                    t,
+                });
+                None
+            }
+        }
     }
 }
 
+/// A dynamic law written in Python: `control(self, t, nu, nu_c, nu_c_dot) -> (u_r, u_l)`.
+pub struct PyDynamic(pub PyLaw);
+
 impl DynamicController for PyDynamic {
     fn control(&mut self, x: &DynamicInput) -> DynamicOutput {
-        let nan = DynamicOutput {
-            u: Vec2::repeat(f64::NAN),
-            channels: Channels::NONE,
-        };
-        if self.failure.is_some() {
-            return nan;
-        }
-        let r = Python::attach(|py| {
+        let u = self.0.call(x.t, |py, law| {
             let args = (
                 x.t,
                 pair(x.nu),
                 pair(x.command.nu_c),
                 pair(x.command.nu_c_dot),
             );
-            let out = self
-                .law
-                .bind(py)
-                .call_method1(intern!(py, "control"), args)?;
+            let out = law.call_method1(intern!(py, "control"), args)?;
             two(&out, "control()'s result")
         });
-        match r {
-            Ok(u) => DynamicOutput {
-                u,
-                channels: Channels::NONE,
-            },
-            Err(error) => {
-                self.failure = Some(Failure {
-                    error,
-                    place: "dynamic law's control()",
-                    t: x.t,
-                });
-                nan
-            }
+        DynamicOutput {
+            u: u.unwrap_or(Vec2::repeat(f64::NAN)),
+            channels: Channels::NONE,
         }
     }
 }
 
 /// A kinematic law written in Python:
 /// `command(self, t, pose, nu, ref, error) -> (nu_c, nu_c_dot)`.
-pub struct PyKinematic {
-    law: Py<PyAny>,
-    pub failure: Option<Failure>,
-}
-
-impl PyKinematic {
-    pub fn new(law: Py<PyAny>) -> Self {
-        Self { law, failure: None }
-    }
-}
+pub struct PyKinematic(pub PyLaw);
 
 impl KinematicController for PyKinematic {
     fn command(&mut self, x: &KinematicInput) -> KinematicOutput {
-        let nan = KinematicOutput {
-            command: VelocityCommand {
-                nu_c: Vec2::repeat(f64::NAN),
-                nu_c_dot: Vec2::repeat(f64::NAN),
-            },
-            channels: Channels::NONE,
-        };
-        if self.failure.is_some() {
-            return nan;
-        }
-        let r = Python::attach(|py| {
+        let command = self.0.call(x.t, |py, law| {
             let (p, r, e) = (x.pose, x.reference, x.error);
             let args = (
                 x.t,
@@ -221,10 +225,7 @@ impl KinematicController for PyKinematic {
                 ((r.pose.x, r.pose.y, r.pose.phi), pair(r.nu), pair(r.nu_dot)),
                 (e.e1, e.e2, e.e3),
             );
-            let out = self
-                .law
-                .bind(py)
-                .call_method1(intern!(py, "command"), args)?;
+            let out = law.call_method1(intern!(py, "command"), args)?;
             let what = "command()'s result";
             let parts = out.cast::<PyTuple>().ok().filter(|t| t.len() == 2);
             let parts = parts.ok_or_else(|| {
@@ -233,24 +234,17 @@ impl KinematicController for PyKinematic {
                     out.repr().map_or("?".into(), |r| r.to_string())
                 ))
             })?;
-            Ok::<_, PyErr>(VelocityCommand {
+            Ok(VelocityCommand {
                 nu_c: two(&parts.get_item(0)?, "command()'s nu_c")?,
                 nu_c_dot: two(&parts.get_item(1)?, "command()'s nu_c_dot")?,
             })
         });
-        match r {
-            Ok(command) => KinematicOutput {
-                command,
-                channels: Channels::NONE,
-            },
-            Err(error) => {
-                self.failure = Some(Failure {
-                    error,
-                    place: "kinematic law's command()",
-                    t: x.t,
-                });
-                nan
-            }
+        KinematicOutput {
+            command: command.unwrap_or(VelocityCommand {
+                nu_c: Vec2::repeat(f64::NAN),
+                nu_c_dot: Vec2::repeat(f64::NAN),
+            }),
+            channels: Channels::NONE,
         }
     }
 }

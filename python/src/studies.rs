@@ -4,7 +4,7 @@
 //! `runs.csv`, `summary.json`, `report.json`, `history.csv`), so they equal its files.
 
 use crate::errors;
-use crate::laws::{self, PyDynamic, PyKinematic};
+use crate::laws::{PyDynamic, PyKinematic, PyLaw};
 use crate::scenario::{to_python, PyScenario};
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -31,22 +31,22 @@ pub fn run<'py>(
 ) -> PyResult<RunResult<'py>> {
     let s = scenario.load()?;
     let setup = s.setup();
-    let mut py_kin = match &kinematic {
-        Some(k) => {
-            laws::check(k, "command", "kinematic")?;
-            laws::build(py, k, &setup)?;
-            Some(PyKinematic::new(k.clone().unbind()))
-        }
-        None => None,
-    };
-    let mut py_dyn = match &dynamic {
-        Some(d) => {
-            laws::check(d, "control", "dynamic")?;
-            laws::build(py, d, &setup)?;
-            Some(PyDynamic::new(d.clone().unbind()))
-        }
-        None => None,
-    };
+    let mut py_kin = PyLaw::prepare(
+        py,
+        kinematic.as_ref(),
+        ("kinematic", "command"),
+        "kinematic law's command()",
+        &setup,
+    )?
+    .map(PyKinematic);
+    let mut py_dyn = PyLaw::prepare(
+        py,
+        dynamic.as_ref(),
+        ("dynamic", "control"),
+        "dynamic law's control()",
+        &setup,
+    )?
+    .map(PyDynamic);
     let (outcome, columns) = py
         .detach(|| {
             let outcome = match s.controllers() {
@@ -77,8 +77,8 @@ pub fn run<'py>(
         })
         .map_err(|e: wmr_core::ConfigError| errors::config(&e))?;
     let failure = [
-        py_kin.and_then(|k| k.failure),
-        py_dyn.and_then(|d| d.failure),
+        py_kin.and_then(|k| k.0.failure),
+        py_dyn.and_then(|d| d.0.failure),
     ]
     .into_iter()
     .flatten()
