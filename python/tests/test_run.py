@@ -82,3 +82,12 @@ def test_the_gil_is_released_while_rust_runs():
     worker.join()
     assert spins > 100
     assert longest < 0.3 * alone, (longest, alone)
+
+
+def test_a_scenario_may_be_named_as_wmr_run_names_it(tmp_path):
+    by_name = wmr.run("paper-smdc")
+    path = tmp_path / "s.toml"
+    path.write_text(wmr.Scenario.builtin("paper-smdc").to_toml())
+    by_file = wmr.run(path)
+    assert by_name.metrics == by_file.metrics
+    assert by_name.metrics == wmr.run(wmr.Scenario.builtin("paper-smdc")).metrics

@@ -22,6 +22,7 @@ import csv
 import io
 import json
 import math
+import os
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -157,11 +158,25 @@ def _count(value: Any, name: str, low: int) -> int | None:
     return int(value)
 
 
-def run(scenario: Scenario, *, kinematic: Any = None, dynamic: Any = None) -> Run:
+def _scenario(scenario: Scenario | str | os.PathLike[str]) -> Scenario:
+    """A scenario, or one named like ``wmr run`` names it: a built-in name, else a file."""
+    if isinstance(scenario, Scenario):
+        return scenario
+    if isinstance(scenario, str) and scenario in builtins():
+        return Scenario.builtin(scenario)
+    if isinstance(scenario, (str, os.PathLike)):
+        return Scenario.from_file(scenario)
+    raise TypeError(f"a wmr.Scenario, a built-in name or a file path, not {scenario!r}")
+
+
+def run(
+    scenario: Scenario | str | os.PathLike[str], *, kinematic: Any = None, dynamic: Any = None
+) -> Run:
     """Runs a scenario and returns its trace and metrics.
 
     Args:
-        scenario: the experiment (``Scenario.builtin``, ``from_file``, ``from_toml``).
+        scenario: the experiment (``Scenario.builtin``, ``from_file``, ``from_toml``), or a
+            built-in name or a file path as ``wmr run`` takes them.
         kinematic: a kinematic law written in Python, in place of the scenario's: an object
             with ``command(self, t, pose, nu, ref, error)`` returning ``(nu_c, nu_c_dot)``, two
             pairs of floats: the velocity command ``(v_c, w_c)`` and its derivative. ``pose``
@@ -183,13 +198,13 @@ def run(scenario: Scenario, *, kinematic: Any = None, dynamic: Any = None) -> Ru
         Exception: whatever a Python law raised, re-raised with a note giving the time of the
             step (the run stops there).
     """
-    columns, arrays, metrics = _native.run(scenario, kinematic, dynamic)
+    columns, arrays, metrics = _native.run(_scenario(scenario), kinematic, dynamic)
     report = json.loads(metrics)
     return Run(report["status"], dict(zip(columns, arrays)), report)
 
 
 def montecarlo(
-    scenario: Scenario,
+    scenario: Scenario | str | os.PathLike[str],
     *,
     runs: int | None = None,
     seed: int | None = None,
@@ -199,18 +214,19 @@ def montecarlo(
     default one), like ``wmr montecarlo``.
 
     Args:
+        scenario: as ``run``.
         runs: number of runs (default: the table's). Run ``i`` depends only on ``(seed, i)``.
         seed: the seed of every draw (default: the table's).
         threads: worker threads (default: one per core); the result does not depend on it.
     """
     runs_csv, summary = _native.montecarlo(
-        scenario, _count(runs, "runs", 1), _count(seed, "seed", 0), _count(threads, "threads", 1)
+        _scenario(scenario), _count(runs, "runs", 1), _count(seed, "seed", 0), _count(threads, "threads", 1)
     )
     return MonteCarlo(_columns(runs_csv), json.loads(summary))
 
 
 def tune(
-    scenario: Scenario,
+    scenario: Scenario | str | os.PathLike[str],
     *,
     budget: int | None = None,
     seed: int | None = None,
@@ -220,12 +236,13 @@ def tune(
     ``wmr tune``.
 
     Args:
+        scenario: as ``run``; it needs a ``[tune]`` table.
         budget: objective evaluations, the scenario's own values first (default: the table's).
         seed: the seed of the training draws and of the optimizer (default: the table's).
         threads: worker threads (default: one per core); the result does not depend on it.
     """
     tuned, report, history = _native.tune(
-        scenario,
+        _scenario(scenario),
         _count(budget, "budget", 1),
         _count(seed, "seed", 0),
         _count(threads, "threads", 1),

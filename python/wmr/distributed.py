@@ -34,7 +34,7 @@ from __future__ import annotations
 import json
 from typing import Any
 
-from wmr import MonteCarlo, Tuning, _columns, _count, _native
+from wmr import MonteCarlo, Tuning, _columns, _count, _native, _scenario
 from wmr._native import Scenario
 
 __all__ = ["montecarlo", "tune"]
@@ -64,7 +64,7 @@ def _scores(
 
 
 def montecarlo(
-    scenario: Scenario,
+    scenario: Scenario | str,
     *,
     runs: int | None = None,
     seed: int | None = None,
@@ -81,7 +81,7 @@ def montecarlo(
         threads: threads per task (default 1: one task per Dask worker thread); None for one
             per core of the worker's machine.
     """
-    chunk = _count(chunk, "chunk", 1)
+    scenario, chunk = _scenario(scenario), _count(chunk, "chunk", 1)
     total = _native.montecarlo_runs(scenario, _count(runs, "runs", 1), _count(seed, "seed", 0))
     threads = _count(threads, "threads", 1)
     futures = [
@@ -93,7 +93,7 @@ def montecarlo(
 
 
 def tune(
-    scenario: Scenario,
+    scenario: Scenario | str,
     *,
     budget: int | None = None,
     seed: int | None = None,
@@ -109,6 +109,7 @@ def tune(
         threads: threads per task (default 1); the held-out validation draws of the report
             run on the client, on one thread per core.
     """
+    scenario = _scenario(scenario)
     budget, seed = _count(budget, "budget", 1), _count(seed, "seed", 0)
     threads = _count(threads, "threads", 1)
     search = _native.TuneSearch(scenario, budget, seed)
