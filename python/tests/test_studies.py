@@ -17,12 +17,12 @@ def assert_columns_equal_csv(columns, path):
         got = columns[name]
         assert len(got) == len(cells)
         for value, cell in zip(got.tolist(), cells):
-            if cell == "":
+            if isinstance(value, str):
+                assert value == cell, name
+            elif cell == "":
                 assert np.isnan(value), name
             elif cell in ("true", "false"):
                 assert value == (cell == "true"), name
-            elif isinstance(value, str):
-                assert value == cell, name
             else:
                 assert value == float(cell), name
 
@@ -64,6 +64,8 @@ def test_tune_equals_the_cli_tune_files(cli):
     assert t.report == json.loads((out / "report.json").read_text())
     assert_columns_equal_csv(t.history, out / "history.csv")
     assert len(t.to_pandas()) == 7
+    assert t.history["refused"].dtype.kind == "U"
+    assert t.history["evaluation"].tolist() == list(range(7))
 
 
 def test_tune_without_a_tune_table_names_it():

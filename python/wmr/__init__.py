@@ -52,7 +52,8 @@ __all__ = [
 def _columns(text: str) -> dict[str, np.ndarray]:
     """The columns of CSV text written by wmr, keyed by header: numbers as float64 (an empty
     cell, a metric without samples, as NaN), `run`/`evaluation`/`generation`/`diverged` as
-    int64, `true`/`false` columns as bool, anything else as str."""
+    int64, `status`/`refused` and any other non-numeric column as str, `true`/`false`
+    columns as bool."""
     rows = list(csv.reader(io.StringIO(text)))
     if not rows:
         return {}
@@ -62,6 +63,8 @@ def _columns(text: str) -> dict[str, np.ndarray]:
         cells = [r[j] for r in body]
         if name in ("run", "evaluation", "generation", "diverged"):
             out[name] = np.array([int(c) for c in cells], dtype=np.int64)
+        elif name in ("status", "refused"):
+            out[name] = np.array(cells, dtype=str)
         elif cells and all(c in ("true", "false") for c in cells):
             out[name] = np.array([c == "true" for c in cells], dtype=bool)
         else:
