@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use toml::Value;
 use wmr_core::catalog;
-use wmr_core::{DynamicController, KinematicController};
+use wmr_core::{DynamicController, KinematicController, Trace};
 use wmr_studies::montecarlo::{self as mc, Flags};
 use wmr_studies::tune::{write_history, Outcome, Problem, Report, Tuner};
 use wmr_studies::{builtin, output, StudyError};
@@ -63,16 +63,7 @@ pub fn run<'py>(
                 }
                 Err(e) => return Err(e),
             };
-            let columns: Vec<(String, Vec<f64>)> = outcome
-                .trace
-                .as_ref()
-                .map(|t| {
-                    t.columns()
-                        .iter()
-                        .map(|c| (c.clone(), t.column(c).unwrap_or_default()))
-                        .collect()
-                })
-                .unwrap_or_default();
+            let columns = outcome.trace.as_ref().map(columns).unwrap_or_default();
             Ok((outcome, columns))
         })
         .map_err(|e: wmr_core::ConfigError| errors::config(&e))?;
@@ -93,6 +84,17 @@ pub fn run<'py>(
         .map(|(n, v)| (n, PyArray1::from_vec(py, v)))
         .unzip();
     Ok((names, arrays, json))
+}
+
+/// The trace's columns, in one pass over its rows (the trace is stored row by row).
+fn columns(trace: &Trace) -> Vec<(String, Vec<f64>)> {
+    let mut values = vec![Vec::with_capacity(trace.len()); trace.columns().len()];
+    for i in 0..trace.len() {
+        for (column, v) in values.iter_mut().zip(trace.row(i)) {
+            column.push(*v);
+        }
+    }
+    trace.columns().iter().cloned().zip(values).collect()
 }
 
 /// Runs a Monte Carlo study of `scenario` (its `[montecarlo]` table with `runs` and `seed`
