@@ -45,7 +45,9 @@ pub fn scenario(e: &ScenarioError, text: Option<&str>) -> PyErr {
                 .and_then(|(t, s)| field_at(t, s.start));
             config_error(field, e.to_string())
         }
-        ScenarioError::Invalid { error, .. } => config_error(Some(error.field()), e.to_string()),
+        ScenarioError::Invalid { error, .. } | ScenarioError::Field { error, .. } => {
+            config_error(Some(error.field()), e.to_string())
+        }
         ScenarioError::TooLarge { .. } => config_error(None, e.to_string()),
     }
 }

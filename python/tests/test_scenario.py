@@ -70,12 +70,13 @@ def test_a_wrong_type_raises_config_error_naming_the_field():
     assert info.value.field == "sim.t_end"
 
 
-def test_a_scalar_for_an_array_names_the_law_table():
+def test_a_scalar_for_an_array_names_the_field_and_its_line():
     s = wmr.Scenario.builtin("paper-asmdc")
     s["dynamic.rho"] = 80.0  # ASMDC's rho has one value per channel
     with pytest.raises(wmr.ConfigError, match="an array of length 2") as info:
         s.validate()
-    assert info.value.field == "dynamic"
+    assert info.value.field == "dynamic.rho"
+    assert "line " in str(info.value)
 
 
 def test_from_toml_refusals_name_the_field():
