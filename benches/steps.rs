@@ -1,5 +1,6 @@
 //! Per-step cost of every law, of the paper pair through the framework's traits against two
-//! hand-inlined versions, of one plant RK4 step, of a whole paper scenario and of Monte Carlo.
+//! hand-inlined versions, of one plant RK4 step, of a whole paper scenario, of its trace CSV and of
+//! Monte Carlo.
 //!
 //! `cargo bench` (all) or `cargo bench -- step/pair` (a group). Targets and measured values:
 //! PERFORMANCE.md.
@@ -20,6 +21,7 @@ use std::time::{Duration, Instant};
 use wmr::controllers::{Asmdc, Backstepping, Build, Inner, QpSolver, TorqueQp};
 use wmr::core::catalog::{self, Kind};
 use wmr::core::plant::{rk4_step, StagePerturbations};
+use wmr::core::trace::stream_csv;
 use wmr::laws::Law;
 use wmr::plants::DifferentialDrive;
 use wmr::studies::builtin;
@@ -331,6 +333,31 @@ fn scenario(c: &mut Criterion) {
     g.finish();
 }
 
+/// The trace's CSV: a recorded paper run formatted (`Trace::write_csv`, all cores), and the
+/// run with its trace streamed as `wmr run` does (`stream_csv`: formatting overlaps the
+/// simulation), both into `io::sink`.
+fn output(c: &mut Criterion) {
+    let s = builtin::builtin("paper-asmdc").unwrap();
+    let mut trace = Trace::new();
+    s.run(&mut trace).unwrap();
+    let mut g = c.benchmark_group("output/paper_asmdc_30s");
+    g.sample_size(20);
+    g.throughput(Throughput::Elements(
+        (trace.len() * trace.columns().len()) as u64,
+    ));
+    g.bench_function("write_csv", |b| {
+        b.iter(|| trace.write_csv(std::io::sink()).unwrap())
+    });
+    g.bench_function("run_streamed", |b| {
+        b.iter(|| {
+            let (result, out) = stream_csv(std::io::sink(), |stream| s.run(stream));
+            result.unwrap();
+            out.unwrap()
+        })
+    });
+    g.finish();
+}
+
 /// Monte Carlo throughput (runs per second) of 32 paper-asmdc runs on 1 and 2 threads.
 fn monte_carlo(c: &mut Criterion) {
     let s = builtin::builtin("paper-asmdc").unwrap();
@@ -360,6 +387,6 @@ fn short() -> Criterion {
 criterion_group! {
     name = benches;
     config = short();
-    targets = laws, mpc, plant, scenario, monte_carlo
+    targets = laws, mpc, plant, scenario, output, monte_carlo
 }
 criterion_main!(benches);

@@ -4,7 +4,7 @@ use crate::controller::{Build, Channels, DynamicController, DynamicInput, Dynami
 use crate::error::{non_negative_each, positive_each, BuildError};
 use crate::setup::Setup;
 use crate::signal::{Mat2, Vec2};
-use crate::sliding::{atan_switch, check_beta, Desired, SlidingLaw, Surface};
+use crate::sliding::{atan_switch_each, check_beta, Desired, SlidingLaw, Surface};
 #[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
@@ -128,10 +128,7 @@ impl SlidingLaw for AsmdcController {
     fn desired(&self, input: &DynamicInput) -> Desired {
         let p = &self.params;
         let sl = self.surface.sliding(p.beta, input);
-        let o = Vec2::new(
-            atan_switch(sl.s[0], p.eps[0]),
-            atan_switch(sl.s[1], p.eps[1]),
-        );
+        let o = atan_switch_each(&sl.s, &p.eps);
         self.surface
             .desired(p.beta, input, &sl, o, &self.gamma_hat.component_mul(&o))
     }

@@ -80,13 +80,14 @@ const CHANNELS: [&str; 1] = ["L1"];
 impl KinematicController for BacksteppingController {
     #[inline]
     fn command(&mut self, input: &KinematicInput) -> KinematicOutput {
-        let PoseError { e1, e2, e3 } = input.error;
+        // `sin_cos` first: the inputs are then read after the call, not held across it.
+        let (s3, c3) = math::sin_cos(input.error.e3);
+        let PoseError { e1, e2, .. } = input.error;
         let Backstepping { k1, k2, k3 } = self.gains;
         let r = input.reference;
         let (vr, wr) = (r.nu[0], r.nu[1]);
         let (vr_dot, wr_dot) = (r.nu_dot[0], r.nu_dot[1]);
         let (v, w) = (input.nu[0], input.nu[1]);
-        let (s3, c3) = math::sin_cos(e3);
         let e1_dot = -v + w * e2 + vr * c3;
         let e2_dot = -w * e1 + vr * s3;
         let e3_dot = wr - w;

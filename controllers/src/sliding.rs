@@ -28,6 +28,15 @@ pub fn atan_switch(s: f64, eps: f64) -> f64 {
     FRAC_2_PI * math::atan(s / eps)
 }
 
+/// Eq 23 on both channels, `o_i = (2/pi) atan(s_i / eps_i)`: [`atan_switch`] on each, bit for
+/// bit. Both quotients are formed before either `atan`, so the two divisions overlap instead
+/// of the second waiting behind the first `atan` call (a few ns of the control step).
+#[inline]
+pub fn atan_switch_each(s: &Vec2, eps: &[f64; 2]) -> Vec2 {
+    let q = [s[0] / eps[0], s[1] / eps[1]];
+    Vec2::new(FRAC_2_PI * math::atan(q[0]), FRAC_2_PI * math::atan(q[1]))
+}
+
 /// The switching function `o(s)` of a sliding law.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
@@ -88,9 +97,7 @@ impl Switching {
     pub fn apply(&self, s: &Vec2) -> Vec2 {
         match self {
             Switching::Sgn => Vec2::new(sgn(s[0]), sgn(s[1])),
-            Switching::Atan { eps } => {
-                Vec2::new(atan_switch(s[0], eps[0]), atan_switch(s[1], eps[1]))
-            }
+            Switching::Atan { eps } => atan_switch_each(s, eps),
         }
     }
 
@@ -220,4 +227,36 @@ pub(crate) fn check_beta(beta: f64) -> Result<(), BuildError> {
         "the sliding-surface gain beta of eq 14",
     )
     .map(|_| ())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn both_channels_at_once_equal_each_alone_bit_for_bit() {
+        let values = [
+            0.0, -0.0, 1e-300, -3.7e-9, 0.013, -0.049, 0.05, 0.5, -7.0, 1e6, 1e300,
+        ];
+        for (i, &a) in values.iter().enumerate() {
+            let b = values[(i * 7 + 3) % values.len()];
+            for eps in [[0.05, 0.05], [0.01, 2.0], [1e-9, 1e9]] {
+                let o = atan_switch_each(&Vec2::new(a, b), &eps);
+                assert_eq!(
+                    o[0].to_bits(),
+                    atan_switch(a, eps[0]).to_bits(),
+                    "{a}/{eps:?}"
+                );
+                assert_eq!(
+                    o[1].to_bits(),
+                    atan_switch(b, eps[1]).to_bits(),
+                    "{b}/{eps:?}"
+                );
+            }
+        }
+        // Eq 23's limits: odd, and within (-1, 1); saturating to +-1 far outside the layer.
+        assert_eq!(atan_switch(0.0, 0.05), 0.0);
+        assert!((atan_switch(1e9, 0.05) - 1.0).abs() < 1e-9);
+        assert_eq!(atan_switch(-0.3, 0.05), -atan_switch(0.3, 0.05));
+    }
 }

@@ -10,9 +10,14 @@ pub use wmr_controllers::error::{
 
 /// A value that a plug-in, a scenario or a setting refuses: the path of the field in the
 /// scenario file (`dynamic.rho[1]`, or the section `dynamic` when the section as a whole is
-/// refused) and what is wrong, with the fix.
+/// refused) and what is wrong, with the fix. One pointer wide, so that `Result`s carrying it
+/// stay small on the paths that succeed.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ConfigError {
+pub struct ConfigError(Box<Refusal>);
+
+/// The contents of a [`ConfigError`].
+#[derive(Clone, Debug, PartialEq)]
+struct Refusal {
     /// Keys and `[i]` indices, outermost first; empty until the error is placed in a section.
     path: Vec<String>,
     problem: Problem,
@@ -31,37 +36,38 @@ pub enum Problem {
 impl ConfigError {
     /// `message` about the field `field` (a key, or a dotted path such as `nominal.mass`).
     pub fn at(field: &str, message: impl Into<String>) -> Self {
-        Self {
-            path: field.split('.').map(str::to_string).collect(),
-            problem: Problem::Message(message.into()),
-        }
+        Self::new(
+            field.split('.').map(str::to_string).collect(),
+            Problem::Message(message.into()),
+        )
     }
 
     /// `message` about element `i` of the array field `field`.
     pub fn at_element(field: &str, i: usize, message: impl Into<String>) -> Self {
         let mut e = Self::at(field, message);
-        e.path.push(format!("[{i}]"));
+        e.0.path.push(format!("[{i}]"));
         e
     }
 
     /// `message` about a whole section, which [`ConfigError::within`] then names.
     pub fn whole(message: impl Into<String>) -> Self {
-        Self {
-            path: Vec::new(),
-            problem: Problem::Message(message.into()),
-        }
+        Self::new(Vec::new(), Problem::Message(message.into()))
+    }
+
+    fn new(path: Vec<String>, problem: Problem) -> Self {
+        Self(Box::new(Refusal { path, problem }))
     }
 
     /// The same error one level out: `k1` within `kinematic` becomes `kinematic.k1`.
     pub fn within(mut self, section: &str) -> Self {
-        self.path.insert(0, section.to_string());
+        self.0.path.insert(0, section.to_string());
         self
     }
 
     /// The dotted path of the field (`dynamic.rho[1]`), or of the refused section.
     pub fn field(&self) -> String {
         let mut s = String::new();
-        for p in &self.path {
+        for p in &self.0.path {
             if !s.is_empty() && !p.starts_with('[') {
                 s.push('.');
             }
@@ -72,12 +78,12 @@ impl ConfigError {
 
     /// What is wrong, without the field.
     pub fn problem(&self) -> &Problem {
-        &self.problem
+        &self.0.problem
     }
 
     /// What is wrong and the fix, in words, without the field.
     pub fn message(&self) -> String {
-        match &self.problem {
+        match &self.0.problem {
             Problem::Message(m) => m.clone(),
             Problem::Build(e) => {
                 let mut s = String::new();
@@ -97,16 +103,13 @@ impl From<BuildError> for ConfigError {
                 path.push(format!("[{i}]"));
             }
         }
-        Self {
-            path,
-            problem: Problem::Build(e),
-        }
+        Self::new(path, Problem::Build(e))
     }
 }
 
 impl fmt::Display for ConfigError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.path.is_empty() {
+        if self.0.path.is_empty() {
             write!(f, "{}", self.message())
         } else {
             write!(f, "`{}`: {}", self.field(), self.message())
@@ -116,7 +119,7 @@ impl fmt::Display for ConfigError {
 
 impl std::error::Error for ConfigError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match &self.problem {
+        match &self.0.problem {
             Problem::Build(e) => Some(e),
             Problem::Message(_) => None,
         }

@@ -1,5 +1,6 @@
 //! The trace: one row per control sample, preallocated at the start of the run.
 
+mod csv;
 mod stream;
 
 pub use stream::{stream_csv, TraceStream};
@@ -80,7 +81,13 @@ impl Trace {
             let handles: Vec<_> = self
                 .data
                 .chunks(per * n)
-                .map(|block| scope.spawn(move || format_rows(block, n)))
+                .map(|block| {
+                    scope.spawn(move || {
+                        let mut text = Vec::new();
+                        csv::format_rows_into(block, n, &mut text);
+                        text
+                    })
+                })
                 .collect();
             handles
                 .into_iter()
@@ -121,33 +128,12 @@ impl Trace {
         self.data.reserve_exact(rows * self.columns.len());
     }
 
-    /// The rows recorded so far, leaving room for `rows` more.
-    fn take_rows(&mut self, rows: usize) -> Vec<f64> {
-        std::mem::replace(
-            &mut self.data,
-            Vec::with_capacity(rows * self.columns.len()),
-        )
+    /// The rows recorded so far; `next` (emptied, with room for `rows` rows) takes their place.
+    fn swap_rows(&mut self, mut next: Vec<f64>, rows: usize) -> Vec<f64> {
+        next.clear();
+        next.reserve_exact(rows * self.columns.len());
+        std::mem::replace(&mut self.data, next)
     }
-}
-
-/// CSV text of whole rows of `n` values.
-fn format_rows(data: &[f64], n: usize) -> Vec<u8> {
-    let mut buf = Vec::with_capacity(data.len() * 20);
-    let mut fmt = zmij::Buffer::new();
-    for row in data.chunks_exact(n) {
-        for (j, v) in row.iter().enumerate() {
-            if j > 0 {
-                buf.push(b',');
-            }
-            if v.is_finite() {
-                buf.extend_from_slice(fmt.format_finite(*v).as_bytes());
-            } else {
-                buf.extend_from_slice(format!("{v}").as_bytes());
-            }
-        }
-        buf.push(b'\n');
-    }
-    buf
 }
 
 impl Observer for Trace {

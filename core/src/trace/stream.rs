@@ -4,9 +4,11 @@
 //! some 630 000). [`stream_csv`] overlaps the two: the observer hands every [`BLOCK_ROWS`]
 //! rows to formatter threads (one per core but the simulator's), which format blocks as they
 //! come and write them in order; when the run ends, the simulating thread formats too. The
-//! bytes are exactly those of [`Trace::write_csv`].
+//! bytes are exactly those of [`Trace::write_csv`]. Written blocks' buffers (their rows and
+//! their text) are used again for later blocks, so a run touches fresh memory only for the
+//! first few.
 
-use super::{format_rows, Trace};
+use super::{csv, Trace};
 use crate::sim::{Observer, RunInfo, Sample};
 use std::collections::BTreeMap;
 use std::io::{self, Write};
@@ -51,6 +53,8 @@ where
         next: 0,
         pending: BTreeMap::new(),
         error: None,
+        spare_text: Vec::new(),
+        spare_rows: Vec::new(),
     });
     let helpers = std::thread::available_parallelism()
         .map_or(1, |t| t.get())
@@ -80,7 +84,8 @@ impl<W> TraceStream<'_, W> {
     /// Hands the rows collected so far to the formatters.
     fn send(&mut self) {
         let n = self.rows.columns().len();
-        let data = self.rows.take_rows(BLOCK_ROWS);
+        let spare = lock(self.sink).spare_rows.pop().unwrap_or_default();
+        let data = self.rows.swap_rows(spare, BLOCK_ROWS);
         self.blocks += 1;
         if let Some(jobs) = &self.jobs {
             // The receiver lives until `stream_csv` returns, so the send cannot fail.
@@ -121,6 +126,9 @@ struct Sink<W> {
     pending: BTreeMap<usize, Vec<u8>>,
     /// The first write error; later blocks are dropped.
     error: Option<io::Error>,
+    /// Buffers of written blocks, to be filled again: text, and rows.
+    spare_text: Vec<Vec<u8>>,
+    spare_rows: Vec<Vec<f64>>,
 }
 
 impl<W: Write> Sink<W> {
@@ -129,13 +137,15 @@ impl<W: Write> Sink<W> {
             return;
         }
         self.pending.insert(index, bytes);
-        while let Some(block) = self.pending.remove(&self.next) {
+        while let Some(mut block) = self.pending.remove(&self.next) {
             if let Err(e) = self.out.write_all(&block) {
                 self.error = Some(e);
                 self.pending.clear();
                 return;
             }
             self.next += 1;
+            block.clear();
+            self.spare_text.push(block);
         }
     }
 
@@ -151,9 +161,12 @@ impl<W: Write> Sink<W> {
 fn format_jobs<W: Write>(jobs: &Mutex<Receiver<Job>>, sink: &Mutex<Sink<W>>) {
     loop {
         let job = lock(jobs).recv();
-        let Ok((index, n, data)) = job else { return };
-        let bytes = format_rows(&data, n);
-        lock(sink).deliver(index, bytes);
+        let Ok((index, n, rows)) = job else { return };
+        let mut text = lock(sink).spare_text.pop().unwrap_or_default();
+        csv::format_rows_into(&rows, n, &mut text);
+        let mut sink = lock(sink);
+        sink.spare_rows.push(rows);
+        sink.deliver(index, text);
     }
 }
 
