@@ -155,11 +155,12 @@ impl TuneSearch {
                 "no result yet: tell the scores of the scenario's own values (the first ask) first",
             ));
         }
-        let search = self.search.take().ok_or_else(over)?;
+        let Some(outcome) = self.search.take().ok_or_else(over)?.outcome() else {
+            unreachable!("a search with a history has an outcome")
+        };
         let problem = &self.problem;
         py.detach(|| {
             mc::check_threads(threads)?;
-            let outcome = search.outcome();
             let report = Report::new(problem, &outcome, threads)?;
             tuning_files(problem, &outcome, &report)
         })

@@ -443,7 +443,10 @@ impl<'a> Tuner<'a> {
             let scores = pool.install(|| pb.evaluate(&candidates, training));
             search.tell_observed(scores, &mut self.observers)?;
         }
-        Ok(search.outcome())
+        // The loop above always tells the first generation (the scenario's own values).
+        Ok(search
+            .outcome()
+            .expect("the scenario's own values are told before any stop"))
     }
 }
 

@@ -468,7 +468,7 @@ fn a_search_scored_one_candidate_at_a_time_elsewhere_gives_the_tuners_outcome() 
     }
     assert_eq!(sizes, [1, 6, 6, 6, 1]);
     assert_eq!(search.ask(), None, "spent stays spent");
-    let hand = search.outcome();
+    let hand = search.outcome().unwrap();
     assert_eq!(bits(&hand.history), bits(&tuner.history));
     assert_eq!(
         (hand.best, hand.stopped_early, hand.lambda),
@@ -477,6 +477,10 @@ fn a_search_scored_one_candidate_at_a_time_elsewhere_gives_the_tuners_outcome() 
     assert!(!hand.stopped_early);
     // A stop after the first generation: the scenario's values and one generation.
     let mut search = Search::new(&problem, Some(3));
+    assert!(
+        Search::new(&problem, Some(3)).outcome().is_none(),
+        "nothing told, no outcome"
+    );
     for round in 0..3 {
         let Some(c) = search.ask() else { break };
         let scores = problem.evaluate(&c, problem.training());
@@ -485,7 +489,7 @@ fn a_search_scored_one_candidate_at_a_time_elsewhere_gives_the_tuners_outcome() 
             search.stop();
         }
     }
-    let out = search.outcome();
+    let out = search.outcome().unwrap();
     assert_eq!(
         (out.history.len(), out.stopped_early, out.lambda),
         (4, true, 3)

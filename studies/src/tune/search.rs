@@ -205,14 +205,16 @@ impl Search {
     }
 
     /// The search's result. Call it once `ask` gives `None` (or earlier, for the search so
-    /// far); at least the scenario's own values must have been told, or [`Outcome::best`]
-    /// has nothing to give (it panics).
-    pub fn outcome(self) -> Outcome {
-        Outcome {
+    /// far); `None` until the scenario's own values (the first ask) have been told.
+    pub fn outcome(self) -> Option<Outcome> {
+        if self.history.is_empty() {
+            return None;
+        }
+        Some(Outcome {
             history: self.history,
             best: self.best,
             stopped_early: self.stopped_early,
             lambda: self.lambda,
-        }
+        })
     }
 }
