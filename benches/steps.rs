@@ -73,7 +73,11 @@ fn per_step<S, T>(
             let n = ((iters - done) as usize).min(samples.len());
             let start = Instant::now();
             for s in &samples[..n] {
-                black_box(step(&mut state, black_box(s)));
+                // The output is kept where the step wrote it: moving it into `black_box`
+                // would copy it, and reading back a just-written output as wider words
+                // than it was written with stalls store forwarding (harness, not step).
+                let out = step(&mut state, black_box(s));
+                black_box(&out);
             }
             total += start.elapsed();
             done += n as u64;
