@@ -94,14 +94,17 @@ pub fn cases() -> Vec<Case> {
     ]
 }
 
+/// Laws with the catalog's name of each example.
+pub type NamedLaws<L> = Vec<(&'static str, Box<L>)>;
+
 /// The kinematic laws of the study: every example of every kinematic law in the catalog.
-pub fn kinematic_laws() -> Result<Vec<(&'static str, Box<dyn KinematicLaw>)>, StudyError> {
+pub fn kinematic_laws() -> Result<NamedLaws<dyn KinematicLaw>, StudyError> {
     Ok(catalog::examples(Kind::KinematicLaw)?)
 }
 
 /// The torque laws of the study: every example of every dynamic law in the catalog that
 /// drives the paper's torque plant (paper gains where the paper gives them).
-pub fn dynamic_laws() -> Result<Vec<(&'static str, Box<dyn DynamicLaw>)>, StudyError> {
+pub fn dynamic_laws() -> Result<NamedLaws<dyn DynamicLaw>, StudyError> {
     let setup = builtin::builtin("paper-asmdc").expect("a built-in").setup();
     Ok(catalog::examples::<Box<dyn DynamicLaw>>(Kind::DynamicLaw)?
         .into_iter()
