@@ -19,6 +19,7 @@ use criterion::{criterion_group, criterion_main, Bencher, Criterion, Throughput}
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 use wmr::controllers::{Asmdc, Backstepping, Build, Inner, QpSolver, TorqueQp};
+use wmr::core::cascade;
 use wmr::core::catalog::{self, Kind};
 use wmr::core::plant::{rk4_step, StagePerturbations};
 use wmr::core::trace::stream_csv;
@@ -27,8 +28,9 @@ use wmr::plants::DifferentialDrive;
 use wmr::studies::builtin;
 use wmr::studies::montecarlo;
 use wmr::{
-    DynamicController, DynamicInput, DynamicLaw, KinematicController, KinematicInput, KinematicLaw,
-    Metrics, Observer, Perturbation, PoseError, Sample, Setup, Trace, Vec2,
+    Cascade, CascadeController, CascadeOutput, DynamicController, DynamicInput, DynamicLaw,
+    KinematicController, KinematicInput, KinematicLaw, Metrics, Observer, Perturbation, PoseError,
+    Sample, Setup, Trace, Vec2,
 };
 
 /// A recorded stretch of the paper-asmdc run: the (true) state and reference per sample.
@@ -149,26 +151,36 @@ fn laws(c: &mut Criterion) {
             )
         });
     }
-    // The paper pair: through trait objects (as scenario files run it) and with static
-    // dispatch (as a `Simulator` of concrete controller types runs it).
+    // The paper pair: as scenario files run it (the scenario's cascade, built as runs build
+    // it: one monomorphized controller behind one trait object), as two trait objects (what any
+    // pair of plug-ins runs as), and with static dispatch (a `Simulator` of concrete types).
+    let paper = builtin::builtin("paper-asmdc").unwrap();
     let (kin, dynamic) = (Law(Backstepping::PAPER), Law(Asmdc::PAPER));
     g.bench_function("pair/backstepping+asmdc", |b| {
         per_step(
             b,
             &samples,
-            || (kin.build(&setup).unwrap(), dynamic.build(&setup).unwrap()),
-            |(k, d), s| pair_step(&mut **k, &mut **d, s),
+            || paper.controller().unwrap(),
+            |c, s| cascade_step(&mut **c, s),
         )
     });
-    // The same pair fed one operating point a thousand times (the previous benches' setting:
-    // libm on the same arguments, every branch predicted).
+    g.bench_function("pair/boxed_pair/backstepping+asmdc", |b| {
+        per_step(
+            b,
+            &samples,
+            || cascade::pair(&kin, &dynamic, &setup).unwrap(),
+            cascade_step,
+        )
+    });
+    // The same cascade fed one operating point a thousand times (the previous benches'
+    // setting: libm on the same arguments, every branch predicted).
     let one_point = vec![samples[0]; samples.len()];
     g.bench_function("pair/one_point/backstepping+asmdc", |b| {
         per_step(
             b,
             &one_point,
-            || (kin.build(&setup).unwrap(), dynamic.build(&setup).unwrap()),
-            |(k, d), s| pair_step(&mut **k, &mut **d, s),
+            || paper.controller().unwrap(),
+            |c, s| cascade_step(&mut **c, s),
         )
     });
     g.bench_function("pair/one_point/fast_inlined_backstepping+asmdc", |b| {
@@ -178,29 +190,30 @@ fn laws(c: &mut Criterion) {
     });
     // As the benches before the recorded stretch timed it: one point, `b.iter`, no rebuild.
     g.bench_function("pair/iter_one_point/backstepping+asmdc", |b| {
-        let (mut k, mut d) = (kin.build(&setup).unwrap(), dynamic.build(&setup).unwrap());
-        b.iter(|| pair_step(&mut *k, &mut *d, black_box(&samples[0])))
+        let mut c = paper.controller().unwrap();
+        b.iter(|| cascade_step(&mut *c, black_box(&samples[0])))
     });
     g.bench_function("pair/static/backstepping+asmdc", |b| {
         per_step(
             b,
             &samples,
-            || {
-                (
-                    Backstepping::PAPER.build(&setup).unwrap(),
-                    Asmdc::PAPER.build(&setup).unwrap(),
-                )
+            || Cascade {
+                kinematic: Backstepping::PAPER.build(&setup).unwrap(),
+                dynamic: Asmdc::PAPER.build(&setup).unwrap(),
             },
-            |(k, d), s| pair_step(k, d, s),
+            cascade_step,
         )
     });
     {
-        // Both compute the same law: check it once before timing.
+        // All compute the same law: check it once before timing.
         let s = &samples[0];
-        let (mut k, mut d) = (kin.build(&setup).unwrap(), dynamic.build(&setup).unwrap());
-        let framework = pair_step(&mut *k, &mut *d, s);
         let by_hand = inlined::step(&mut inlined::State::default(), &pose(s), &reference(s));
-        for (f, h) in framework.u.iter().zip(by_hand) {
+        let fused = cascade_step(&mut *paper.controller().unwrap(), s).dynamic.u;
+        let boxed = cascade_step(&mut cascade::pair(&kin, &dynamic, &setup).unwrap(), s)
+            .dynamic
+            .u;
+        assert_eq!(fused, boxed);
+        for (f, h) in fused.iter().zip(by_hand) {
             assert!((f - h).abs() < 1e-12 * (1.0 + h.abs()), "{f} vs {h}");
         }
     }
@@ -250,19 +263,10 @@ fn reference(s: &Sample) -> [f64; 7] {
     ]
 }
 
-/// One controller step of the pair at a sample, generic over the controllers.
+/// One step of a cascade at a sample, generic over the cascade.
 #[inline]
-fn pair_step<K: KinematicController + ?Sized, D: DynamicController + ?Sized>(
-    kin: &mut K,
-    law: &mut D,
-    s: &Sample,
-) -> wmr::DynamicOutput {
-    let k = kin.command(&kinematic_input(s));
-    law.control(&DynamicInput {
-        t: s.t,
-        nu: s.state.nu,
-        command: k.command,
-    })
+fn cascade_step<C: CascadeController + ?Sized>(c: &mut C, s: &Sample) -> CascadeOutput {
+    c.control(&kinematic_input(s))
 }
 
 /// LTV-MPC per step at N = 5, 10, 20, 40, our structured solver against clarabel, over the

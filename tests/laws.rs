@@ -268,9 +268,11 @@ fn ltv_mpc_tracks_within_its_bounds_on_the_kinematic_plant() {
     s.reference = Box::new(Circle::default());
     s.sim.t_end = 12.0;
     s.sim.control_every = 10; // 100 Hz, as an MPC would run
-    let mut mpc = LtvMpc::default();
-    mpc.v_range = [-0.3, 0.6];
-    mpc.w_range = [-1.0, 1.0];
+    let mpc = LtvMpc {
+        v_range: [-0.3, 0.6],
+        w_range: [-1.0, 1.0],
+        ..LtvMpc::default()
+    };
     s.kinematic = Box::new(mpc.clone());
     let t = run(&s);
     let (vc, wc) = (col(&t, "vc"), col(&t, "wc"));

@@ -156,7 +156,8 @@ impl SlidingLaw for AsmdcController {
 }
 
 impl DynamicController for AsmdcController {
-    #[inline]
+    // Always inlined: in a `Cascade` the command then stays in registers (see there).
+    #[inline(always)]
     fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
         let d = self.desired(input);
         let u = self.surface.e0_inv() * d.a;

@@ -73,7 +73,8 @@ pub struct ComputedTorqueController {
 const CHANNELS: [&str; 2] = ["ec1", "ec2"];
 
 impl DynamicController for ComputedTorqueController {
-    #[inline]
+    // Always inlined: in a `Cascade` the command then stays in registers (see there).
+    #[inline(always)]
     fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
         let p = &self.params;
         let e_c = input.command.nu_c - input.nu;

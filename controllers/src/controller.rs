@@ -134,25 +134,29 @@ pub trait DynamicController {
     }
 }
 
-impl<K: KinematicController + ?Sized> KinematicController for &mut K {
-    #[inline]
-    fn command(&mut self, input: &KinematicInput) -> KinematicOutput {
-        (**self).command(input)
-    }
-    fn fallbacks(&self) -> u64 {
-        (**self).fallbacks()
-    }
+/// Implements a controller trait for a pointer (`&mut C`, `Box<C>`) to any implementor, by
+/// forwarding its step and its fallback count.
+macro_rules! forward_through_pointer {
+    ($trait:ident :: $step:ident($input:ty) -> $output:ty, $c:ident => $ptr:ty) => {
+        impl<$c: $trait + ?Sized> $trait for $ptr {
+            #[inline]
+            fn $step(&mut self, input: &$input) -> $output {
+                (**self).$step(input)
+            }
+            fn fallbacks(&self) -> u64 {
+                (**self).fallbacks()
+            }
+        }
+    };
 }
+pub(crate) use forward_through_pointer;
 
-impl<D: DynamicController + ?Sized> DynamicController for &mut D {
-    #[inline]
-    fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
-        (**self).control(input)
-    }
-    fn fallbacks(&self) -> u64 {
-        (**self).fallbacks()
-    }
-}
+forward_through_pointer!(KinematicController::command(KinematicInput) -> KinematicOutput, K => &mut K);
+forward_through_pointer!(DynamicController::control(DynamicInput) -> DynamicOutput, D => &mut D);
+#[cfg(feature = "std")]
+forward_through_pointer!(KinematicController::command(KinematicInput) -> KinematicOutput, K => std::boxed::Box<K>);
+#[cfg(feature = "std")]
+forward_through_pointer!(DynamicController::control(DynamicInput) -> DynamicOutput, D => std::boxed::Box<D>);
 
 /// A law's parameters: plain data that, for a given [`Setup`], validates itself once and
 /// builds the controller that runs it, in its initial state.

@@ -28,6 +28,9 @@
 //!   anti-windup;
 //! - [`Passthrough`]: `u = nu_c`, for a velocity-input plant (kinematic studies).
 //!
+//! A [`Cascade`] of one of each is one [`CascadeController`]: the command feeds the torque law
+//! at the same sample, both in one call (what the simulator steps, and a firmware loop too).
+//!
 //! ```
 //! use wmr_controllers::*;
 //! // The paper's robot at 1 kHz, and its ASMDC.
@@ -56,6 +59,7 @@
 mod asmdc;
 mod backstepping;
 pub mod box_qp;
+mod cascade;
 mod computed_torque;
 mod controller;
 pub mod error;
@@ -71,6 +75,7 @@ mod torque_qp;
 
 pub use asmdc::{Asmdc, AsmdcController};
 pub use backstepping::{Backstepping, BacksteppingController};
+pub use cascade::{Cascade, CascadeController, CascadeOutput};
 pub use computed_torque::{ComputedTorque, ComputedTorqueController};
 pub use controller::{
     Build, Channels, DynamicController, DynamicInput, DynamicOutput, KinematicController,

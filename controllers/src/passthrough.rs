@@ -30,7 +30,8 @@ impl Build for Passthrough {
 pub struct PassthroughController;
 
 impl DynamicController for PassthroughController {
-    #[inline]
+    // Always inlined: in a `Cascade` the command then stays in registers (see there).
+    #[inline(always)]
     fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
         DynamicOutput {
             u: input.command.nu_c,

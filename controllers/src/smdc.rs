@@ -106,7 +106,8 @@ impl SlidingLaw for SmdcController {
 }
 
 impl DynamicController for SmdcController {
-    #[inline]
+    // Always inlined: in a `Cascade` the command then stays in registers (see there).
+    #[inline(always)]
     fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
         let d = self.desired(input);
         let u = self.surface.e0_inv() * d.a;

@@ -96,7 +96,8 @@ pub struct SuperTwistingController {
 const CHANNELS: [&str; 2] = ["s1", "s2"];
 
 impl DynamicController for SuperTwistingController {
-    #[inline]
+    // Always inlined: in a `Cascade` the command then stays in registers (see there).
+    #[inline(always)]
     fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
         let p = &self.params;
         let sl = self.surface.sliding(p.beta, input);

@@ -247,7 +247,8 @@ impl<S> TorqueQpController<S> {
 }
 
 impl<S: BoxQpSolver> DynamicController for TorqueQpController<S> {
-    #[inline]
+    // Always inlined: in a `Cascade` the command then stays in registers (see there).
+    #[inline(always)]
     fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
         // Static dispatch on the inner law: one match, no trait object in the hot path.
         let (d, e0_inv): (Desired, &Mat2) = match &self.law {

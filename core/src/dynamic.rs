@@ -3,6 +3,7 @@
 
 use crate::error::ConfigError;
 use dyn_clone::DynClone;
+use std::any::Any;
 use std::fmt::Debug;
 pub use wmr_controllers::{DynamicController, DynamicInput, DynamicOutput, Setup};
 
@@ -56,7 +57,7 @@ pub use wmr_controllers::{DynamicController, DynamicInput, DynamicOutput, Setup}
 /// assert!(Proportional { kp: 20.0 }.build(&torque).is_ok());
 /// ```
 #[typetag::serde(tag = "type")]
-pub trait DynamicLaw: DynClone + Debug + Send + Sync {
+pub trait DynamicLaw: Any + DynClone + Debug + Send + Sync {
     /// Checks every parameter (the error names the field) and that the law can drive the
     /// setup's plant, precomputes, and returns the controller in its initial state.
     fn build(&self, setup: &Setup) -> Result<Box<dyn DynamicController>, ConfigError>;

@@ -3,6 +3,7 @@
 
 use crate::error::ConfigError;
 use dyn_clone::DynClone;
+use std::any::Any;
 use std::fmt::Debug;
 pub use wmr_controllers::{KinematicController, KinematicInput, KinematicOutput, Setup};
 
@@ -12,7 +13,7 @@ pub use wmr_controllers::{KinematicController, KinematicInput, KinematicOutput, 
 /// See [`crate::DynamicLaw`] for a complete plug-in; a kinematic law has the same shape with
 /// [`KinematicController::command`] as its step.
 #[typetag::serde(tag = "type")]
-pub trait KinematicLaw: DynClone + Debug + Send + Sync {
+pub trait KinematicLaw: Any + DynClone + Debug + Send + Sync {
     /// Checks every parameter (the error names the field), precomputes for `setup`, and
     /// returns the controller in its initial state.
     fn build(&self, setup: &Setup) -> Result<Box<dyn KinematicController>, ConfigError>;

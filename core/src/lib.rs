@@ -2,13 +2,15 @@
 //!
 //! The plug-in simulation core of `wmr`: the plug-in traits [`Plant`], [`Reference`],
 //! [`Disturbance`] and the law configurations [`KinematicLaw`], [`DynamicLaw`] (which build
-//! the running controllers of `wmr-controllers`); the sampled-control [`Simulator`] (see
+//! the running controllers of `wmr-controllers`); the [`cascade`] a scenario's two laws build
+//! (one monomorphized controller for known pairs); the sampled-control [`Simulator`] (see
 //! `docs/model.md`); the observers [`Trace`] and [`Metrics`]; [`Scenario`] files that name
 //! plug-ins by their `type` tag; Monte Carlo specifications and the [`catalog`] of plug-ins.
 //!
 //! Equation numbers refer to Koubaa, Boukattaya, Dammak, "Adaptive Sliding-Mode Dynamic
 //! Control for Path Tracking of Nonholonomic Wheeled Mobile Robot", JASE 9-2 (2015).
 
+pub mod cascade;
 pub mod catalog;
 pub mod disturbance;
 mod draw;
@@ -30,6 +32,7 @@ pub mod sim;
 pub mod trace;
 pub mod tune;
 
+pub use cascade::{Cascade, CascadeController, CascadeOutput};
 pub use disturbance::{Disturbance, Harmonic, Level, Perturbation, Variable, Variation};
 pub use draw::Draw;
 pub use dynamic::DynamicLaw;
@@ -39,7 +42,7 @@ pub use metrics::{ErrorStats, Metrics, Window, WindowMetrics};
 pub use montecarlo::{Drawn, MonteCarlo, Spread};
 pub use plant::{Initial, Plant, PlantState, UncertainParameters};
 pub use reference::Reference;
-pub use scenario::{Controllers, Scenario, ScenarioError};
+pub use scenario::{Scenario, ScenarioError};
 pub use schedule::Schedule;
 pub use sensor::Sensor;
 pub use sim::{Observer, RunError, RunInfo, Sample, SimSettings, Simulator};

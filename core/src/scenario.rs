@@ -1,6 +1,7 @@
 //! Scenario files: a whole closed-loop experiment in TOML, plug-ins named by `type` tags, and
 //! the study tables that go with it.
 
+use crate::cascade::{self, BoxedPair};
 use crate::disturbance::Disturbance;
 use crate::dynamic::DynamicLaw;
 use crate::error::ConfigError;
@@ -16,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use std::io::Read;
 use std::path::Path;
 use thiserror::Error;
-use wmr_controllers::{DynamicController, KinematicController, Setup};
+use wmr_controllers::{CascadeController, Setup};
 
 /// One experiment: plant (nominal and actual parameters), reference, the two laws,
 /// disturbances, initial state, time stepping and metric windows; and the uncertainty set
@@ -169,12 +170,6 @@ fn check_name(name: &str) -> Result<(), ConfigError> {
     }
 }
 
-/// The two running controllers of a scenario, as its laws build them.
-pub struct Controllers {
-    pub kinematic: Box<dyn KinematicController>,
-    pub dynamic: Box<dyn DynamicController>,
-}
-
 impl Scenario {
     /// Parses and validates a scenario; `origin` (a file name) prefixes every error.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, ScenarioError> {
@@ -224,19 +219,17 @@ impl Scenario {
         sim::setup(&*self.plant, &self.sim)
     }
 
-    /// Builds both controllers in their initial state; the error names the field.
-    pub fn controllers(&self) -> Result<Controllers, ConfigError> {
-        let setup = self.setup();
-        Ok(Controllers {
-            kinematic: self
-                .kinematic
-                .build(&setup)
-                .map_err(|e| e.within("kinematic"))?,
-            dynamic: self
-                .dynamic
-                .build(&setup)
-                .map_err(|e| e.within("dynamic"))?,
-        })
+    /// Builds the laws' cascade in its initial state, as runs do: one monomorphized
+    /// controller when a registered fusion knows both laws (the built-in laws' pairs), two
+    /// trait objects otherwise ([`cascade::build`]); the error names the field.
+    pub fn controller(&self) -> Result<Box<dyn CascadeController>, ConfigError> {
+        cascade::build(&*self.kinematic, &*self.dynamic, &self.setup())
+    }
+
+    /// Builds both controllers apart, each behind its own trait object (to swap one for a
+    /// controller built elsewhere); the error names the field.
+    pub fn controllers(&self) -> Result<BoxedPair, ConfigError> {
+        cascade::pair(&*self.kinematic, &*self.dynamic, &self.setup())
     }
 
     /// Checks every part, as a run would before its first step; the error names the field.
@@ -288,34 +281,27 @@ impl Scenario {
         if let Some(t) = &self.tune {
             t.validate(self).map_err(|e| e.within("tune"))?;
         }
-        self.controllers().map(|_| ())
+        self.controller().map(|_| ())
     }
 
-    /// Runs the scenario with freshly built controllers, feeding `observer`. The scenario
+    /// Runs the scenario with a freshly built controller, feeding `observer`. The scenario
     /// itself is not changed, so runs repeat.
     pub fn run<O: Observer + ?Sized>(&self, observer: &mut O) -> Result<RunInfo, RunError> {
-        let mut c = self.controllers()?;
-        self.run_with(&mut *c.kinematic, &mut *c.dynamic, observer)
+        let mut c = self.controller()?;
+        self.run_with(&mut *c, observer)
     }
 
-    /// Runs the scenario's plant, reference and disturbances with the given controllers
-    /// (built by the caller for [`Scenario::setup`]), feeding `observer`.
-    pub fn run_with<K, D, O>(
-        &self,
-        kinematic: &mut K,
-        dynamic: &mut D,
-        observer: &mut O,
-    ) -> Result<RunInfo, RunError>
+    /// Runs the scenario's plant, reference and disturbances with the given cascade (built by
+    /// the caller for [`Scenario::setup`]), feeding `observer`.
+    pub fn run_with<C, O>(&self, controller: &mut C, observer: &mut O) -> Result<RunInfo, RunError>
     where
-        K: KinematicController + ?Sized,
-        D: DynamicController + ?Sized,
+        C: CascadeController + ?Sized,
         O: Observer + ?Sized,
     {
         Simulator {
             plant: &*self.plant,
             reference: &*self.reference,
-            kinematic,
-            dynamic,
+            controller,
             disturbances: &self.disturbances,
         }
         .run(&self.sim, &self.initial.state(), observer)

@@ -13,8 +13,8 @@ use crate::reference::Reference;
 use crate::sensor::{Sensor, SensorState};
 use serde::{Deserialize, Serialize};
 use wmr_controllers::{
-    DynamicController, DynamicInput, InputKind, KinematicController, KinematicInput, PoseError,
-    RefSample, Setup, Vec2, VelocityCommand, MAX_CHANNELS,
+    CascadeController, CascadeOutput, InputKind, KinematicInput, PoseError, RefSample, Setup, Vec2,
+    VelocityCommand, MAX_CHANNELS,
 };
 
 /// Time stepping and stop conditions of a run.
@@ -257,25 +257,23 @@ pub fn check<P: Plant + ?Sized, R: Reference + ?Sized>(
     Ok(())
 }
 
-/// One closed loop: a plant, a reference, a running kinematic and dynamic controller, and
-/// disturbances. Generic so that concrete types run without dynamic dispatch, and the boxed
-/// controllers that scenario files build run through the same code.
-pub struct Simulator<'a, P: ?Sized, R: ?Sized, K: ?Sized, D: ?Sized> {
+/// One closed loop: a plant, a reference, a running cascade of a kinematic and a dynamic
+/// controller, and disturbances. Generic so that concrete types run without dynamic dispatch,
+/// and the cascades that scenario files build (one trait object) run through the same code.
+pub struct Simulator<'a, P: ?Sized, R: ?Sized, C: ?Sized> {
     pub plant: &'a P,
     pub reference: &'a R,
-    pub kinematic: &'a mut K,
-    pub dynamic: &'a mut D,
+    pub controller: &'a mut C,
     pub disturbances: &'a [Box<dyn Disturbance>],
 }
 
-impl<P, R, K, D> Simulator<'_, P, R, K, D>
+impl<P, R, C> Simulator<'_, P, R, C>
 where
     P: Plant + ?Sized,
     R: Reference + ?Sized,
-    K: KinematicController + ?Sized,
-    D: DynamicController + ?Sized,
+    C: CascadeController + ?Sized,
 {
-    /// Runs from `initial` to `t_end`, feeding `observer` every sample. The controllers must
+    /// Runs from `initial` to `t_end`, feeding `observer` every sample. The controller must
     /// have been built for [`setup`] of this plant and settings, and be in the state the run
     /// starts from. Stops early with [`RunError::Diverged`] on a non-finite quantity or a
     /// position error beyond `settings.max_position_error`; the observer keeps every sample up
@@ -312,7 +310,10 @@ where
             // The controllers see the measurement; the observers, the true state and error.
             let seen = sensor.measure(&x);
             let error = PoseError::between(&reference.pose, &x.pose);
-            let kin = self.kinematic.command(&KinematicInput {
+            let CascadeOutput {
+                kinematic: kin,
+                dynamic: out,
+            } = self.controller.control(&KinematicInput {
                 t,
                 pose: seen.pose,
                 nu: seen.nu,
@@ -322,11 +323,6 @@ where
                 } else {
                     PoseError::between(&reference.pose, &seen.pose)
                 },
-            });
-            let out = self.dynamic.control(&DynamicInput {
-                t,
-                nu: seen.nu,
-                command: kin.command,
             });
             let (dyn_ch, kin_ch) = (out.channels.values(), kin.channels.values());
             if k == 0 {
@@ -398,7 +394,7 @@ where
                 .into());
             }
         }
-        info.fallbacks = self.kinematic.fallbacks() + self.dynamic.fallbacks();
+        info.fallbacks = self.controller.fallbacks();
         Ok(info)
     }
 }

@@ -19,6 +19,10 @@
 //! | `torque_qp` | `Law<`[`TorqueQp`]`>` | box-QP torque limit around SMDC or ASMDC |
 //! | `passthrough` | `Law<`[`Passthrough`]`>` | `u = nu_c` for a velocity plant |
 //!
+//! A scenario runs any pair of these laws (but `ltv_mpc`, and `torque_qp` with clarabel) as one
+//! monomorphized controller, through the [`cascade`] fusion table; other pairs run as two trait
+//! objects, with the same results.
+//!
 //! ```
 //! use wmr_laws::{Asmdc, Law};
 //! let law: Box<dyn wmr_core::DynamicLaw> = Box::new(Law(Asmdc { rho: [80.0; 2], ..Asmdc::PAPER }));
@@ -26,6 +30,7 @@
 //! ```
 
 mod backstepping;
+pub mod cascade;
 mod clarabel_qp;
 mod computed_torque;
 pub mod mpc;

@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use toml::Value;
 use wmr_core::catalog;
-use wmr_core::{DynamicController, KinematicController, Trace};
+use wmr_core::{Cascade, DynamicController, KinematicController, Trace};
 use wmr_studies::montecarlo::{self as mc, Flags};
 use wmr_studies::tune::{write_history, Outcome, Problem, Report, Tuner};
 use wmr_studies::{builtin, output, StudyError};
@@ -59,7 +59,14 @@ pub fn run<'py>(
                         Some(d) => d,
                         None => &mut *own.dynamic,
                     };
-                    output::run_with(&s, k, d, true)
+                    output::run_with(
+                        &s,
+                        &mut Cascade {
+                            kinematic: k,
+                            dynamic: d,
+                        },
+                        true,
+                    )
                 }
                 Err(e) => return Err(e),
             };

@@ -18,8 +18,8 @@ use std::path::Path;
 use std::time::Instant;
 use wmr_core::catalog::{self, Kind};
 use wmr_core::{
-    DynamicInput, DynamicLaw, KinematicInput, KinematicLaw, Metrics, Observer, RunError, Sample,
-    Scenario, Sensor, Trace, Window,
+    DynamicLaw, KinematicInput, KinematicLaw, Metrics, Observer, RunError, Sample, Scenario,
+    Sensor, Trace, Window,
 };
 use wmr_plants::{DifferentialDrive, NominalParameters};
 
@@ -141,11 +141,11 @@ impl Observer for Samples {
     }
 }
 
-/// Mean per-step time of the pair over the run's own samples: the controllers, built
-/// afresh, are fed the recorded states in a tight loop (the plant and observers are not
+/// Mean per-step time of the pair over the run's own samples: the cascade, built afresh as
+/// runs build it, is fed the recorded states in a tight loop (the plant and observers are not
 /// timed).
 fn time_step(s: &Scenario, samples: &[Sample]) -> f64 {
-    let Ok(mut c) = s.controllers() else {
+    let Ok(mut c) = s.controller() else {
         return f64::NAN;
     };
     if samples.is_empty() {
@@ -153,17 +153,12 @@ fn time_step(s: &Scenario, samples: &[Sample]) -> f64 {
     }
     let start = Instant::now();
     for x in samples {
-        let out = c.kinematic.command(&KinematicInput {
+        black_box(c.control(&KinematicInput {
             t: x.t,
             pose: x.state.pose,
             nu: x.state.nu,
             reference: &x.reference,
             error: x.error,
-        });
-        black_box(c.dynamic.control(&DynamicInput {
-            t: x.t,
-            nu: x.state.nu,
-            command: out.command,
         }));
     }
     start.elapsed().as_secs_f64() * 1e9 / samples.len() as f64

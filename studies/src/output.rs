@@ -6,8 +6,8 @@ use crate::results::ResultDir;
 use serde::Serialize;
 use wmr_core::trace::stream_csv;
 use wmr_core::{
-    DynamicController, KinematicController, Metrics, Observer, RunError, RunInfo, Scenario,
-    SimError, Trace, WindowMetrics,
+    CascadeController, Metrics, Observer, RunError, RunInfo, Scenario, SimError, Trace,
+    WindowMetrics,
 };
 
 /// A run is `degraded` when more than this fraction of its samples fell back to a degraded
@@ -97,18 +97,15 @@ pub fn run(scenario: &Scenario, trace: bool) -> Outcome {
     observe(scenario, trace, |o| scenario.run(o))
 }
 
-/// Runs a scenario's plant, reference and disturbances with the given controllers (built for
+/// Runs a scenario's plant, reference and disturbances with the given cascade (built for
 /// [`Scenario::setup`], laws written elsewhere: in Python, say), with its metric windows and,
 /// if `trace`, a trace.
 pub fn run_with(
     scenario: &Scenario,
-    kinematic: &mut dyn KinematicController,
-    dynamic: &mut dyn DynamicController,
+    controller: &mut dyn CascadeController,
     trace: bool,
 ) -> Outcome {
-    observe(scenario, trace, |o| {
-        scenario.run_with(kinematic, dynamic, o)
-    })
+    observe(scenario, trace, |o| scenario.run_with(controller, o))
 }
 
 /// Feeds `go`'s run to the scenario's metrics and, if `trace`, a trace.

@@ -1,0 +1,69 @@
+//! The fusion table of the built-in laws: any pair of a built-in kinematic law of
+//! `wmr-controllers` and a built-in dynamic law runs as one monomorphized
+//! [`Cascade`] (one indirect call per step instead of two, the command handed over in
+//! registers). Pairs it does not know (plug-ins, `ltv_mpc`, the clarabel solver of
+//! `torque_qp`) run as two trait objects, with the same results.
+
+use crate::Law;
+use std::any::Any;
+use wmr_controllers::{
+    Asmdc, Backstepping, Build, BuildError, ComputedTorque, DynamicController, KinematicController,
+    Passthrough, PurePursuit, QpSolver, Smdc, SuperTwisting, TorqueQp,
+};
+use wmr_core::cascade::{Cascade, Fused, Fusion};
+use wmr_core::{ConfigError, DynamicLaw, KinematicLaw, Setup};
+
+/// The cascade of `kinematic` and `dynamic` if both are built-in laws whose plug-in builds the
+/// parameters' own controller: exactly what building them apart gives, as one value.
+pub fn fuse(
+    kinematic: &dyn KinematicLaw,
+    dynamic: &dyn DynamicLaw,
+    setup: &Setup,
+) -> Option<Fused> {
+    let k: &dyn Any = kinematic;
+    if let Some(Law(p)) = k.downcast_ref::<Law<Backstepping>>() {
+        return with_kinematic(p, dynamic, setup);
+    }
+    if let Some(Law(p)) = k.downcast_ref::<Law<PurePursuit>>() {
+        return with_kinematic(p, dynamic, setup);
+    }
+    None
+}
+
+/// The cascade of the kinematic law `k` (its parameters) and `dynamic`, if the latter is known.
+fn with_kinematic<K>(k: &K, dynamic: &dyn DynamicLaw, setup: &Setup) -> Option<Fused>
+where
+    K: Build,
+    K::Controller: KinematicController + 'static,
+{
+    let d: &dyn Any = dynamic;
+    macro_rules! each {
+        ($($p:ty),+) => {$(
+            if let Some(Law(p)) = d.downcast_ref::<Law<$p>>() {
+                return Some(cascade(k, p, setup));
+            }
+        )+};
+    }
+    each!(Asmdc, Smdc, SuperTwisting, ComputedTorque, Passthrough);
+    match d.downcast_ref::<Law<TorqueQp>>() {
+        Some(Law(p)) if p.solver == QpSolver::Exact => Some(cascade(k, p, setup)),
+        _ => None,
+    }
+}
+
+/// Builds both controllers, each error within its section, as one boxed cascade.
+fn cascade<K, D>(k: &K, d: &D, setup: &Setup) -> Fused
+where
+    K: Build,
+    D: Build,
+    K::Controller: KinematicController + 'static,
+    D::Controller: DynamicController + 'static,
+{
+    let within = |section| move |e: BuildError| ConfigError::from(e).within(section);
+    Ok(Box::new(Cascade {
+        kinematic: k.build(setup).map_err(within("kinematic"))?,
+        dynamic: d.build(setup).map_err(within("dynamic"))?,
+    }))
+}
+
+wmr_core::inventory::submit! { Fusion { fuse } }
