@@ -12,10 +12,13 @@
 
 #[path = "support/inlined.rs"]
 mod inlined;
+#[path = "support/recorded.rs"]
+mod recorded;
 #[path = "../tests/support/straight_line.rs"]
 mod straight_line;
 
 use criterion::{criterion_group, criterion_main, Bencher, Criterion, Throughput};
+use recorded::{hand_step, kinematic_input, pose, recording, reference};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 use wmr::controllers::{Asmdc, Backstepping, Build, Inner, QpSolver, TorqueQp};
@@ -29,37 +32,8 @@ use wmr::studies::builtin;
 use wmr::studies::montecarlo;
 use wmr::{
     Cascade, CascadeController, CascadeOutput, DynamicController, DynamicInput, DynamicLaw,
-    KinematicController, KinematicInput, KinematicLaw, Metrics, Observer, Perturbation, PoseError,
-    Sample, Setup, Trace, Vec2,
+    KinematicController, KinematicLaw, Metrics, Perturbation, Sample, Setup, Trace, Vec2,
 };
-
-/// A recorded stretch of the paper-asmdc run: the (true) state and reference per sample.
-fn recording() -> Vec<Sample> {
-    struct Keep(Vec<Sample>);
-    impl Observer for Keep {
-        fn observe(&mut self, s: &Sample) {
-            if s.t >= 12.0 && self.0.len() < 1000 {
-                self.0.push(*s);
-            }
-        }
-    }
-    let mut keep = Keep(Vec::with_capacity(1000));
-    builtin::builtin("paper-asmdc")
-        .unwrap()
-        .run(&mut keep)
-        .unwrap();
-    keep.0
-}
-
-fn kinematic_input(s: &Sample) -> KinematicInput<'_> {
-    KinematicInput {
-        t: s.t,
-        pose: s.state.pose,
-        nu: s.state.nu,
-        reference: &s.reference,
-        error: PoseError::between(&s.reference.pose, &s.state.pose),
-    }
-}
 
 /// Times `step` per sample over `samples`, with a state from `fresh()` for each pass.
 fn per_step<S, T>(
@@ -188,11 +162,6 @@ fn laws(c: &mut Criterion) {
             inlined::step(st, &pose(s), &reference(s))
         })
     });
-    // As the benches before the recorded stretch timed it: one point, `b.iter`, no rebuild.
-    g.bench_function("pair/iter_one_point/backstepping+asmdc", |b| {
-        let mut c = paper.controller().unwrap();
-        b.iter(|| cascade_step(&mut *c, black_box(&samples[0])))
-    });
     g.bench_function("pair/static/backstepping+asmdc", |b| {
         per_step(
             b,
@@ -223,44 +192,9 @@ fn laws(c: &mut Criterion) {
         })
     });
     g.bench_function("pair/hand_inlined_backstepping+asmdc", |b| {
-        per_step(b, &samples, straight_line::Loop::default, |l, s| {
-            l.q = pose(s);
-            let r = reference(s);
-            l.control(
-                s.t,
-                &straight_line::Ref {
-                    xr: r[0],
-                    yr: r[1],
-                    phir: r[2],
-                    vr: r[3],
-                    wr: r[4],
-                    vr_dot: r[5],
-                    wr_dot: r[6],
-                },
-            )
-        })
+        per_step(b, &samples, straight_line::Loop::default, hand_step)
     });
     g.finish();
-}
-
-/// The plant state `(x, y, phi, v, w)` of a sample.
-fn pose(s: &Sample) -> [f64; 5] {
-    let (p, nu) = (&s.state.pose, &s.state.nu);
-    [p.x, p.y, p.phi, nu[0], nu[1]]
-}
-
-/// The reference `(x_r, y_r, phi_r, v_r, w_r, v_r', w_r')` of a sample.
-fn reference(s: &Sample) -> [f64; 7] {
-    let r = &s.reference;
-    [
-        r.pose.x,
-        r.pose.y,
-        r.pose.phi,
-        r.nu[0],
-        r.nu[1],
-        r.nu_dot[0],
-        r.nu_dot[1],
-    ]
 }
 
 /// One step of a cascade at a sample, generic over the cascade.

@@ -4,7 +4,7 @@ use crate::controller::{Build, Channels, DynamicController, DynamicInput, Dynami
 use crate::error::{non_negative_each, positive_each, BuildError};
 use crate::setup::Setup;
 use crate::signal::{Mat2, Vec2};
-use crate::sliding::{atan_switch_each, check_beta, Desired, SlidingLaw, Surface};
+use crate::sliding::{atan_switch_each, check_beta, reciprocals, Desired, SlidingLaw, Surface};
 #[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
@@ -100,6 +100,7 @@ impl Build for Asmdc {
         self.check()?;
         Ok(AsmdcController {
             params: *self,
+            inv_eps: reciprocals(&self.eps),
             surface: Surface::new(setup, "asmdc")?,
             gamma_hat: Vec2::from(self.gamma0),
         })
@@ -110,6 +111,8 @@ impl Build for Asmdc {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AsmdcController {
     params: Asmdc,
+    /// `1 / eps`, per channel.
+    inv_eps: [f64; 2],
     surface: Surface,
     gamma_hat: Vec2,
 }
@@ -128,7 +131,7 @@ impl SlidingLaw for AsmdcController {
     fn desired(&self, input: &DynamicInput) -> Desired {
         let p = &self.params;
         let sl = self.surface.sliding(p.beta, input);
-        let o = atan_switch_each(&sl.s, &p.eps);
+        let o = atan_switch_each(&sl.s, &self.inv_eps);
         self.surface
             .desired(p.beta, input, &sl, o, &self.gamma_hat.component_mul(&o))
     }

@@ -86,7 +86,9 @@ pub use passthrough::{Passthrough, PassthroughController};
 pub use pure_pursuit::{PurePursuit, PurePursuitController};
 pub use setup::{InputKind, NominalModel, Setup};
 pub use signal::{wrap_angle, CurvePoint, Mat2, Pose, PoseError, RefSample, Vec2, VelocityCommand};
-pub use sliding::{atan_switch, atan_switch_each, sgn, Desired, SlidingLaw, Switching};
+pub use sliding::{
+    atan_switch, atan_switch_each, reciprocals, sgn, Desired, SlidingLaw, Switching,
+};
 pub use smdc::{Smdc, SmdcController};
 pub use super_twisting::{SuperTwisting, SuperTwistingController};
 pub use torque_qp::{Inner, Motor, QpSolver, TorqueQp, TorqueQpController};

@@ -22,19 +22,28 @@ pub fn sgn(x: f64) -> f64 {
     }
 }
 
-/// The boundary-layer switching function of eq 23: `o(s, eps) = (2/pi) atan(s / eps)`.
+/// The boundary-layer switching function of eq 23, `o = (2/pi) atan(s / eps)`, given
+/// `inv_eps = 1 / eps`: a controller computes the reciprocal once, when it is built, so that
+/// its step multiplies instead of dividing on the way into `atan` (a division's latency less
+/// on the step's critical path). `s * (1 / eps)` may differ from `s / eps` in the last bit.
 #[inline]
-pub fn atan_switch(s: f64, eps: f64) -> f64 {
-    FRAC_2_PI * math::atan(s / eps)
+pub fn atan_switch(s: f64, inv_eps: f64) -> f64 {
+    FRAC_2_PI * math::atan(s * inv_eps)
 }
 
-/// Eq 23 on both channels, `o_i = (2/pi) atan(s_i / eps_i)`: [`atan_switch`] on each, bit for
-/// bit. Both quotients are formed before either `atan`, so the two divisions overlap instead
-/// of the second waiting behind the first `atan` call (a few ns of the control step).
+/// Eq 23 on both channels, `o_i = (2/pi) atan(s_i / eps_i)` given `inv_eps_i = 1 / eps_i`:
+/// [`atan_switch`] on each, bit for bit. Both arguments are formed before either `atan`, so
+/// the second does not wait behind the first `atan` call.
 #[inline]
-pub fn atan_switch_each(s: &Vec2, eps: &[f64; 2]) -> Vec2 {
-    let q = [s[0] / eps[0], s[1] / eps[1]];
+pub fn atan_switch_each(s: &Vec2, inv_eps: &[f64; 2]) -> Vec2 {
+    let q = [s[0] * inv_eps[0], s[1] * inv_eps[1]];
     Vec2::new(FRAC_2_PI * math::atan(q[0]), FRAC_2_PI * math::atan(q[1]))
+}
+
+/// The reciprocals `1 / eps_i` of boundary-layer widths, as [`atan_switch_each`] takes them.
+#[inline]
+pub fn reciprocals(eps: &[f64; 2]) -> [f64; 2] {
+    [1.0 / eps[0], 1.0 / eps[1]]
 }
 
 /// The switching function `o(s)` of a sliding law.
@@ -91,13 +100,32 @@ impl TryFrom<RawSwitching> for Switching {
     }
 }
 
-impl Switching {
+/// A [`Switching`] as a controller runs it: the boundary layer given by its reciprocals.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Switch {
+    Sgn,
+    Atan { inv_eps: [f64; 2] },
+}
+
+impl Switch {
     /// `o(s)`, per channel.
     #[inline]
     pub fn apply(&self, s: &Vec2) -> Vec2 {
         match self {
-            Switching::Sgn => Vec2::new(sgn(s[0]), sgn(s[1])),
-            Switching::Atan { eps } => atan_switch_each(s, eps),
+            Switch::Sgn => Vec2::new(sgn(s[0]), sgn(s[1])),
+            Switch::Atan { inv_eps } => atan_switch_each(s, inv_eps),
+        }
+    }
+}
+
+impl Switching {
+    /// The switching function as a controller runs it (checked parameters).
+    pub(crate) fn build(&self) -> Switch {
+        match self {
+            Switching::Sgn => Switch::Sgn,
+            Switching::Atan { eps } => Switch::Atan {
+                inv_eps: reciprocals(eps),
+            },
         }
     }
 
@@ -241,22 +269,41 @@ mod tests {
         for (i, &a) in values.iter().enumerate() {
             let b = values[(i * 7 + 3) % values.len()];
             for eps in [[0.05, 0.05], [0.01, 2.0], [1e-9, 1e9]] {
-                let o = atan_switch_each(&Vec2::new(a, b), &eps);
+                let inv = reciprocals(&eps);
+                let o = atan_switch_each(&Vec2::new(a, b), &inv);
                 assert_eq!(
                     o[0].to_bits(),
-                    atan_switch(a, eps[0]).to_bits(),
+                    atan_switch(a, inv[0]).to_bits(),
                     "{a}/{eps:?}"
                 );
                 assert_eq!(
                     o[1].to_bits(),
-                    atan_switch(b, eps[1]).to_bits(),
+                    atan_switch(b, inv[1]).to_bits(),
                     "{b}/{eps:?}"
                 );
             }
         }
         // Eq 23's limits: odd, and within (-1, 1); saturating to +-1 far outside the layer.
-        assert_eq!(atan_switch(0.0, 0.05), 0.0);
-        assert!((atan_switch(1e9, 0.05) - 1.0).abs() < 1e-9);
-        assert_eq!(atan_switch(-0.3, 0.05), -atan_switch(0.3, 0.05));
+        assert_eq!(atan_switch(0.0, 20.0), 0.0);
+        assert!((atan_switch(1e9, 20.0) - 1.0).abs() < 1e-9);
+        assert_eq!(atan_switch(-0.3, 20.0), -atan_switch(0.3, 20.0));
+    }
+
+    #[test]
+    fn the_reciprocal_form_is_eq_23_to_the_last_bits() {
+        // Against eq 23 as written, (2/pi) atan(s / eps): one rounding apart in the argument,
+        // and atan's slope is at most 1, so within a few ulps of the result.
+        for eps in [0.05, 0.01, 0.3, 2.0, 1e-6] {
+            let inv = reciprocals(&[eps, eps])[0];
+            for k in -400..=400 {
+                let s = k as f64 * eps / 37.0;
+                let direct = FRAC_2_PI * (s / eps).atan();
+                let o = atan_switch(s, inv);
+                assert!(
+                    (o - direct).abs() <= 4.0 * f64::EPSILON * direct.abs().max(f64::MIN_POSITIVE),
+                    "s = {s}, eps = {eps}: {o} vs {direct}"
+                );
+            }
+        }
     }
 }

@@ -4,7 +4,7 @@ use crate::controller::{Build, Channels, DynamicController, DynamicInput, Dynami
 use crate::error::{positive_each, BuildError};
 use crate::setup::Setup;
 use crate::signal::{Mat2, Vec2};
-use crate::sliding::{check_beta, Desired, SlidingLaw, Surface, Switching};
+use crate::sliding::{check_beta, Desired, SlidingLaw, Surface, Switch, Switching};
 #[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
@@ -69,6 +69,7 @@ impl Build for Smdc {
         self.check()?;
         Ok(SmdcController {
             params: *self,
+            switch: self.switching.build(),
             surface: Surface::new(setup, "smdc")?,
         })
     }
@@ -78,6 +79,8 @@ impl Build for Smdc {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SmdcController {
     params: Smdc,
+    /// `params.switching` as it runs (`1 / eps` precomputed).
+    switch: Switch,
     surface: Surface,
 }
 
@@ -88,7 +91,7 @@ impl SlidingLaw for SmdcController {
     fn desired(&self, input: &DynamicInput) -> Desired {
         let p = &self.params;
         let sl = self.surface.sliding(p.beta, input);
-        let o = p.switching.apply(&sl.s);
+        let o = self.switch.apply(&sl.s);
         let g_o = Vec2::new(p.k[0] * o[0], p.k[1] * o[1]);
         self.surface.desired(p.beta, input, &sl, o, &g_o)
     }
