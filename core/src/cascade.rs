@@ -7,8 +7,8 @@
 use crate::dynamic::DynamicLaw;
 use crate::error::ConfigError;
 use crate::kinematic::KinematicLaw;
+use wmr_controllers::{Build, DynamicController, KinematicController, Setup};
 pub use wmr_controllers::{Cascade, CascadeController, CascadeOutput};
-use wmr_controllers::{DynamicController, KinematicController, Setup};
 
 /// Two laws' controllers, each behind its own trait object: what any pair of plug-ins builds.
 pub type BoxedPair = Cascade<Box<dyn KinematicController>, Box<dyn DynamicController>>;
@@ -46,7 +46,31 @@ pub fn pair(
     setup: &Setup,
 ) -> Result<BoxedPair, ConfigError> {
     Ok(Cascade {
-        kinematic: kinematic.build(setup).map_err(|e| e.within("kinematic"))?,
-        dynamic: dynamic.build(setup).map_err(|e| e.within("dynamic"))?,
+        kinematic: kinematic.build(setup).map_err(|e| e.within(KINEMATIC))?,
+        dynamic: dynamic.build(setup).map_err(|e| e.within(DYNAMIC))?,
     })
 }
+
+/// Builds two laws' parameters of known types as one monomorphized cascade behind one trait
+/// object, each error within its section as [`pair`] names it: what a [`Fusion`] returns for a
+/// pair it knows.
+pub fn fused<K, D>(kinematic: &K, dynamic: &D, setup: &Setup) -> Fused
+where
+    K: Build,
+    D: Build,
+    K::Controller: KinematicController + 'static,
+    D::Controller: DynamicController + 'static,
+{
+    Ok(Box::new(Cascade {
+        kinematic: kinematic
+            .build(setup)
+            .map_err(|e| ConfigError::from(e).within(KINEMATIC))?,
+        dynamic: dynamic
+            .build(setup)
+            .map_err(|e| ConfigError::from(e).within(DYNAMIC))?,
+    }))
+}
+
+/// The sections a cascade's errors are named within.
+const KINEMATIC: &str = "kinematic";
+const DYNAMIC: &str = "dynamic";

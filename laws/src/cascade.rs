@@ -7,11 +7,11 @@
 use crate::Law;
 use std::any::Any;
 use wmr_controllers::{
-    Asmdc, Backstepping, Build, BuildError, ComputedTorque, DynamicController, KinematicController,
-    Passthrough, PurePursuit, QpSolver, Smdc, SuperTwisting, TorqueQp,
+    Asmdc, Backstepping, Build, ComputedTorque, KinematicController, Passthrough, PurePursuit,
+    QpSolver, Smdc, SuperTwisting, TorqueQp,
 };
-use wmr_core::cascade::{Cascade, Fused, Fusion};
-use wmr_core::{ConfigError, DynamicLaw, KinematicLaw, Setup};
+use wmr_core::cascade::{fused, Fused, Fusion};
+use wmr_core::{DynamicLaw, KinematicLaw, Setup};
 
 /// The cascade of `kinematic` and `dynamic` if both are built-in laws whose plug-in builds the
 /// parameters' own controller: exactly what building them apart gives, as one value.
@@ -40,30 +40,15 @@ where
     macro_rules! each {
         ($($p:ty),+) => {$(
             if let Some(Law(p)) = d.downcast_ref::<Law<$p>>() {
-                return Some(cascade(k, p, setup));
+                return Some(fused(k, p, setup));
             }
         )+};
     }
     each!(Asmdc, Smdc, SuperTwisting, ComputedTorque, Passthrough);
     match d.downcast_ref::<Law<TorqueQp>>() {
-        Some(Law(p)) if p.solver == QpSolver::Exact => Some(cascade(k, p, setup)),
+        Some(Law(p)) if p.solver == QpSolver::Exact => Some(fused(k, p, setup)),
         _ => None,
     }
-}
-
-/// Builds both controllers, each error within its section, as one boxed cascade.
-fn cascade<K, D>(k: &K, d: &D, setup: &Setup) -> Fused
-where
-    K: Build,
-    D: Build,
-    K::Controller: KinematicController + 'static,
-    D::Controller: DynamicController + 'static,
-{
-    let within = |section| move |e: BuildError| ConfigError::from(e).within(section);
-    Ok(Box::new(Cascade {
-        kinematic: k.build(setup).map_err(within("kinematic"))?,
-        dynamic: d.build(setup).map_err(within("dynamic"))?,
-    }))
 }
 
 wmr_core::inventory::submit! { Fusion { fuse } }
