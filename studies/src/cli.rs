@@ -5,7 +5,7 @@ use crate::builtin;
 use crate::error::StudyError;
 use crate::output::{Outcome, Status};
 use std::fmt::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use wmr_core::catalog::{plugins, Kind};
 use wmr_core::Scenario;
 
@@ -21,6 +21,12 @@ pub fn load(arg: &str) -> Result<Scenario, StudyError> {
     Err(unknown_builtin(arg))
 }
 
+/// The scenario file `arg` names, if it names a file rather than a built-in (an input that
+/// no output folder may replace).
+pub fn scenario_file(arg: &str) -> Option<PathBuf> {
+    builtin::builtin(arg).is_none().then(|| PathBuf::from(arg))
+}
+
 /// The error for a name that is neither a built-in nor a file.
 pub fn unknown_builtin(name: &str) -> StudyError {
     StudyError::UnknownScenario {
@@ -33,7 +39,8 @@ pub fn unknown_builtin(name: &str) -> StudyError {
 pub const DONE: u8 = 0;
 /// Exit status: results are written, but the run diverged or was degraded.
 pub const NOT_COMPLETE: u8 = 1;
-/// Exit status: the input (a file, a flag) was refused; nothing was written.
+/// Exit status: the input (a file, a flag, an `--out` that may not be written or replaced)
+/// was refused; nothing was written.
 pub const REFUSED: u8 = 2;
 /// Exit status: the results could not be written (full disk, say); the output folder is
 /// untouched.

@@ -10,11 +10,11 @@ pub mod tuned;
 use crate::builtin;
 use crate::error::StudyError;
 use crate::plot::{self, Panel, Series, PALETTE};
+use crate::results::ResultDir;
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::hint::black_box;
 use std::io::Write;
-use std::path::Path;
 use std::time::Instant;
 use wmr_core::catalog::{self, Kind};
 use wmr_core::{
@@ -326,7 +326,7 @@ pub fn write_csv<W: Write>(rows: &[Row], out: W) -> std::io::Result<()> {
 
 /// One SVG per case and kinematic law: log10 of the position error from 5 s on, one curve
 /// per torque law. Returns the files written.
-pub fn plots(cases: &[Case], rows: &[Row], dir: &Path) -> Result<Vec<String>, StudyError> {
+pub fn plots(cases: &[Case], rows: &[Row], dir: &ResultDir) -> Result<Vec<String>, StudyError> {
     let mut files = Vec::new();
     let mut kinematic: Vec<&str> = Vec::new();
     for r in rows {
@@ -365,7 +365,8 @@ pub fn plots(cases: &[Case], rows: &[Row], dir: &Path) -> Result<Vec<String>, St
                         vec![(10.0, "disturbance onset".to_string())]
                     },
                 },
-                &dir.join(&file),
+                dir,
+                &file,
                 (1000, 560),
             )?;
             files.push(file);

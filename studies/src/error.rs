@@ -31,6 +31,11 @@ pub enum StudyError {
         #[source]
         source: std::io::Error,
     },
+    /// An output folder the program may not write or replace: not a folder's name, the
+    /// current or home folder, a folder holding an input, one holding files wmr did not write,
+    /// a lock that is not a regular file. Says why and what to do.
+    #[error("refusing --out {}: {why}", path.display())]
+    Refused { path: PathBuf, why: String },
     /// Another process is writing the same output folder.
     #[error("{} is being written by another run; wait for it or choose another --out", path.display())]
     Busy { path: PathBuf },

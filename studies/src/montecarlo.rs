@@ -420,7 +420,8 @@ pub fn write(dir: &ResultDir, prefix: &str, study: &Study) -> Result<(), StudyEr
                 format!("success threshold ({} mm)", study.spec.threshold * 1e3),
             )],
         },
-        &dir.staged(&name("histogram.svg")),
+        dir,
+        &name("histogram.svg"),
         (900, 500),
     )?;
     let json = serde_json::to_string_pretty(&study.summary())

@@ -4,8 +4,8 @@
 use crate::error::StudyError;
 use crate::output::{self, Outcome};
 use crate::plot::{self, Panel, Series, PALETTE};
+use crate::results::ResultDir;
 use crate::{builtin, cli};
-use std::path::Path;
 use wmr_core::{Scenario, Trace, WindowMetrics};
 
 /// Onset of the paper's disturbance (s).
@@ -178,10 +178,15 @@ pub fn table(runs: &[&LawRun]) -> String {
 }
 
 /// Writes the panels of one figure (`fig` = "fig3" or "fig4") from a trace.
-pub fn figure(trace: &Trace, fig: &str, law: &str, dir: &Path) -> Result<Vec<String>, StudyError> {
+pub fn figure(
+    trace: &Trace,
+    fig: &str,
+    law: &str,
+    dir: &ResultDir,
+) -> Result<Vec<String>, StudyError> {
     let col = |n: &str| {
         trace.column(n).ok_or_else(|| StudyError::Plot {
-            path: dir.join(format!("{fig}*.svg")),
+            path: dir.target().join(format!("{fig}*.svg")),
             message: format!("the trace has no column `{n}`"),
         })
     };
@@ -284,7 +289,7 @@ pub fn figure(trace: &Trace, fig: &str, law: &str, dir: &Path) -> Result<Vec<Str
     let mut written = vec![];
     for (suffix, panel) in &panels {
         let name = format!("{fig}{suffix}.svg");
-        plot::render(panel, &dir.join(&name), (900, 560))?;
+        plot::render(panel, dir, &name, (900, 560))?;
         written.push(name);
     }
     Ok(written)

@@ -1,9 +1,9 @@
 //! Line plots as SVG (plotters' SVG backend: text stays SVG `<text>`, no font library).
 
 use crate::error::StudyError;
+use crate::results::ResultDir;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
-use std::path::Path;
 
 /// Colours of successive series, readable on white and distinct in grey.
 pub const PALETTE: [RGBColor; 6] = [
@@ -107,13 +107,18 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Renders the panel to an SVG file of `width` x `height` pixels.
-pub fn render(panel: &Panel, path: &Path, size: (u32, u32)) -> Result<(), StudyError> {
+/// Renders the panel to the SVG file `name` of a result folder, `width` x `height` pixels.
+pub fn render(
+    panel: &Panel,
+    dir: &ResultDir,
+    name: &str,
+    size: (u32, u32),
+) -> Result<(), StudyError> {
     let svg = render_svg(panel, size).map_err(|message| StudyError::Plot {
-        path: path.to_path_buf(),
+        path: dir.target().join(name),
         message,
     })?;
-    std::fs::write(path, svg).map_err(StudyError::io(path))
+    dir.write(name, svg.as_bytes())
 }
 
 /// Renders the panel as an SVG document of `width` x `height` pixels (what [`render`]
@@ -302,13 +307,19 @@ fn bin_counts(values: &[f64], bins: usize) -> (f64, f64, Vec<u64>) {
     (lo, hi, counts)
 }
 
-/// Renders the histogram to an SVG file of `width` x `height` pixels.
-pub fn render_histogram(h: &Histogram, path: &Path, size: (u32, u32)) -> Result<(), StudyError> {
+/// Renders the histogram to the SVG file `name` of a result folder, `width` x `height`
+/// pixels.
+pub fn render_histogram(
+    h: &Histogram,
+    dir: &ResultDir,
+    name: &str,
+    size: (u32, u32),
+) -> Result<(), StudyError> {
     let svg = render_histogram_svg(h, size).map_err(|message| StudyError::Plot {
-        path: path.to_path_buf(),
+        path: dir.target().join(name),
         message,
     })?;
-    std::fs::write(path, svg).map_err(StudyError::io(path))
+    dir.write(name, svg.as_bytes())
 }
 
 /// Renders the histogram as an SVG document (what [`render_histogram`] writes).

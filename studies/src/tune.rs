@@ -711,7 +711,7 @@ pub fn write(
         ],
         markers: Vec::new(),
     };
-    plot::render(&panel, &dir.staged("convergence.svg"), (900, 500))
+    plot::render(&panel, dir, "convergence.svg", (900, 500))
 }
 
 /// Stages `index.html`: the initial and tuned parameters and metrics on the training and
@@ -794,7 +794,7 @@ pub fn write_report(
             ]);
         }
     }
-    let svg = report::read_svg(&dir.staged("convergence.svg"))?;
+    let svg = dir.read("convergence.svg")?;
     let best = outcome.best();
     report::Report::new(format!("wmr tune: {}", problem.scenario.name))
         .paragraph(format!(
@@ -831,7 +831,7 @@ pub fn write_report(
                 .scenario(&problem.scenario)
                 .seed(format!("training and optimizer seed {}", problem.tune.seed)),
         )
-        .write(&dir.staged(""))
+        .write(dir)
         .map(|_| ())
 }
 
@@ -854,8 +854,9 @@ impl TuneObserver for Progress {
     }
 }
 
-/// `wmr tune SCENARIO [--budget N] [--seed S] [--threads T] [--out DIR]`: tunes, writes the
-/// four files and returns the text to print (the initial-vs-tuned table on validation draws).
+/// `wmr tune SCENARIO [--budget N] [--seed S] [--threads T] [--out DIR] [--force]`: tunes,
+/// writes the four files and returns the text to print (the initial-vs-tuned table on
+/// validation draws).
 /// `progress` shows the search on stderr. Ctrl-C stops after the generation under way and
 /// still writes the best so far.
 pub fn command(
@@ -864,6 +865,7 @@ pub fn command(
     seed: Option<u64>,
     threads: Option<usize>,
     out: Option<PathBuf>,
+    force: bool,
     progress: bool,
 ) -> Result<String, StudyError> {
     let started = std::time::Instant::now();
@@ -879,9 +881,10 @@ pub fn command(
     }
     let problem = Problem::new(&s)?;
     // The folder is checked and locked before the search, not after.
-    let dir = ResultDir::begin(
-        &out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-tune", s.name))),
-    )?;
+    let dir = ResultDir::options("wmr tune")
+        .inputs(crate::cli::scenario_file(scenario))
+        .force(force)
+        .begin(&out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-tune", s.name))))?;
     // The first Ctrl-C stops after the generation under way (the best so far is still
     // written); a second one ends the program at once.
     let _ = ctrlc::set_handler(|| {

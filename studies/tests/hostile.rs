@@ -211,7 +211,7 @@ fn class_3_a_result_folder_is_complete_or_untouched() {
         .args(["--out", "file/sub", "--quiet"])
         .output()
         .unwrap();
-    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
         start.elapsed() < Duration::from_secs(2),
         "refused after the work"

@@ -26,6 +26,10 @@ struct Args {
     /// Output folder [default: out/compare, or out/compare-tuned with --tuned].
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Replace the --out folder even if it holds files wmr did not write (never the current or
+    /// home folder).
+    #[arg(long)]
+    force: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -66,10 +70,17 @@ fn main() -> ExitCode {
     }
 }
 
+/// Begins the output folder of `program`: `--out` [default: `default`], `--force`.
+fn begin(args: &Args, program: &str, default: &str) -> Result<ResultDir, StudyError> {
+    ResultDir::options(program)
+        .force(args.force)
+        .begin(args.out.as_deref().unwrap_or(default.as_ref()))
+}
+
 fn run(args: &Args) -> Result<String, StudyError> {
     let started = std::time::Instant::now();
     // The folder is checked and locked before two minutes of work, not after.
-    let dir = ResultDir::begin(args.out.as_deref().unwrap_or("out/compare".as_ref()))?;
+    let dir = begin(args, "compare", "out/compare")?;
     let cases = compare::cases();
     let rows = compare::run(&cases, !args.quiet)?;
     let mut text = format!(
@@ -80,8 +91,8 @@ fn run(args: &Args) -> Result<String, StudyError> {
     let mut f = dir.create("compare.csv")?;
     compare::write_csv(&rows, &mut f).map_err(StudyError::io(f.path().to_path_buf()))?;
     f.finish()?;
-    let files = compare::plots(&cases, &rows, &dir.staged(""))?;
-    report::compare(&dir.staged(""), &cases, &rows, &files, started)?;
+    let files = compare::plots(&cases, &rows, &dir)?;
+    report::compare(&dir, &cases, &rows, &files, started)?;
     let out = dir.commit()?;
     text += &format!(
         "\nwrote {}/compare.csv, index.html and {} plots ({}, ...)\n",
@@ -104,14 +115,14 @@ fn run_tuned(args: &Args) -> Result<String, StudyError> {
     };
     // Flags first, then the folder (checked and locked before the searches, not after).
     settings.check()?;
-    let dir = ResultDir::begin(args.out.as_deref().unwrap_or("out/compare-tuned".as_ref()))?;
+    let dir = begin(args, "compare --tuned", "out/compare-tuned")?;
     let cases = compare::cases();
     let laws = compare::dynamic_laws()?;
     let entries = tuned::run(&cases, &laws, &settings, !args.quiet)?;
     let mut text = "# wmr comparison of tuned torque laws\n\n".to_string();
     text += &tuned::markdown(&cases, &entries, &settings);
     tuned::write(&dir, &cases, &entries, &settings)?;
-    report::compare_tuned(&dir.staged(""), &cases, &entries, &settings, started)?;
+    report::compare_tuned(&dir, &cases, &entries, &settings, started)?;
     let out = dir.commit()?;
     text += &format!(
         "\nwrote {0}/tuned.csv, gains.csv, tuned.md, tuned.json, index.html, {1} scenario \

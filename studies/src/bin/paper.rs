@@ -19,6 +19,10 @@ struct Args {
     /// Output folder.
     #[arg(long, default_value = "out/paper")]
     out: PathBuf,
+    /// Replace the --out folder even if it holds files wmr did not write (never the current or
+    /// home folder).
+    #[arg(long)]
+    force: bool,
 }
 
 fn main() -> ExitCode {
@@ -35,7 +39,9 @@ fn main() -> ExitCode {
 
 fn run(args: &Args) -> Result<bool, StudyError> {
     let started = std::time::Instant::now();
-    let dir = ResultDir::begin(&args.out)?;
+    let dir = ResultDir::options("paper")
+        .force(args.force)
+        .begin(&args.out)?;
     let smdc = LawRun::new("paper-smdc")?;
     let atan = LawRun::new("paper-smdc-atan")?;
     let asmdc = LawRun::new("paper-asmdc")?;
@@ -44,8 +50,8 @@ fn run(args: &Args) -> Result<bool, StudyError> {
         output::write(&dir, &r.scenario.name, &r.scenario, &r.varied)?;
         files.push(format!("{}/{{trace.csv, metrics.json}}", r.scenario.name));
     }
-    files.extend(figure(smdc.trace(), "fig3", "SMDC (sgn)", &dir.staged(""))?);
-    files.extend(figure(asmdc.trace(), "fig4", "ASMDC", &dir.staged(""))?);
+    files.extend(figure(smdc.trace(), "fig3", "SMDC (sgn)", &dir)?);
+    files.extend(figure(asmdc.trace(), "fig4", "ASMDC", &dir)?);
 
     let mut text = String::from("Koubaa et al. 2015, section 4: backstepping + SMDC / ASMDC, m 4 -> 6 kg, I 3.75 -> 5 kg m^2, delta = (2 sin 3t, 2 cos 3t) for t > 10 s\n\n");
     let _ = writeln!(text, "{}", table(&[&smdc, &atan, &asmdc]));
@@ -60,7 +66,7 @@ fn run(args: &Args) -> Result<bool, StudyError> {
             c.detail
         );
     }
-    report::paper(&dir.staged(""), &[&smdc, &atan, &asmdc], &checked, started)?;
+    report::paper(&dir, &[&smdc, &atan, &asmdc], &checked, started)?;
     files.push("index.html".into());
     let out = dir.commit()?;
     let _ = writeln!(text, "\nwrote to {}: {}", out.display(), files.join(", "));

@@ -27,6 +27,10 @@ struct Args {
     threads: Option<usize>,
     #[arg(long, default_value = "out/robustness")]
     out: PathBuf,
+    /// Replace the --out folder even if it holds files wmr did not write (never the current or
+    /// home folder).
+    #[arg(long)]
+    force: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -46,7 +50,9 @@ fn main() -> ExitCode {
 fn run(a: &Args) -> Result<String, StudyError> {
     let started = std::time::Instant::now();
     montecarlo::check_threads(a.threads)?;
-    let dir = ResultDir::begin(&a.out)?;
+    let dir = ResultDir::options("robustness")
+        .force(a.force)
+        .begin(&a.out)?;
     let mut text = String::new();
     let (mut studies, mut scenarios) = (Vec::new(), Vec::new());
     for name in ["paper-smdc", "paper-asmdc"] {
@@ -89,7 +95,7 @@ fn run(a: &Args) -> Result<String, StudyError> {
         "verdict: {verdict} (SMDC {:.3} [{:.3}, {:.3}], ASMDC {:.3} [{:.3}, {:.3}])",
         s.success_probability, s.ci95.0, s.ci95.1, t.success_probability, t.ci95.0, t.ci95.1
     );
-    report::robustness(&dir.staged(""), &scenarios, &studies, verdict, started)?;
+    report::robustness(&dir, &scenarios, &studies, verdict, started)?;
     let out = dir.commit()?;
     let _ = writeln!(text, "wrote to {}", out.display());
     Ok(text)

@@ -2,8 +2,8 @@
 //! or in shards merged afterwards), tuning.
 //!
 //! Exit status: 0 done; 1 the results are written but the run diverged or was degraded; 2 the
-//! input (a file, a flag) was refused, nothing is written; 3 the results could not be
-//! written, the output folder is untouched.
+//! input (a file, a flag, an `--out` that may not be replaced) was refused, nothing is
+//! written; 3 the results could not be written, the output folder is untouched.
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -34,6 +34,10 @@ enum Command {
         /// Output folder [default: out/NAME, NAME the scenario's name].
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Replace the --out folder even if it holds files wmr did not write (never the
+        /// current or home folder, nor one holding an input).
+        #[arg(long)]
+        force: bool,
         /// Write metrics.json only, no trace.csv.
         #[arg(long)]
         no_trace: bool,
@@ -70,6 +74,10 @@ enum Command {
         /// Output folder [default: out/NAME-montecarlo, out/NAME-montecarlo-shard-I-of-N].
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Replace the --out folder even if it holds files wmr did not write (never the
+        /// current or home folder, nor one holding an input).
+        #[arg(long)]
+        force: bool,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
@@ -84,6 +92,10 @@ enum Command {
         /// Output folder [default: out/NAME-montecarlo].
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Replace the --out folder even if it holds files wmr did not write (never the
+        /// current or home folder, nor one holding an input).
+        #[arg(long)]
+        force: bool,
     },
     /// Tune the scenario's `[tune]` parameters by CMA-ES over Monte Carlo draws; write
     /// DIR/tuned.toml, DIR/history.csv, DIR/report.json and DIR/convergence.svg.
@@ -102,6 +114,10 @@ enum Command {
         /// Output folder [default: out/NAME-tune].
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Replace the --out folder even if it holds files wmr did not write (never the
+        /// current or home folder, nor one holding an input).
+        #[arg(long)]
+        force: bool,
         /// No progress line.
         #[arg(long)]
         quiet: bool,
@@ -115,8 +131,9 @@ fn main() -> ExitCode {
         Command::Run {
             scenario,
             out,
+            force,
             no_trace,
-        } => run(&scenario, out, no_trace),
+        } => run(&scenario, Out { dir: out, force }, no_trace),
         Command::Show { name } => match builtin::builtin(&name) {
             Some(s) => say(&s.to_toml()).err().unwrap_or(cli::DONE),
             None => fail(&cli::unknown_builtin(&name)),
@@ -130,8 +147,10 @@ fn main() -> ExitCode {
             transient,
             shard,
             out,
+            force,
             quiet,
         } => {
+            let out = Out { dir: out, force };
             let flags = Flags {
                 runs,
                 seed,
@@ -144,17 +163,20 @@ fn main() -> ExitCode {
                 Err(e) => fail(&e),
             }
         }
-        Command::Merge { shards, out } => merge(&shards, out),
+        Command::Merge { shards, out, force } => merge(&shards, Out { dir: out, force }),
         Command::Tune {
             scenario,
             budget,
             seed,
             threads,
             out,
+            force,
             quiet,
         } => {
             let progress = !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr());
-            match wmr_studies::tune::command(&scenario, budget, seed, threads, out, progress) {
+            let tuned =
+                wmr_studies::tune::command(&scenario, budget, seed, threads, out, force, progress);
+            match tuned {
                 Ok(text) => say(&text).err().unwrap_or(cli::DONE),
                 Err(e) => fail(&e),
             }
@@ -164,15 +186,40 @@ fn main() -> ExitCode {
     ExitCode::from(code)
 }
 
+/// `--out` and `--force` of a subcommand.
+struct Out {
+    dir: Option<PathBuf>,
+    force: bool,
+}
+
+impl Out {
+    /// Begins the output folder of `program` [default: `default`] that reads `inputs`.
+    fn begin<P: AsRef<std::path::Path>>(
+        self,
+        program: &str,
+        default: impl FnOnce() -> PathBuf,
+        inputs: impl IntoIterator<Item = P>,
+    ) -> Result<ResultDir, StudyError> {
+        ResultDir::options(program)
+            .inputs(inputs)
+            .force(self.force)
+            .begin(&self.dir.unwrap_or_else(default))
+    }
+}
+
 fn fail(e: &StudyError) -> u8 {
     complain(&e.to_string());
     cli::exit_code(e)
 }
 
-fn run(scenario: &str, out: Option<PathBuf>, no_trace: bool) -> u8 {
+fn run(scenario: &str, out: Out, no_trace: bool) -> u8 {
     let result = (|| {
         let s = cli::load(scenario)?;
-        let dir = ResultDir::begin(&out.unwrap_or_else(|| PathBuf::from("out").join(&s.name)))?;
+        let dir = out.begin(
+            "wmr run",
+            || PathBuf::from("out").join(&s.name),
+            cli::scenario_file(scenario),
+        )?;
         let outcome = if no_trace {
             output::run(&s, false)
         } else {
@@ -210,13 +257,7 @@ fn run(scenario: &str, out: Option<PathBuf>, no_trace: bool) -> u8 {
     }
 }
 
-fn monte_carlo(
-    scenario: &str,
-    flags: &Flags,
-    threads: Option<usize>,
-    out: Option<PathBuf>,
-    quiet: bool,
-) -> u8 {
+fn monte_carlo(scenario: &str, flags: &Flags, threads: Option<usize>, out: Out, quiet: bool) -> u8 {
     let result = (|| {
         let (s, spec, dir) = begin(scenario, flags, threads, out, "")?;
         let started = std::time::Instant::now();
@@ -233,15 +274,17 @@ fn begin(
     scenario: &str,
     flags: &Flags,
     threads: Option<usize>,
-    out: Option<PathBuf>,
+    out: Out,
     suffix: &str,
 ) -> Result<(Scenario, MonteCarlo, ResultDir), StudyError> {
     let s = cli::load(scenario)?;
     let spec = montecarlo::spec_with(&s, flags)?;
     montecarlo::check_threads(threads)?;
-    let target =
-        out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-montecarlo{suffix}", s.name)));
-    let dir = ResultDir::begin(&target)?;
+    let dir = out.begin(
+        "wmr montecarlo",
+        || PathBuf::from("out").join(format!("{}-montecarlo{suffix}", s.name)),
+        cli::scenario_file(scenario),
+    )?;
     Ok((s, spec, dir))
 }
 
@@ -260,7 +303,7 @@ fn write_study(
         study,
         subdir: "",
     };
-    report::montecarlo(&dir.staged(""), program, &[entry], None, started)?;
+    report::montecarlo(&dir, program, &[entry], None, started)?;
     dir.commit()
 }
 
@@ -284,7 +327,7 @@ fn monte_carlo_shard(
     flags: &Flags,
     shard: Shard,
     threads: Option<usize>,
-    out: Option<PathBuf>,
+    out: Out,
     quiet: bool,
 ) -> u8 {
     let result = (|| {
@@ -312,14 +355,16 @@ fn monte_carlo_shard(
     }
 }
 
-fn merge(shards: &[PathBuf], out: Option<PathBuf>) -> u8 {
+fn merge(shards: &[PathBuf], out: Out) -> u8 {
     let result = (|| {
         let started = std::time::Instant::now();
         let study = montecarlo::folder::merge(shards)?;
         let base = study.base()?;
-        let target = out
-            .unwrap_or_else(|| PathBuf::from("out").join(format!("{}-montecarlo", study.scenario)));
-        let dir = ResultDir::begin(&target)?;
+        let dir = out.begin(
+            "wmr merge",
+            || PathBuf::from("out").join(format!("{}-montecarlo", study.scenario)),
+            shards,
+        )?;
         let target = write_study(dir, &base, &study, "wmr merge", started)?;
         Ok::<_, StudyError>((study, target))
     })();

@@ -29,8 +29,9 @@ pub use provenance::{utc_date, Provenance};
 pub use studies::{compare, compare_tuned, montecarlo, paper, robustness, McEntry};
 
 use crate::error::StudyError;
+use crate::results::ResultDir;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// `s` with `& < > " '` escaped, safe in HTML text and in quoted attributes.
 pub fn escape(s: &str) -> String {
@@ -292,12 +293,10 @@ impl Report {
         h
     }
 
-    /// Writes `dir/index.html` (creating `dir`) and returns its path.
-    pub fn write(&self, dir: &Path) -> Result<PathBuf, StudyError> {
-        std::fs::create_dir_all(dir).map_err(StudyError::io(dir))?;
-        let path = dir.join("index.html");
-        std::fs::write(&path, self.render()).map_err(StudyError::io(&path))?;
-        Ok(path)
+    /// Stages `index.html` in the result folder `dir`; returns the path it will have.
+    pub fn write(&self, dir: &ResultDir) -> Result<PathBuf, StudyError> {
+        dir.write("index.html", self.render().as_bytes())?;
+        Ok(dir.target().join("index.html"))
     }
 }
 
@@ -326,14 +325,6 @@ pub fn inline_svg(svg: &str) -> String {
         (Some(w), Some(h)) => format!("{open} viewBox=\"0 0 {w} {h}\"{rest}"),
         _ => s.to_string(),
     }
-}
-
-/// Reads an SVG file a program wrote, to inline it.
-pub fn read_svg(path: &Path) -> Result<String, StudyError> {
-    std::fs::read_to_string(path).map_err(|source| StudyError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
 }
 
 /// First in the page: errors and refused fetches go into `#report-errors` (created on

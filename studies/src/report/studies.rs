@@ -1,30 +1,25 @@
 //! The reports of the programs: `paper`, `compare` (and `compare --tuned`), `robustness` and
 //! `wmr montecarlo`.
 
-use super::{animation, read_svg, Cell, ClaimLine, Mover, Provenance, Report};
+use super::{animation, Cell, ClaimLine, Mover, Provenance, Report};
 use crate::compare::{tuned, Case, Row, AFTER};
 use crate::error::StudyError;
 use crate::montecarlo::Study;
 use crate::paper::{Claim, LawRun, DISTURBANCE_ONSET};
 use crate::plot::PALETTE;
+use crate::results::ResultDir;
 use crate::tune;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 use wmr_core::Scenario;
 
-/// The SVG files `prefix*.svg` in `dir`, by name.
-fn svgs(dir: &Path, prefix: &str) -> Result<Vec<(String, String)>, StudyError> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .map_err(StudyError::io(dir))?
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with(prefix) && n.ends_with(".svg"))
-        .collect();
-    names.sort();
-    names
+/// The SVG files `prefix*.svg` staged in `dir` (not in subfolders), by name.
+fn svgs(dir: &ResultDir, prefix: &str) -> Result<Vec<(String, String)>, StudyError> {
+    dir.files()
         .into_iter()
-        .map(|n| Ok((n.clone(), read_svg(&dir.join(&n))?)))
+        .filter(|n| n.starts_with(prefix) && n.ends_with(".svg") && !n.contains('/'))
+        .map(|n| Ok((n.clone(), dir.read(&n)?)))
         .collect()
 }
 
@@ -40,7 +35,7 @@ fn seeds_of(s: &Scenario) -> String {
 /// `metrics.json`), the claims, Figs 3 and 4 (the SVG files `figure` wrote in `dir`), the
 /// robots animated, and the provenance.
 pub fn paper(
-    dir: &Path,
+    dir: &ResultDir,
     runs: &[&LawRun],
     claims: &[Claim],
     started: Instant,
@@ -176,7 +171,7 @@ pub fn paper(
 /// `dir/index.html` of the comparison study: one table and its figures (the `plots` files
 /// in `dir`) per scenario.
 pub fn compare(
-    dir: &Path,
+    dir: &ResultDir,
     cases: &[Case],
     rows: &[Row],
     plots: &[String],
@@ -232,7 +227,7 @@ pub fn compare(
         let figures = plots
             .iter()
             .filter(|f| f.starts_with(&format!("{}-", case.name)) && seen.insert(f.as_str()))
-            .map(|f| Ok((f.clone(), read_svg(&dir.join(f))?)))
+            .map(|f| Ok((f.clone(), dir.read(f)?)))
             .collect::<Result<Vec<_>, StudyError>>()?;
         report = report
             .heading(format!("{} ({})", case.name, case.what))
@@ -255,7 +250,7 @@ pub struct McEntry<'a> {
 /// table (numbers from each `summary.json`), the success intervals, the histograms, an
 /// optional verdict.
 pub fn montecarlo(
-    dir: &Path,
+    dir: &ResultDir,
     program: &str,
     entries: &[McEntry],
     verdict: Option<&str>,
@@ -343,11 +338,8 @@ pub fn montecarlo(
     }
     let mut hist = vec![];
     for e in entries {
-        let path = dir.join(join(e.subdir, "histogram.svg"));
-        hist.push((
-            format!("{}: {}", e.study.scenario, join(e.subdir, "histogram.svg")),
-            read_svg(&path)?,
-        ));
+        let name = join(e.subdir, "histogram.svg");
+        hist.push((format!("{}: {name}", e.study.scenario), dir.read(&name)?));
     }
     report
         .heading("Histograms")
@@ -358,7 +350,7 @@ pub fn montecarlo(
 
 /// `dir/index.html` of the robustness study: each study's files are in `dir/<scenario name>/`.
 pub fn robustness(
-    dir: &Path,
+    dir: &ResultDir,
     scenarios: &[Scenario],
     studies: &[Study],
     verdict: &str,
@@ -437,7 +429,7 @@ fn interval_svg(rows: &[(String, f64, (f64, f64))]) -> String {
 /// default and its tuned gains (the training objective and the validation metrics, each number
 /// pointing into `tuned.json`), and the tuned gains.
 pub fn compare_tuned(
-    dir: &Path,
+    dir: &ResultDir,
     cases: &[Case],
     entries: &[tuned::Entry],
     settings: &tuned::Settings,

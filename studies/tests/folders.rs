@@ -1,0 +1,522 @@
+//! Output folders under hostile use (issue 19, classes 1, 2, 3, 9), the commands run as a user
+//! runs them: a folder of the user's, the current or home folder, a folder holding an input,
+//! a lock or a leftover that is a symlink, a FIFO or a deep tree, refused `--out` values.
+//! Each case checks the exit status, the message, and that nothing outside what the command
+//! may write changed (the whole temporary tree, snapshot before and after).
+
+use std::collections::BTreeMap;
+use std::os::unix::fs::symlink;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// A temporary folder, in memory where there is a tmpfs (a deep tree is slow to remove from
+/// a disk).
+fn tempdir() -> tempfile::TempDir {
+    let shm = Path::new("/dev/shm");
+    if shm.is_dir() {
+        tempfile::tempdir_in(shm)
+    } else {
+        tempfile::tempdir()
+    }
+    .unwrap()
+}
+
+/// One entry of a snapshot: a file's bytes, a symlink's target, a folder, or another kind.
+#[derive(Debug, PartialEq)]
+enum Entry {
+    File(Vec<u8>),
+    Link(PathBuf),
+    Folder,
+    Other,
+}
+
+/// Every entry under `root` by relative path; folders deeper than 40 levels are not entered.
+fn snapshot(root: &Path) -> BTreeMap<String, Entry> {
+    let mut out = BTreeMap::new();
+    let mut pending = vec![(PathBuf::new(), 0)];
+    while let Some((rel, depth)) = pending.pop() {
+        for e in std::fs::read_dir(root.join(&rel)).unwrap() {
+            let e = e.unwrap();
+            let path = rel.join(e.file_name());
+            let t = e.file_type().unwrap();
+            let entry = if t.is_symlink() {
+                Entry::Link(std::fs::read_link(e.path()).unwrap())
+            } else if t.is_dir() {
+                if depth < 40 {
+                    pending.push((path.clone(), depth + 1));
+                }
+                Entry::Folder
+            } else if t.is_file() {
+                Entry::File(std::fs::read(e.path()).unwrap())
+            } else {
+                Entry::Other
+            };
+            out.insert(path.to_string_lossy().into_owned(), entry);
+        }
+    }
+    out
+}
+
+/// The entries that differ between two snapshots, except under the `allowed` paths.
+fn changed(
+    before: &BTreeMap<String, Entry>,
+    after: &BTreeMap<String, Entry>,
+    allowed: &[&str],
+) -> Vec<String> {
+    let free = |p: &str| {
+        allowed
+            .iter()
+            .any(|a| p == *a || p.starts_with(&format!("{a}/")))
+    };
+    let mut keys: Vec<&String> = before.keys().chain(after.keys()).collect();
+    keys.sort();
+    keys.dedup();
+    keys.into_iter()
+        .filter(|k| !free(k) && before.get(*k) != after.get(*k))
+        .cloned()
+        .collect()
+}
+
+fn bin(name: &str) -> &'static str {
+    match name {
+        "wmr" => env!("CARGO_BIN_EXE_wmr"),
+        "paper" => env!("CARGO_BIN_EXE_paper"),
+        _ => unreachable!("{name}"),
+    }
+}
+
+/// Runs `program args` in `cwd` with `HOME` set to `home`, killed after 60 s (a hang fails).
+fn run(program: &str, args: &[String], cwd: &Path, home: &Path) -> Output {
+    let mut child = Command::new(bin(program))
+        .args(args)
+        .current_dir(cwd)
+        .env("HOME", home)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > Duration::from_secs(60) {
+            child.kill().unwrap();
+            panic!("{program} {args:?} hung");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+fn mkfifo(path: &Path) {
+    let c = std::ffi::CString::new(path.as_os_str().as_encoded_bytes()).unwrap();
+    // SAFETY: a valid NUL-terminated path.
+    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+}
+
+/// The paper scenario as a file.
+fn scenario(path: &Path) {
+    let o = Command::new(bin("wmr"))
+        .args(["show", "paper-asmdc"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+    std::fs::write(path, o.stdout).unwrap();
+}
+
+/// `wmr montecarlo` shards 1..=3 of 3 (3 runs) of the paper scenario into `dirs`.
+fn shards(root: &Path, dirs: [&str; 3]) {
+    scenario(&root.join("mc.toml"));
+    for (i, d) in dirs.iter().enumerate() {
+        let args: Vec<String> = [
+            "montecarlo",
+            "mc.toml",
+            "--runs",
+            "3",
+            "--quiet",
+            "--shard",
+            &format!("{}/3", i + 1),
+            "--out",
+            d,
+        ]
+        .map(String::from)
+        .into();
+        let o = run("wmr", &args, root, root);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+}
+
+/// The folder `dir`, holding a file of the user's.
+fn holding_thesis(dir: &Path) {
+    std::fs::create_dir_all(dir).unwrap();
+    std::fs::write(dir.join("thesis.tex"), b"x\n").unwrap();
+}
+
+/// A folder `u` holding a file of the user's.
+fn users_folder(root: &Path) {
+    holding_thesis(&root.join("u"));
+}
+
+/// A 30 000-deep folder tree at `path` (built with short paths: each level is renamed in).
+fn deep_tree(root: &Path, path: &Path) {
+    std::fs::create_dir(path).unwrap();
+    for _ in 0..30_000 {
+        std::fs::create_dir(root.join("n")).unwrap();
+        std::fs::rename(path, root.join("n/a")).unwrap();
+        std::fs::rename(root.join("n"), path).unwrap();
+    }
+}
+
+/// One hostile case.
+#[derive(Clone, Copy)]
+struct Case {
+    what: &'static str,
+    /// Builds the temporary tree (the root given).
+    setup: fn(&Path),
+    program: &'static str,
+    /// `{root}` stands for the temporary tree's path.
+    args: &'static [&'static str],
+    /// The working folder, relative to the root.
+    cwd: &'static str,
+    code: i32,
+    says: &'static str,
+    /// Paths (relative to the root) the command may change.
+    may_change: &'static [&'static str],
+    /// Checked on the root afterwards.
+    then: fn(&Path),
+}
+
+const RUN_U: &[&str] = &["run", "paper-asmdc", "--no-trace", "--out", "u"];
+const U: &[&str] = &["u", ".u.lock", ".u.staging", ".u.old"];
+
+fn nothing(_: &Path) {}
+
+fn cases() -> Vec<Case> {
+    let base = Case {
+        what: "",
+        setup: nothing,
+        program: "wmr",
+        args: RUN_U,
+        cwd: "",
+        code: 2,
+        says: "",
+        may_change: &[],
+        then: nothing,
+    };
+    vec![
+        Case {
+            what: "class 1: a folder holding a file of the user's",
+            setup: users_folder,
+            says: "it holds files wmr did not write (`thesis.tex`)",
+            then: |r| assert_eq!(std::fs::read(r.join("u/thesis.tex")).unwrap(), b"x\n"),
+            ..base
+        },
+        Case {
+            what: "class 1: --out \"$PWD\"",
+            setup: |r| holding_thesis(&r.join("w")),
+            args: &["run", "paper-asmdc", "--no-trace", "--out", "{root}/w"],
+            cwd: "w",
+            says: "the current folder",
+            ..base
+        },
+        Case {
+            what: "class 1: --out ../cwd",
+            setup: |r| holding_thesis(&r.join("cwd")),
+            args: &[
+                "run",
+                "paper-asmdc",
+                "--no-trace",
+                "--out",
+                "../cwd",
+                "--force",
+            ],
+            cwd: "cwd",
+            says: "the current folder",
+            ..base
+        },
+        Case {
+            what: "class 1: --out a folder holding the current folder, forced",
+            setup: |r| std::fs::create_dir_all(r.join("a/b")).unwrap(),
+            args: &[
+                "run",
+                "paper-asmdc",
+                "--no-trace",
+                "--out",
+                "../../a",
+                "--force",
+            ],
+            cwd: "a/b",
+            says: "the current folder or holds it",
+            ..base
+        },
+        Case {
+            what: "class 1: --out the home folder, forced",
+            setup: |r| std::fs::create_dir(r.join("home")).unwrap(),
+            args: &[
+                "run",
+                "paper-asmdc",
+                "--no-trace",
+                "--out",
+                "{root}/home",
+                "--force",
+            ],
+            says: "your home folder",
+            ..base
+        },
+        Case {
+            what: "class 1: wmr run proj/s.toml --out proj",
+            setup: |r| scenario(&r.join("proj/s.toml")),
+            args: &["run", "proj/s.toml", "--out", "proj"],
+            says: "an input of this run",
+            ..base
+        },
+        Case {
+            what: "class 1: wmr run proj/s.toml --out proj --force",
+            setup: |r| scenario(&r.join("proj/s.toml")),
+            args: &["run", "proj/s.toml", "--out", "proj", "--force"],
+            says: "an input of this run",
+            ..base
+        },
+        Case {
+            what: "class 1: merge par/sh1 par/sh2 par/sh3 --out par",
+            setup: |r| shards(r, ["par/sh1", "par/sh2", "par/sh3"]),
+            args: &[
+                "merge", "par/sh1", "par/sh2", "par/sh3", "--out", "par", "--force",
+            ],
+            says: "an input of this run",
+            ..base
+        },
+        Case {
+            what: "class 1: merge c1 c2 c3 --out c1",
+            setup: |r| shards(r, ["c1", "c2", "c3"]),
+            args: &["merge", "c1", "c2", "c3", "--out", "c1"],
+            says: "an input of this run",
+            ..base
+        },
+        Case {
+            what: "class 1: merge into a shard folder's subfolder",
+            setup: |r| shards(r, ["c1", "c2", "c3"]),
+            args: &["merge", "c1", "c2", "c3", "--out", "c2/merged", "--force"],
+            says: "it is inside",
+            ..base
+        },
+        Case {
+            what: "class 1: paper --out NONEMPTY",
+            setup: |r| holding_thesis(&r.join("p")),
+            program: "paper",
+            args: &["--out", "p"],
+            says: "`thesis.tex`",
+            ..base
+        },
+        Case {
+            what: "class 2: a lock that is a symlink to a file elsewhere (none there yet)",
+            setup: |r| {
+                std::fs::create_dir(r.join("elsewhere")).unwrap();
+                symlink("elsewhere/f", r.join(".u.lock")).unwrap();
+            },
+            says: "is a symlink, not a regular file; remove it",
+            then: |r| assert!(!r.join("elsewhere/f").exists()),
+            ..base
+        },
+        Case {
+            what: "class 2: a lock that is a symlink to a file of the user's",
+            setup: |r| {
+                std::fs::write(r.join("mine"), b"keep\n").unwrap();
+                symlink("mine", r.join(".u.lock")).unwrap();
+            },
+            says: "is a symlink",
+            ..base
+        },
+        Case {
+            what: "class 3: a lock that is a FIFO (no hang)",
+            setup: |r| mkfifo(&r.join(".u.lock")),
+            says: "is a FIFO, not a regular file; remove it",
+            ..base
+        },
+        Case {
+            what: "class 3: a leftover regular file at .u.staging",
+            setup: |r| std::fs::write(r.join(".u.staging"), b"old").unwrap(),
+            code: 0,
+            may_change: U,
+            then: |r| {
+                assert!(!r.join(".u.staging").exists());
+                assert!(r.join("u/metrics.json").exists());
+            },
+            ..base
+        },
+        Case {
+            what: "class 3: a leftover FIFO at .u.staging, and a symlink at .u.old",
+            setup: |r| {
+                mkfifo(&r.join(".u.staging"));
+                std::fs::create_dir(r.join("elsewhere")).unwrap();
+                std::fs::write(r.join("elsewhere/keep"), b"k").unwrap();
+                symlink("elsewhere", r.join(".u.old")).unwrap();
+            },
+            code: 0,
+            may_change: U,
+            then: |r| assert!(!r.join(".u.staging").exists() && !r.join(".u.old").exists()),
+            ..base
+        },
+        Case {
+            what: "class 3: a 30 000-deep leftover tree at .u.staging",
+            setup: |r| deep_tree(r, &r.join(".u.staging")),
+            code: 0,
+            may_change: U,
+            then: |r| assert!(!r.join(".u.staging").exists()),
+            ..base
+        },
+        Case {
+            what: "class 3: a leftover staging folder of a dead writer",
+            setup: |r| std::fs::create_dir_all(r.join(".u.staging-abcdef/x")).unwrap(),
+            code: 0,
+            may_change: &["u", ".u.lock", ".u.staging-abcdef"],
+            then: |r| assert!(!r.join(".u.staging-abcdef").exists()),
+            ..base
+        },
+        Case {
+            what: "class 1: a re-run onto a folder wmr wrote is replaced whole",
+            setup: |r| {
+                let args = ["run", "paper-asmdc", "--out", "u"].map(String::from);
+                assert!(run("wmr", &args, r, r).status.success());
+                assert!(r.join("u/trace.csv").exists());
+            },
+            code: 0,
+            may_change: U,
+            then: |r| {
+                assert!(!r.join("u/trace.csv").exists(), "the old result stayed");
+                assert!(r.join("u/metrics.json").exists());
+            },
+            ..base
+        },
+        Case {
+            what: "class 1: --force onto a folder of the user's replaces it",
+            setup: users_folder,
+            args: &["run", "paper-asmdc", "--no-trace", "--out", "u", "--force"],
+            code: 0,
+            may_change: U,
+            then: |r| {
+                assert!(!r.join("u/thesis.tex").exists());
+                assert!(r.join("u/metrics.json").exists());
+            },
+            ..base
+        },
+        Case {
+            what: "class 1: --force onto the current folder",
+            setup: |r| holding_thesis(&r.join("w")),
+            args: &[
+                "run",
+                "paper-asmdc",
+                "--no-trace",
+                "--out",
+                "{root}/w",
+                "--force",
+            ],
+            cwd: "w",
+            says: "the current folder",
+            ..base
+        },
+        Case {
+            what: "class 9: --out /",
+            args: &["run", "paper-asmdc", "--no-trace", "--out", "/"],
+            says: "needs a name",
+            ..base
+        },
+        Case {
+            what: "class 9: --out .",
+            args: &["run", "paper-asmdc", "--no-trace", "--out", ".", "--force"],
+            says: "needs a name",
+            ..base
+        },
+        Case {
+            what: "class 9: --out dir/..",
+            setup: |r| std::fs::create_dir(r.join("dir")).unwrap(),
+            args: &[
+                "run",
+                "paper-asmdc",
+                "--no-trace",
+                "--out",
+                "dir/..",
+                "--force",
+            ],
+            says: "needs a name",
+            ..base
+        },
+        Case {
+            what: "class 9: --out an existing file",
+            setup: |r| std::fs::write(r.join("f"), b"x").unwrap(),
+            args: &["run", "paper-asmdc", "--no-trace", "--out", "f", "--force"],
+            says: "is a file, not a folder",
+            ..base
+        },
+        Case {
+            what: "class 9: --out a path under a file",
+            setup: |r| std::fs::write(r.join("f"), b"x").unwrap(),
+            args: &["run", "paper-asmdc", "--no-trace", "--out", "f/sub/deeper"],
+            says: "is a file, not a folder",
+            ..base
+        },
+        Case {
+            what: "class 9: --out a dangling symlink",
+            setup: |r| symlink("nowhere", r.join("u")).unwrap(),
+            args: &["run", "paper-asmdc", "--no-trace", "--out", "u", "--force"],
+            says: "it is a symlink, not a folder",
+            ..base
+        },
+    ]
+}
+
+#[test]
+fn hostile_output_folders_are_refused_or_handled_and_nothing_else_changes() {
+    for case in cases() {
+        let tmp = tempdir();
+        let root = tmp.path().canonicalize().unwrap();
+        (case.setup)(&root);
+        let before = snapshot(&root);
+        let args: Vec<String> = case
+            .args
+            .iter()
+            .map(|a| a.replace("{root}", root.to_str().unwrap()))
+            .collect();
+        let o = run(
+            case.program,
+            &args,
+            &root.join(case.cwd),
+            &root.join("home"),
+        );
+        let what = case.what;
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(case.code), "{what}: {e}");
+        assert!(
+            e.contains(case.says),
+            "{what}: expected `{}` in: {e}",
+            case.says
+        );
+        assert!(!e.contains("panicked"), "{what}: {e}");
+        let left = changed(&before, &snapshot(&root), case.may_change);
+        assert!(left.is_empty(), "{what}: changed {left:?}");
+        (case.then)(&root);
+    }
+}
+
+#[test]
+fn every_writing_program_documents_force() {
+    for (program, sub) in [
+        ("wmr", "run"),
+        ("wmr", "montecarlo"),
+        ("wmr", "merge"),
+        ("wmr", "tune"),
+        ("paper", ""),
+    ] {
+        let mut args: Vec<String> = vec![];
+        if !sub.is_empty() {
+            args.push(sub.into());
+        }
+        args.push("--help".into());
+        let o = run(program, &args, Path::new("."), Path::new("."));
+        let help = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            help.contains("--force") && help.contains("did not write"),
+            "{program} {sub}: {help}"
+        );
+    }
+}
