@@ -114,7 +114,12 @@ pub fn render(
     name: &str,
     size: (u32, u32),
 ) -> Result<(), StudyError> {
-    let svg = render_svg(panel, size).map_err(|message| StudyError::Plot {
+    stage(dir, name, render_svg(panel, size))
+}
+
+/// Stages the SVG document `svg` as `name` in `dir`, or reports why it could not be drawn.
+fn stage(dir: &ResultDir, name: &str, svg: Result<String, String>) -> Result<(), StudyError> {
+    let svg = svg.map_err(|message| StudyError::Plot {
         path: dir.target().join(name),
         message,
     })?;
@@ -315,11 +320,7 @@ pub fn render_histogram(
     name: &str,
     size: (u32, u32),
 ) -> Result<(), StudyError> {
-    let svg = render_histogram_svg(h, size).map_err(|message| StudyError::Plot {
-        path: dir.target().join(name),
-        message,
-    })?;
-    dir.write(name, svg.as_bytes())
+    stage(dir, name, render_histogram_svg(h, size))
 }
 
 /// Renders the histogram as an SVG document (what [`render_histogram`] writes).

@@ -159,13 +159,18 @@ impl Dir {
         }
         std::mem::forget(fd);
         let mut names = Vec::new();
-        loop {
+        let result = loop {
+            clear_errno();
             // SAFETY: `stream` is a valid stream until closedir below.
             let entry = unsafe { libc::readdir(stream) };
-            // The end (a read error ends the listing too: what was listed is checked again
-            // by `kind` below, and a removal rescans).
             if entry.is_null() {
-                break;
+                // The end, or a read error (errno set).
+                let e = io::Error::last_os_error();
+                break if e.raw_os_error().unwrap_or(0) == 0 {
+                    Ok(())
+                } else {
+                    Err(e)
+                };
             }
             // SAFETY: readdir returned a valid entry whose name is NUL-terminated.
             let name = unsafe { std::ffi::CStr::from_ptr((*entry).d_name.as_ptr()) };
@@ -173,9 +178,10 @@ impl Dir {
             if bytes != b"." && bytes != b".." {
                 names.push(OsString::from_vec(bytes.to_vec()));
             }
-        }
+        };
         // SAFETY: `stream` came from fdopendir and is closed once.
         unsafe { libc::closedir(stream) };
+        result?;
         let mut out = Vec::with_capacity(names.len());
         for n in names {
             // Gone meanwhile: not an entry any more.
@@ -287,6 +293,21 @@ impl Dir {
     pub fn id(&self) -> io::Result<(u64, u64)> {
         let st = stat(self.0.as_raw_fd())?;
         Ok((st.st_dev as u64, st.st_ino as u64))
+    }
+}
+
+/// Sets errno to 0 (readdir tells its end from an error only by errno).
+fn clear_errno() {
+    // SAFETY: errno is this thread's own variable.
+    unsafe {
+        #[cfg(target_os = "linux")]
+        {
+            *libc::__errno_location() = 0;
+        }
+        #[cfg(not(target_os = "linux"))]
+        {
+            *libc::__error() = 0;
+        }
     }
 }
 

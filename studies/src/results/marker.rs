@@ -75,7 +75,12 @@ pub fn foreign(dir: &Dir) -> std::io::Result<Vec<String>> {
         }
         let here = here.as_ref().unwrap_or(dir);
         for (name, kind) in here.entries()? {
-            let path = format!("{prefix}{}", name.to_string_lossy());
+            // wmr writes UTF-8 names only: any other name is not one it wrote.
+            let Some(utf8) = name.to_str() else {
+                found.push(format!("{prefix}{}", name.to_string_lossy()));
+                continue;
+            };
+            let path = format!("{prefix}{utf8}");
             match kind {
                 Kind::File if prefix.is_empty() && path == MARKER && has_marker => {}
                 Kind::File if written.contains(&path) => {}
