@@ -105,11 +105,12 @@ impl Options {
         // Holding the lock, any staging or old entry of this target is a leftover.
         let staging_prefix = hidden("staging-");
         for (name, _) in parent.entries().map_err(StudyError::io(&place.parent))? {
-            let stale = name == hidden("staging")
-                || name == hidden("old")
-                || name
-                    .as_encoded_bytes()
-                    .starts_with(staging_prefix.as_encoded_bytes());
+            // `.NAME.staging-` and exactly the random part (not another target's hidden names).
+            let random = name
+                .as_encoded_bytes()
+                .strip_prefix(staging_prefix.as_encoded_bytes())
+                .is_some_and(|r| r.len() == RANDOM && r.iter().all(u8::is_ascii_alphanumeric));
+            let stale = random || name == hidden("staging") || name == hidden("old");
             if stale {
                 parent.remove(&name).map_err(|e| {
                     refused(format!(
@@ -181,12 +182,15 @@ fn take_lock(parent: &Dir, name: &OsStr, target: &Path, at: &Path) -> Result<Fil
     }
 }
 
-/// Makes the staging folder `PREFIX` + 12 random characters in `parent` (mode 0700, a new
-/// name on a clash) and opens it.
+/// How many random letters and digits a staging folder's name ends with.
+const RANDOM: usize = 12;
+
+/// Makes the staging folder `PREFIX` + [`RANDOM`] random characters in `parent` (mode 0700,
+/// a new name on a clash) and opens it.
 fn make_staging(parent: &Dir, prefix: &OsStr, at: &Path) -> Result<(OsString, Dir), StudyError> {
     for _ in 0..64 {
         let mut name = prefix.to_os_string();
-        name.push(dir::random_name(12).map_err(StudyError::io(at))?);
+        name.push(dir::random_name(RANDOM).map_err(StudyError::io(at))?);
         match parent.mkdir(&name, 0o700) {
             Ok(()) => {
                 let d = parent.sub(&name).map_err(StudyError::io(at.join(&name)))?;
@@ -637,7 +641,7 @@ mod tests {
         fs::write(tmp.path().join(".u.staging"), b"file").unwrap();
         std::os::unix::fs::symlink(&outside, tmp.path().join(".u.old")).unwrap();
         // A 5000-deep tree (more levels than open files allowed), built with short paths.
-        let deep = tmp.path().join(".u.staging-dead");
+        let deep = tmp.path().join(".u.staging-deadbeef0000");
         fs::create_dir(&deep).unwrap();
         for _ in 0..5000 {
             fs::create_dir(tmp.path().join("n")).unwrap();
@@ -648,7 +652,16 @@ mod tests {
         let r = begin(&target).unwrap();
         r.write("x", b"1").unwrap();
         r.commit().unwrap();
-        assert_eq!(names(tmp.path()), [".u.lock", "outside", "u"]);
+        // Another target's hidden names that share the prefix are not leftovers of this one.
+        let other = [".u.staging-x.lock", ".u.staging-deadbeef00001"];
+        for n in other {
+            fs::write(tmp.path().join(n), b"").unwrap();
+        }
+        begin(&target).unwrap().commit().unwrap();
+        let mut expected = vec![".u.lock", "outside", "u"];
+        expected.extend(other);
+        expected.sort();
+        assert_eq!(names(tmp.path()), expected);
         assert_eq!(names(&outside), ["keep"], "a symlink was followed");
     }
 

@@ -82,6 +82,8 @@ fn bin(name: &str) -> &'static str {
     match name {
         "wmr" => env!("CARGO_BIN_EXE_wmr"),
         "paper" => env!("CARGO_BIN_EXE_paper"),
+        "compare" => env!("CARGO_BIN_EXE_compare"),
+        "robustness" => env!("CARGO_BIN_EXE_robustness"),
         _ => unreachable!("{name}"),
     }
 }
@@ -367,10 +369,10 @@ fn cases() -> Vec<Case> {
         },
         Case {
             what: "class 3: a leftover staging folder of a dead writer",
-            setup: |r| std::fs::create_dir_all(r.join(".u.staging-abcdef/x")).unwrap(),
+            setup: |r| std::fs::create_dir_all(r.join(".u.staging-abcdef012345/x")).unwrap(),
             code: 0,
-            may_change: &["u", ".u.lock", ".u.staging-abcdef"],
-            then: |r| assert!(!r.join(".u.staging-abcdef").exists()),
+            may_change: &["u", ".u.lock", ".u.staging-abcdef012345"],
+            then: |r| assert!(!r.join(".u.staging-abcdef012345").exists()),
             ..base
         },
         Case {
@@ -467,6 +469,7 @@ fn cases() -> Vec<Case> {
 
 #[test]
 fn hostile_output_folders_are_refused_or_handled_and_nothing_else_changes() {
+    let mut failed = vec![];
     for case in cases() {
         let tmp = tempdir();
         let root = tmp.path().canonicalize().unwrap();
@@ -485,17 +488,24 @@ fn hostile_output_folders_are_refused_or_handled_and_nothing_else_changes() {
         );
         let what = case.what;
         let e = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(case.code), "{what}: {e}");
-        assert!(
-            e.contains(case.says),
-            "{what}: expected `{}` in: {e}",
-            case.says
-        );
-        assert!(!e.contains("panicked"), "{what}: {e}");
         let left = changed(&before, &snapshot(&root), case.may_change);
-        assert!(left.is_empty(), "{what}: changed {left:?}");
-        (case.then)(&root);
+        let mut wrong = vec![];
+        if o.status.code() != Some(case.code) {
+            wrong.push(format!("exit {:?}, not {}", o.status.code(), case.code));
+        }
+        if !e.contains(case.says) || e.contains("panicked") {
+            wrong.push(format!("expected `{}` in the message", case.says));
+        }
+        if !left.is_empty() {
+            wrong.push(format!("changed {left:?}"));
+        }
+        if wrong.is_empty() {
+            (case.then)(&root);
+        } else {
+            failed.push(format!("{what}: {}; stderr: {e}", wrong.join("; ")));
+        }
     }
+    assert!(failed.is_empty(), "{}", failed.join("\n"));
 }
 
 #[test]
@@ -506,6 +516,8 @@ fn every_writing_program_documents_force() {
         ("wmr", "merge"),
         ("wmr", "tune"),
         ("paper", ""),
+        ("compare", ""),
+        ("robustness", ""),
     ] {
         let mut args: Vec<String> = vec![];
         if !sub.is_empty() {
