@@ -88,7 +88,8 @@ fn bin(name: &str) -> &'static str {
     }
 }
 
-/// Runs `program args` in `cwd` with `HOME` set to `home`, killed after 60 s (a hang fails).
+/// Runs `program args` in `cwd` with `HOME` set to `home`, killed after 30 s (a hang: no
+/// exit status).
 fn run(program: &str, args: &[String], cwd: &Path, home: &Path) -> Output {
     let mut child = Command::new(bin(program))
         .args(args)
@@ -100,9 +101,10 @@ fn run(program: &str, args: &[String], cwd: &Path, home: &Path) -> Output {
         .unwrap();
     let start = Instant::now();
     while child.try_wait().unwrap().is_none() {
-        if start.elapsed() > Duration::from_secs(60) {
+        if start.elapsed() > Duration::from_secs(30) {
+            // Hung: killed, so its exit status is none.
             child.kill().unwrap();
-            panic!("{program} {args:?} hung");
+            break;
         }
         std::thread::sleep(Duration::from_millis(20));
     }
@@ -504,6 +506,9 @@ fn hostile_output_folders_are_refused_or_handled_and_nothing_else_changes() {
         } else {
             failed.push(format!("{what}: {}; stderr: {e}", wrong.join("; ")));
         }
+        // `rm -rf`, not the temporary folder's own removal: std's recursion overflows the
+        // stack on a deep tree left behind.
+        let _ = Command::new("rm").arg("-rf").arg(&root).status();
     }
     assert!(failed.is_empty(), "{}", failed.join("\n"));
 }
