@@ -6,12 +6,14 @@
 //! folder's name, the current folder or one holding it, the home folder or one holding it,
 //! a folder holding one of the program's [inputs](Options::inputs) or inside an input folder
 //! (canonical paths compared), and, unless [forced](Options::force), an existing folder that
-//! is neither empty nor a result wmr wrote: one whose marker [`MARKER`] lists
-//! everything in it. Then it takes a lock on `.NAME.lock` beside the target (opened without
-//! following a symlink and without blocking; anything but a regular file there is refused;
-//! a second writer of the same folder is refused at once), removes the leftovers of dead
-//! writers (`.NAME.staging`, `.NAME.old`, `.NAME.staging-*`, of any type), and makes an
-//! empty staging folder `.NAME.staging-XXXXXXXXXXXX` (a fresh random name, mode 0700).
+//! is neither empty nor a result wmr wrote: one whose marker `.wmr-result.json` ([`MARKER`]:
+//! the program, its version, every file and subfolder it wrote) lists everything in it (the
+//! check enters only the subfolders the marker lists). Then it takes a lock on `.NAME.lock`
+//! beside the target (opened without following a symlink and without blocking; anything but
+//! a regular file there is refused; a second writer of the same folder is refused at once),
+//! removes the leftovers of dead writers (`.NAME.staging`, `.NAME.old`, `.NAME.staging-` + 12
+//! letters or digits, of any type), and makes an empty staging folder
+//! `.NAME.staging-XXXXXXXXXXXX` (a fresh random name, mode 0700).
 //!
 //! Files are written into the staging folder through its handle (`openat`): each file is
 //! created new (`O_EXCL`) and nothing is opened through a symlink, so a path swapped by
@@ -20,7 +22,8 @@
 //! `renameat2(RENAME_EXCHANGE)` when an older result exists, a plain rename otherwise), and
 //! only then removes the older result (never following a symlink, one folder open at a time,
 //! so a tree of any depth goes). If the program fails, is interrupted or is killed before
-//! that, the target is untouched; the next writer removes the leftover staging folder. Files
+//! that, the target is untouched; the next writer removes the leftover staging folder. The
+//! handle-based code is Unix-only (Linux for the exchange; elsewhere three renames). Files
 //! are flushed, not fsynced: a crash of the program leaves no partial result, a power
 //! failure may.
 
