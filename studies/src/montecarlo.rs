@@ -19,6 +19,7 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::io::Write;
 use std::ops::Range;
+use std::sync::atomic::{AtomicBool, Ordering};
 use wmr_core::{ConfigError, Metrics, MonteCarlo, RunError, Scenario, Window, WindowMetrics};
 
 /// The window name of the post-transient metrics.
@@ -107,6 +108,26 @@ pub fn run_range(
     threads: Option<usize>,
     progress: bool,
 ) -> Result<Study, StudyError> {
+    run_range_until(base, spec, runs, threads, progress, &AtomicBool::new(false))
+}
+
+/// Runs per worker thread in one chunk of [`run_range_until`]: a chunk takes about this many
+/// runs' time (a few ms each for the paper's scenarios), the delay of a stop.
+pub const CHUNK_PER_THREAD: u64 = 32;
+
+/// [`run_range`] that can be stopped: the runs go to the pool in chunks of
+/// [`CHUNK_PER_THREAD`] runs per thread, and once `stop` is set (by a Ctrl-C handler, say)
+/// no chunk starts after the one under way. The study then holds the runs done,
+/// `runs.start..k` in order (its [`Study::range`] says which; a part that merges like any
+/// other), else all of `runs`. The results do not depend on the chunks.
+pub fn run_range_until(
+    base: &Scenario,
+    spec: &MonteCarlo,
+    runs: Range<u64>,
+    threads: Option<usize>,
+    progress: bool,
+    stop: &AtomicBool,
+) -> Result<Study, StudyError> {
     spec.validate(base.sim.t_end, &*base.plant, &base.disturbances)
         .map_err(|e| e.within("montecarlo"))?;
     if runs.start > runs.end || runs.end > spec.runs {
@@ -121,31 +142,41 @@ pub fn run_range(
         pool = pool.num_threads(t);
     }
     let pool = pool.build()?;
+    let chunk = CHUNK_PER_THREAD * pool.current_num_threads() as u64;
     let bar = crate::progress::bar(runs.end - runs.start, "runs", progress);
     let windows = [Window::new(POST, spec.transient, base.sim.t_end)];
-    let results: Result<Vec<RunResult>, StudyError> = pool.install(|| {
-        runs.clone()
-            .into_par_iter()
-            .map(|i| {
-                let draw = base.draw(spec, i).map_err(|e| e.within("montecarlo"))?;
-                let mut metrics = Metrics::new(&windows);
-                let diverged = match draw.scenario.run(&mut metrics) {
-                    Ok(_) => None,
-                    Err(RunError::Diverged(e)) => Some(e.to_string()),
-                    Err(RunError::Config(e)) => return Err(e.into()),
-                };
-                bar.inc(1);
-                Ok(RunResult {
-                    run: i,
-                    values: draw.values,
-                    diverged,
-                    post: metrics.window(POST).unwrap_or_default(),
-                    all: metrics.window("all").unwrap_or_default(),
-                })
-            })
-            .collect()
-    });
+    let one = |i: u64| -> Result<RunResult, StudyError> {
+        let draw = base.draw(spec, i).map_err(|e| e.within("montecarlo"))?;
+        let mut metrics = Metrics::new(&windows);
+        let diverged = match draw.scenario.run(&mut metrics) {
+            Ok(_) => None,
+            Err(RunError::Diverged(e)) => Some(e.to_string()),
+            Err(RunError::Config(e)) => return Err(e.into()),
+        };
+        bar.inc(1);
+        Ok(RunResult {
+            run: i,
+            values: draw.values,
+            diverged,
+            post: metrics.window(POST).unwrap_or_default(),
+            all: metrics.window("all").unwrap_or_default(),
+        })
+    };
+    let mut results = Vec::with_capacity((runs.end - runs.start) as usize);
+    let mut done = runs.start;
+    let mut chunks = || -> Result<(), StudyError> {
+        while done < runs.end && !stop.load(Ordering::Relaxed) {
+            let next = runs.end.min(done.saturating_add(chunk));
+            let part: Vec<RunResult> =
+                pool.install(|| (done..next).into_par_iter().map(one).collect::<Result<_, _>>())?;
+            results.extend(part);
+            done = next;
+        }
+        Ok(())
+    };
+    let ran = chunks();
     bar.finish_and_clear();
+    ran?;
     let mut full = base.clone();
     full.montecarlo = Some(spec.clone());
     Ok(Study {
@@ -153,8 +184,8 @@ pub fn run_range(
         spec: spec.clone(),
         columns: spec.columns(),
         definition: full.to_toml(),
-        range: runs,
-        runs: results?,
+        range: runs.start..done,
+        runs: results,
     })
 }
 

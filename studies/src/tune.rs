@@ -25,6 +25,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use wmr_core::tune::{metric, Parameter, Scale, METRICS, SUCCESS_PROBABILITY};
 use wmr_core::{ConfigError, Metrics, MonteCarlo, RunError, Scenario, Tune, Window, WindowMetrics};
 
@@ -33,9 +34,6 @@ pub const SIGMA0: f64 = 0.25;
 
 /// The stream of the optimizer's random numbers (the draws use streams `0..runs`).
 const OPTIMIZER_STREAM: u64 = u64::MAX;
-
-/// Set by a Ctrl-C handler (or anyone): the tuner stops after the generation under way.
-pub static STOP: AtomicBool = AtomicBool::new(false);
 
 /// A scenario's `[tune]` problem, ready to evaluate.
 #[derive(Clone, Debug)]
@@ -358,8 +356,8 @@ pub struct Outcome {
     pub history: Vec<Evaluation>,
     /// Index into `history` of the best evaluation.
     pub best: usize,
-    /// Whether the search stopped before its budget ([`STOP`], or the search distribution
-    /// shrank to nothing).
+    /// Whether the search stopped before its budget (its stop flag, [`Tuner::stop_on`], was
+    /// set, or the search distribution shrank to nothing).
     pub stopped_early: bool,
     /// The CMA-ES population size.
     pub lambda: usize,
@@ -884,14 +882,16 @@ pub fn command(
     )?;
     // The first Ctrl-C stops after the generation under way (the best so far is still
     // written); a second one ends the program at once.
-    let _ = ctrlc::set_handler(|| {
-        if STOP.swap(true, Ordering::SeqCst) {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = Arc::clone(&stop);
+    let _ = ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
             std::process::exit(130);
         }
         eprintln!("\nstopping after this generation (Ctrl-C again to quit now)");
     });
     let mut bar = Progress;
-    let mut tuner = Tuner::new(&problem).threads(threads).stop_on(&STOP);
+    let mut tuner = Tuner::new(&problem).threads(threads).stop_on(&stop);
     if progress {
         tuner = tuner.observe(&mut bar);
     }

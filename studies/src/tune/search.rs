@@ -184,7 +184,7 @@ impl Search {
 
     /// Ends the search after the generation under way: the next [`Search::ask`] (after the
     /// scenario's own values, which are always scored) gives `None` and the outcome says it
-    /// stopped early.
+    /// stopped early (also when the generation asked is never told: an interrupted caller).
     pub fn stop(&mut self) {
         self.stop = true;
     }
@@ -210,10 +210,11 @@ impl Search {
         if self.history.is_empty() {
             return None;
         }
+        let stopped_early = self.stopped_early || (self.stop && self.history.len() < self.budget);
         Some(Outcome {
             history: self.history,
             best: self.best,
-            stopped_early: self.stopped_early,
+            stopped_early,
             lambda: self.lambda,
         })
     }
