@@ -131,6 +131,19 @@ impl TuneSearch {
         self.search.as_mut().and_then(Search::ask)
     }
 
+    /// How many evaluations were told so far.
+    fn told(&self) -> usize {
+        self.search.as_ref().map_or(0, |s| s.history().len())
+    }
+
+    /// Stops the search before its budget (Ctrl-C in `wmr.distributed.tune`): `result` then
+    /// says it stopped early, and leaves out candidates asked and not told.
+    fn stop(&mut self) {
+        if let Some(s) = self.search.as_mut() {
+            s.stop();
+        }
+    }
+
     /// The encoded scores of the candidates of the last `ask`, in their order.
     fn tell(&mut self, scores: Vec<String>) -> PyResult<()> {
         let scores = scores

@@ -9,6 +9,7 @@
 
 mod distributed;
 mod errors;
+mod interrupt;
 mod laws;
 mod scenario;
 mod studies;
@@ -18,6 +19,7 @@ use pyo3::prelude::*;
 /// The extension module.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    numpy_api(m.py())?;
     m.add("ConfigError", m.py().get_type::<errors::ConfigError>())?;
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<laws::PySetup>()?;
@@ -31,5 +33,16 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(distributed::montecarlo_merge, m)?)?;
     m.add_function(wrap_pyfunction!(distributed::tune_scores, m)?)?;
     m.add_class::<distributed::TuneSearch>()?;
+    Ok(())
+}
+
+/// Loads numpy's C API now, while importing the module. rust-numpy loads it on first use and
+/// panics if that fails; loading runs Python code (numpy's version check), where a pending
+/// Ctrl-C raises `KeyboardInterrupt`: the first array of a process, made after a run, would
+/// panic. Here the error is the import's own `KeyboardInterrupt`, and no later use runs
+/// Python code.
+fn numpy_api(py: Python<'_>) -> PyResult<()> {
+    numpy::get_array_module(py)?;
+    let _empty = numpy::PyArray1::<f64>::zeros(py, 0, false);
     Ok(())
 }

@@ -4,7 +4,7 @@
 //! `validate()`d), so a refused edit raises `ConfigError` naming the field.
 
 use crate::errors;
-use pyo3::exceptions::{PyKeyError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyKeyError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use std::path::PathBuf;
@@ -108,10 +108,19 @@ impl PyScenario {
     }
 
     /// Sets the value at a TOML path; a new key may be added to an existing table. Checked
-    /// when the scenario is next run or validated.
-    fn __setitem__(&mut self, path: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    /// when the scenario is next run or validated. Refused while a run holds the scenario (a
+    /// law written in Python editing the scenario it runs in).
+    fn __setitem__(slf: &Bound<'_, Self>, path: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
         let value = from_python(value, path)?;
-        if let Ok(slot) = locate(&mut self.tree, path) {
+        let mut this = slf.try_borrow_mut().map_err(|_| {
+            PyRuntimeError::new_err(format!(
+                "s[{path:?}] = ...: the scenario is running (wmr.run, montecarlo or tune holds \
+                 it until it returns); a law cannot change it during a run. Edit a copy \
+                 (s.copy()) and run that"
+            ))
+        })?;
+        let this = &mut *this;
+        if let Ok(slot) = locate(&mut this.tree, path) {
             *slot = value;
             return Ok(());
         }
@@ -119,15 +128,15 @@ impl PyScenario {
             Some((t, k)) => (Some(t), k),
             None => (None, path),
         };
-        let missing = locate(&mut self.tree.clone(), path)
+        let missing = locate(&mut this.tree.clone(), path)
             .err()
             .unwrap_or_default();
         if key.is_empty() || key.contains('[') {
             return Err(PyKeyError::new_err(missing));
         }
         let parent = match table {
-            Some(t) => locate(&mut self.tree, t).map_err(PyKeyError::new_err)?,
-            None => &mut self.tree,
+            Some(t) => locate(&mut this.tree, t).map_err(PyKeyError::new_err)?,
+            None => &mut this.tree,
         };
         match parent {
             Value::Table(t) => {

@@ -1,14 +1,16 @@
-//! The studies, called with the GIL released: one run (Rust laws or Python ones), a Monte
-//! Carlo study, a tuning; and the catalog of plug-ins and built-in scenarios. Results come
+//! The studies, called with the GIL released and interrupted by Ctrl-C ([`interrupt`]): one
+//! run (Rust laws or Python ones), a Monte Carlo study, a tuning; and the catalog of plug-ins and built-in scenarios. Results come
 //! back as the CLI writes them (numpy columns of the trace, the text of `metrics.json`,
 //! `runs.csv`, `summary.json`, `report.json`, `history.csv`), so they equal its files.
 
 use crate::errors;
+use crate::interrupt::{self, interrupted, Stoppable};
 use crate::laws::{PyDynamic, PyKinematic, PyLaw};
 use crate::scenario::{to_python, PyScenario};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::atomic::AtomicBool;
 use toml::Value;
 use wmr_core::catalog;
 use wmr_core::{Cascade, DynamicController, KinematicController, Trace};
@@ -47,33 +49,42 @@ pub fn run<'py>(
         &setup,
     )?
     .map(PyDynamic);
-    let (outcome, columns) = py
-        .detach(|| {
-            let outcome = match s.controllers() {
-                Ok(mut own) => {
-                    let k: &mut dyn KinematicController = match &mut py_kin {
-                        Some(k) => k,
-                        None => &mut *own.kinematic,
-                    };
-                    let d: &mut dyn DynamicController = match &mut py_dyn {
-                        Some(d) => d,
-                        None => &mut *own.dynamic,
-                    };
-                    output::run_with(
-                        &s,
-                        &mut Cascade {
-                            kinematic: k,
-                            dynamic: d,
-                        },
-                        true,
-                    )
-                }
-                Err(e) => return Err(e),
-            };
-            let columns = outcome.trace.as_ref().map(columns).unwrap_or_default();
-            Ok((outcome, columns))
-        })
-        .map_err(|e: wmr_core::ConfigError| errors::config(&e))?;
+    let stop = AtomicBool::new(false);
+    let python_laws = py_kin.is_some() || py_dyn.is_some();
+    let go = || -> Result<_, wmr_core::ConfigError> {
+        let mut own = s.controllers()?;
+        let k: &mut dyn KinematicController = match &mut py_kin {
+            Some(k) => k,
+            None => &mut *own.kinematic,
+        };
+        let d: &mut dyn DynamicController = match &mut py_dyn {
+            Some(d) => d,
+            None => &mut *own.dynamic,
+        };
+        let mut cascade = Cascade {
+            kinematic: k,
+            dynamic: d,
+        };
+        let stoppable = &mut Stoppable {
+            inner: &mut cascade,
+            stop: &stop,
+        };
+        let outcome = output::run_with(&s, stoppable, true);
+        let columns = outcome.trace.as_ref().map(columns).unwrap_or_default();
+        Ok((outcome, columns))
+    };
+    // A law written in Python runs on this thread, where Python raises Ctrl-C's
+    // `KeyboardInterrupt` in the law's own code (re-raised below like any exception of it).
+    let (result, raised) = if python_laws {
+        (py.detach(go), None)
+    } else {
+        interrupt::run(py, &stop, go)
+    };
+    if let Some(raised) = raised {
+        let message = "wmr.run: stopped by Ctrl-C (a run has no partial result)".to_string();
+        return Err(interrupted(py, raised, message, None));
+    }
+    let (outcome, columns) = result.map_err(|e| errors::config(&e))?;
     let failure = [
         py_kin.and_then(|k| k.0.failure),
         py_dyn.and_then(|d| d.0.failure),
@@ -106,7 +117,8 @@ fn columns(trace: &Trace) -> Vec<(String, Vec<f64>)> {
 
 /// Runs a Monte Carlo study of `scenario` (its `[montecarlo]` table with `runs` and `seed`
 /// overridden when given) on `threads` worker threads; returns the text of `runs.csv` and of
-/// `summary.json`.
+/// `summary.json`. Ctrl-C stops it after the chunk of runs under way: `KeyboardInterrupt`,
+/// with the runs done as `.partial`.
 #[pyfunction]
 #[pyo3(signature = (scenario, runs=None, seed=None, threads=None))]
 pub fn montecarlo(
@@ -117,17 +129,35 @@ pub fn montecarlo(
     threads: Option<usize>,
 ) -> PyResult<(String, String)> {
     let s = scenario.load()?;
-    py.detach(|| {
+    let stop = AtomicBool::new(false);
+    let (result, raised) = interrupt::run(py, &stop, || {
         let flags = Flags {
             runs,
             seed,
             ..Flags::default()
         };
         let spec = mc::spec_with(&s, &flags)?;
-        let study = mc::run(&s, &spec, threads, false)?;
-        Ok(study_files(&study))
-    })
-    .map_err(|e: StudyError| errors::study(&e))
+        mc::run_range_until(&s, &spec, 0..spec.runs, threads, false, &stop)
+    });
+    match (result, raised) {
+        (Ok(study), None) => Ok(study_files(&study)),
+        (Err(e), None) => Err(errors::study(&e)),
+        (study, Some(raised)) => {
+            let study = study.ok().filter(|s| !s.runs.is_empty());
+            let message = match &study {
+                Some(s) => format!(
+                    "wmr.montecarlo: stopped by Ctrl-C after {} of {} runs; `.partial` holds \
+                     them (a wmr.MonteCarlo of runs 0..{})",
+                    s.runs.len(),
+                    s.spec.runs,
+                    s.range.end
+                ),
+                None => "wmr.montecarlo: stopped by Ctrl-C before any run".to_string(),
+            };
+            let partial = study.map(|s| study_files(&s).into_pyobject(py)).transpose()?;
+            Err(interrupted(py, raised, message, partial.map(Bound::into_any)))
+        }
+    }
 }
 
 /// The text of `runs.csv` and `summary.json` of a study.
@@ -146,7 +176,9 @@ pub fn study_files(study: &mc::Study) -> (String, String) {
 }
 
 /// Tunes `scenario`'s `[tune]` problem (with `budget` and `seed` overridden when given);
-/// returns the tuned scenario and the text of `report.json` and `history.csv`.
+/// returns the tuned scenario and the text of `report.json` and `history.csv`. Ctrl-C stops
+/// it after the generation under way, as `wmr tune`: `KeyboardInterrupt`, with the tuning of
+/// the evaluations done (the best so far, its report on the validation draws) as `.partial`.
 #[pyfunction]
 #[pyo3(signature = (scenario, budget=None, seed=None, threads=None))]
 pub fn tune(
@@ -157,13 +189,31 @@ pub fn tune(
     threads: Option<usize>,
 ) -> PyResult<(PyScenario, String, String)> {
     let problem = problem(scenario, budget, seed)?;
-    py.detach(|| {
+    let stop = AtomicBool::new(false);
+    let (result, raised) = interrupt::run(py, &stop, || {
         mc::check_threads(threads)?;
-        let outcome = Tuner::new(&problem).threads(threads).run()?;
+        let outcome = Tuner::new(&problem).threads(threads).stop_on(&stop).run()?;
         let report = Report::new(&problem, &outcome, threads)?;
-        tuning_files(&problem, &outcome, &report)
-    })
-    .map_err(|e: StudyError| errors::study(&e))
+        Ok((outcome.history.len(), tuning_files(&problem, &outcome, &report)?))
+    });
+    match (result, raised) {
+        (Ok((_, files)), None) => Ok(files),
+        (Err(e), None) => Err(errors::study(&e)),
+        (result, Some(raised)) => {
+            let (message, partial) = match result {
+                Ok((done, files)) => (
+                    format!(
+                        "wmr.tune: stopped by Ctrl-C after {done} of {} evaluations; `.partial` \
+                         is the best so far (a wmr.Tuning)",
+                        problem.tune.budget
+                    ),
+                    Some(files.into_pyobject(py)?.into_any()),
+                ),
+                Err(_) => ("wmr.tune: stopped by Ctrl-C".to_string(), None),
+            };
+            Err(interrupted(py, raised, message, partial))
+        }
+    }
 }
 
 /// The `[tune]` problem of `scenario` with `budget` and `seed` overridden when given.

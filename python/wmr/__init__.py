@@ -3,7 +3,7 @@ differential-drive robots with the Rust simulator of the `wmr` project.
 
     import wmr
     s = wmr.Scenario.builtin("paper-asmdc")
-    s["dynamic.rho"] = 60.0
+    s["dynamic.rho"] = [60.0, 60.0]        # any field, by its TOML path
     run = wmr.run(s)                       # the GIL is released while Rust runs
     run.status, run.metrics["windows"][0]["position"]["rms"]
     df = run.to_pandas()                   # trace.csv as a DataFrame
@@ -13,7 +13,13 @@ differential-drive robots with the Rust simulator of the `wmr` project.
 Laws written in Python run in the same simulator and metrics as the Rust ones: pass an
 object with `control(self, t, nu, nu_c, nu_c_dot)` as `dynamic=`, or one with
 `command(self, t, pose, nu, ref, error)` as `kinematic=` (see `run`). Studies on a Dask
-cluster: `wmr.distributed`.
+cluster: `import wmr.distributed`.
+
+Ctrl-C stops `run`, `montecarlo` and `tune` after the step under way (a control step, a chunk
+of runs, a generation) and raises `KeyboardInterrupt` with the best-so-far result as
+`.partial`: the `Tuning` of the evaluations done, the `MonteCarlo` of the runs done (None for
+a run).
+Seeds are any whole number from 0 to 2**64 - 1.
 """
 
 from __future__ import annotations
@@ -150,15 +156,36 @@ class Tuning:
         return _frame(self.history)
 
 
+_U64_MAX = 2**64 - 1
+
+
 def _count(value: Any, name: str, low: int) -> int | None:
-    """`value` as a whole number >= `low`, or None; a ConfigError naming `name` otherwise."""
+    """`value` as a whole number from `low` to 2**64 - 1 (what Rust's u64 holds), or None; a
+    ConfigError (a ValueError) naming the argument `name` otherwise."""
     if value is None:
         return None
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
-        error = ConfigError(f"{name}={value!r}: give a whole number >= {low}")
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int, np.integer))
+        or not low <= value <= _U64_MAX
+    ):
+        error = ConfigError(f"{name}={value!r}: give a whole number from {low} to 2**64 - 1")
         error.field = name
         raise error
     return int(value)
+
+
+def _interruptible(call: Any, convert: Any) -> Any:
+    """``convert(*call())``: the raw results of a ``_native`` call as their class. On
+    ``KeyboardInterrupt`` (Ctrl-C), the raw ``.partial`` it carries is converted the same way
+    (``.partial`` is None when it carries none) and it is re-raised."""
+    try:
+        raw = call()
+    except KeyboardInterrupt as stopped:
+        partial = getattr(stopped, "partial", None)
+        stopped.partial = convert(*partial) if isinstance(partial, tuple) else None
+        raise
+    return convert(*raw)
 
 
 def _scenario(scenario: Scenario | str | os.PathLike[str]) -> Scenario:
@@ -199,7 +226,11 @@ def run(
     Raises:
         ConfigError: the scenario is refused; ``.field`` names the field.
         Exception: whatever a Python law raised, re-raised with a note giving the time of the
-            step (the run stops there).
+            step (the run stops there); Ctrl-C during a Python law is its
+            ``KeyboardInterrupt``.
+        KeyboardInterrupt: Ctrl-C stopped a run of Rust laws at the control step under way
+            (``.partial`` is None).
+        RuntimeError: a law assigned to a field of the scenario it runs in (edit a copy).
     """
     columns, arrays, metrics = _native.run(_scenario(scenario), kinematic, dynamic)
     report = json.loads(metrics)
@@ -221,10 +252,20 @@ def montecarlo(
         runs: number of runs (default: the table's). Run ``i`` depends only on ``(seed, i)``.
         seed: the seed of every draw (default: the table's).
         threads: worker threads (default: one per core); the result does not depend on it.
+
+    Raises:
+        ConfigError: a refused scenario or argument (a seed outside 0..2**64 - 1, say).
+        KeyboardInterrupt: Ctrl-C, after the chunk of runs under way (32 runs per thread);
+            ``.partial`` is the ``MonteCarlo`` of the runs done, ``0..k`` in order (its
+            ``summary["runs"]`` is ``k``), or None before the first chunk ended.
     """
-    runs_csv, summary = _native.montecarlo(
-        _scenario(scenario), _count(runs, "runs", 1), _count(seed, "seed", 0), _count(threads, "threads", 1)
-    )
+    scenario = _scenario(scenario)
+    args = (_count(runs, "runs", 1), _count(seed, "seed", 0), _count(threads, "threads", 1))
+    return _interruptible(lambda: _native.montecarlo(scenario, *args), _montecarlo)
+
+
+def _montecarlo(runs_csv: str, summary: str) -> MonteCarlo:
+    """The ``MonteCarlo`` of the text of ``runs.csv`` and ``summary.json``."""
     return MonteCarlo(_columns(runs_csv), json.loads(summary))
 
 
@@ -243,13 +284,21 @@ def tune(
         budget: objective evaluations, the scenario's own values first (default: the table's).
         seed: the seed of the training draws and of the optimizer (default: the table's).
         threads: worker threads (default: one per core); the result does not depend on it.
+
+    Raises:
+        ConfigError: a refused scenario or argument (a seed outside 0..2**64 - 1, say).
+        KeyboardInterrupt: Ctrl-C, after the generation under way, as ``wmr tune`` stops;
+            ``.partial`` is the ``Tuning`` of the evaluations done (the best so far, scored
+            on the validation draws like a whole tuning).
     """
-    tuned, report, history = _native.tune(
-        _scenario(scenario),
-        _count(budget, "budget", 1),
-        _count(seed, "seed", 0),
-        _count(threads, "threads", 1),
-    )
+    scenario = _scenario(scenario)
+    args = (_count(budget, "budget", 1), _count(seed, "seed", 0), _count(threads, "threads", 1))
+    return _interruptible(lambda: _native.tune(scenario, *args), _tuning)
+
+
+def _tuning(tuned: Scenario, report: str, history: str) -> Tuning:
+    """The ``Tuning`` of the tuned scenario and the text of ``report.json`` and
+    ``history.csv``."""
     return Tuning(tuned, json.loads(report), _columns(history))
 
 

@@ -36,7 +36,8 @@ class Scenario:
     def __getitem__(self, path: str) -> Any:
         """The value at a TOML path, as floats, ints, strings, bools, lists and dicts."""
     def __setitem__(self, path: str, value: Any) -> None:
-        """Sets the value at a TOML path (a new key may be added to an existing table)."""
+        """Sets the value at a TOML path (a new key may be added to an existing table);
+        ``RuntimeError`` while a run holds the scenario."""
     def copy(self) -> Scenario:
         """A copy, whose edits do not change this scenario."""
     def __copy__(self) -> Scenario: ...
@@ -65,7 +66,8 @@ class Setup:
 def run(
     scenario: Scenario, kinematic: Any = None, dynamic: Any = None
 ) -> tuple[list[str], list[npt.NDArray[np.float64]], str]:
-    """The trace columns (names, arrays) and the text of ``metrics.json``."""
+    """The trace columns (names, arrays) and the text of ``metrics.json``. Ctrl-C:
+    ``KeyboardInterrupt`` (``.partial`` None) at the control step under way."""
 
 def montecarlo(
     scenario: Scenario,
@@ -73,7 +75,8 @@ def montecarlo(
     seed: int | None = None,
     threads: int | None = None,
 ) -> tuple[str, str]:
-    """The text of ``runs.csv`` and ``summary.json``."""
+    """The text of ``runs.csv`` and ``summary.json``. Ctrl-C: ``KeyboardInterrupt`` after the
+    chunk of runs under way, ``.partial`` those of the runs done (or None)."""
 
 def tune(
     scenario: Scenario,
@@ -81,7 +84,9 @@ def tune(
     seed: int | None = None,
     threads: int | None = None,
 ) -> tuple[Scenario, str, str]:
-    """The tuned scenario, the text of ``report.json`` and of ``history.csv``."""
+    """The tuned scenario, the text of ``report.json`` and of ``history.csv``. Ctrl-C:
+    ``KeyboardInterrupt`` after the generation under way, ``.partial`` that tuple of the
+    evaluations done."""
 
 def plugins() -> list[dict[str, Any]]:
     """Every registered plug-in as a dict."""
@@ -120,6 +125,10 @@ class TuneSearch:
     def __init__(self, scenario: Scenario, budget: int | None = None, seed: int | None = None) -> None: ...
     def ask(self) -> list[list[float]] | None:
         """The candidates to score next, or None when the search is over."""
+    def told(self) -> int:
+        """How many evaluations were told so far."""
+    def stop(self) -> None:
+        """Stops the search before its budget: ``result`` says it stopped early."""
     def tell(self, scores: list[str]) -> None:
         """The encoded scores of the last ``ask``'s candidates, in their order."""
     def result(self, threads: int | None = None) -> tuple[Scenario, str, str]:

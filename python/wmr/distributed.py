@@ -9,15 +9,21 @@ depends only on the seed and the scores, so it equals ``wmr.tune``.
 
 On a laptop::
 
+    import wmr
+    import wmr.distributed
     from distributed import Client, LocalCluster
+    s = wmr.Scenario.builtin("paper-asmdc")
     client = Client(LocalCluster(n_workers=4, threads_per_worker=1))
     mc = wmr.distributed.montecarlo(s, runs=100_000, seed=1, client=client, chunk=500)
 
 On a Slurm cluster with dask-jobqueue (``pip install dask-jobqueue``; every worker needs the
 ``wmr`` package, e.g. the same virtual environment on a shared file system)::
 
+    import wmr
+    import wmr.distributed
     from dask_jobqueue import SLURMCluster
     from distributed import Client
+    s = wmr.Scenario.builtin("paper-asmdc")
     cluster = SLURMCluster(queue="compute", cores=32, processes=32, memory="64GB",
                            walltime="01:00:00", job_script_prologue=["source ~/venv/bin/activate"])
     cluster.scale(jobs=8)                  # 8 Slurm jobs of 32 single-threaded workers
@@ -27,14 +33,17 @@ On a Slurm cluster with dask-jobqueue (``pip install dask-jobqueue``; every work
 
 Any other Dask deployment (``dask scheduler`` / ``dask worker`` by hand, Kubernetes, ...)
 works the same: only a ``distributed.Client`` is needed.
+
+Ctrl-C in `tune` raises ``KeyboardInterrupt`` with the best-so-far ``Tuning`` as ``.partial``
+(the generations told so far), as ``wmr.tune`` does; in `montecarlo` it is Dask's
+``KeyboardInterrupt`` (the parts run so far are not kept).
 """
 
 from __future__ import annotations
 
-import json
 from typing import Any
 
-from wmr import MonteCarlo, Tuning, _columns, _count, _native, _scenario
+from wmr import MonteCarlo, Tuning, _count, _montecarlo, _native, _scenario, _tuning
 from wmr._native import Scenario
 
 __all__ = ["montecarlo", "tune"]
@@ -88,8 +97,7 @@ def montecarlo(
         client.submit(_part, scenario, runs, seed, a, min(a + chunk, total), threads, pure=False)
         for a in range(0, total, chunk)
     ]
-    runs_csv, summary = _native.montecarlo_merge(client.gather(futures))
-    return MonteCarlo(_columns(runs_csv), json.loads(summary))
+    return _montecarlo(*_native.montecarlo_merge(client.gather(futures)))
 
 
 def tune(
@@ -113,11 +121,22 @@ def tune(
     budget, seed = _count(budget, "budget", 1), _count(seed, "seed", 0)
     threads = _count(threads, "threads", 1)
     search = _native.TuneSearch(scenario, budget, seed)
-    while (candidates := search.ask()) is not None:
-        futures = [
-            client.submit(_scores, scenario, budget, seed, c, threads, pure=False)
-            for c in candidates
-        ]
-        search.tell(client.gather(futures))
-    tuned, report, history = search.result(None)
-    return Tuning(tuned, json.loads(report), _columns(history))
+    try:
+        while (candidates := search.ask()) is not None:
+            futures = [
+                client.submit(_scores, scenario, budget, seed, c, threads, pure=False)
+                for c in candidates
+            ]
+            search.tell(client.gather(futures))
+    except KeyboardInterrupt:
+        search.stop()
+        told = search.told()
+        stopped = KeyboardInterrupt(
+            f"wmr.distributed.tune: stopped by Ctrl-C after {told} evaluations; `.partial` is "
+            "the best so far (a wmr.Tuning)"
+            if told
+            else "wmr.distributed.tune: stopped by Ctrl-C before any evaluation"
+        )
+        stopped.partial = _tuning(*search.result(None)) if told else None
+        raise stopped from None
+    return _tuning(*search.result(None))
