@@ -137,7 +137,10 @@ def test_ctrl_c_stops_tune_after_the_generation_with_the_best_so_far_attached():
     assert_keyboard_interrupt(done, "KeyboardInterrupt: wmr.tune: stopped by Ctrl-C after")
     got = json.loads(done.stdout.splitlines()[1])
     k = got["report"]["evaluations"]
-    assert 1 < k < 100000 and got["evaluations"] == list(range(k))
+    # The scenario's own values, then whole generations of 6 (4 + floor(3 ln 2) for the two
+    # parameters); the first is always scored, so k >= 1 however late the child is.
+    assert 1 <= k < 100000 and (k - 1) % 6 == 0, k
+    assert got["evaluations"] == list(range(k))
     assert got["report"]["stopped_early"] is True
     # Whole generations were told: the tuning of budget k is the same search, scored on
     # the same draws (the budget cuts nothing).
@@ -226,6 +229,43 @@ def test_ctrl_c_during_a_python_law_is_its_keyboard_interrupt_with_the_step_note
     assert assert_keyboard_interrupt(done, "KeyboardInterrupt", notes=1) == "KeyboardInterrupt"
     last = done.stderr.strip().splitlines()[-1]
     assert last.startswith("raised by the dynamic law's control() at t = "), done.stderr
+
+
+class InterruptedClient:
+    """A stand-in for a `distributed.Client` that runs tasks in place and raises
+    KeyboardInterrupt (Ctrl-C) in its `gather` number `at` (from 1)."""
+
+    def __init__(self, at: int):
+        self.at, self.gathers = at, 0
+
+    def submit(self, fn, *args, pure=True):
+        return lambda: fn(*args)
+
+    def gather(self, futures):
+        self.gathers += 1
+        if self.gathers == self.at:
+            raise KeyboardInterrupt
+        return [f() for f in futures]
+
+
+def test_ctrl_c_in_distributed_tune_keeps_the_generations_told():
+    with pytest.raises(KeyboardInterrupt) as e:
+        wmr.distributed.tune("tune-smdc", budget=100, seed=6, client=InterruptedClient(at=3))
+    t = e.value.partial
+    # Told: the scenario's own values (1) and one generation of 6; the third was lost.
+    assert t.history["evaluation"].tolist() == list(range(7))
+    assert t.report["stopped_early"] is True and t.report["evaluations"] == 7
+    assert "after 7 evaluations" in str(e.value)
+    whole = wmr.tune("tune-smdc", budget=7, seed=6)
+    assert whole.report["tuned"] == t.report["tuned"]
+    assert np.array_equal(whole.history["objective"], t.history["objective"], equal_nan=True)
+
+
+def test_ctrl_c_in_distributed_tune_before_any_evaluation_has_no_partial():
+    with pytest.raises(KeyboardInterrupt) as e:
+        wmr.distributed.tune("tune-smdc", budget=100, seed=6, client=InterruptedClient(at=1))
+    assert e.value.partial is None
+    assert "before any evaluation" in str(e.value)
 
 
 # ---- class 11: a law editing its own scenario, the docs' examples ------------------------
