@@ -22,7 +22,9 @@ use wmr_studies::{builtin, output, StudyError};
 pub type RunResult<'py> = (Vec<String>, Vec<Bound<'py, PyArray1<f64>>>, String);
 
 /// Runs `scenario`, with the Python laws `kinematic` / `dynamic` in place of its own when
-/// given; returns the trace columns and the text of `metrics.json`.
+/// given; returns the trace columns and the text of `metrics.json`. Ctrl-C stops a run of
+/// Rust laws at the control step under way (`KeyboardInterrupt`, `.partial` None); holding
+/// `scenario` for the whole call, it refuses a law's edit of it (see `__setitem__`).
 #[pyfunction]
 #[pyo3(signature = (scenario, kinematic=None, dynamic=None))]
 pub fn run<'py>(

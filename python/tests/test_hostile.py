@@ -178,6 +178,7 @@ def test_ctrl_c_stops_montecarlo_after_the_chunk_with_the_runs_done_attached():
     assert whole.summary == got["summary"]
     assert whole.runs["post_max_position"].tolist() == got["post"]
     assert took < 5.0, took
+    print(f"montecarlo: {k} runs, exited {took:.2f} s after SIGINT")
 
 
 RUN = """

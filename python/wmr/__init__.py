@@ -18,8 +18,7 @@ cluster: `import wmr.distributed`.
 Ctrl-C stops `run`, `montecarlo` and `tune` after the step under way (a control step, a chunk
 of runs, a generation) and raises `KeyboardInterrupt` with the best-so-far result as
 `.partial`: the `Tuning` of the evaluations done, the `MonteCarlo` of the runs done (None for
-a run).
-Seeds are any whole number from 0 to 2**64 - 1.
+a run). Seeds are any whole number from 0 to 2**64 - 1.
 """
 
 from __future__ import annotations
