@@ -51,6 +51,112 @@
 #define WMR_ERROR_INTERNAL 5
 
 /**
+ * A step's input holds a NaN, +inf or -inf (a glitching sensor, an uninitialized field).
+ * The step is refused before the controller is touched: the output struct is left as it
+ * was and the controller's state is untouched, so that the next finite step answers bit for
+ * bit as if this call had never been made. `wmr_*_step_error` names the field.
+ */
+#define WMR_ERROR_NONFINITE_INPUT 6
+
+/**
+ * A step's input is finite but out of its range: a heading (`pose.phi` or
+ * `reference.pose.phi`) with `|phi| > WMR_MAX_ANGLE`. Refused as `WMR_ERROR_NONFINITE_INPUT`
+ * is: output left as it was, state untouched.
+ */
+#define WMR_ERROR_INPUT_RANGE 7
+
+/**
+ * A step's output (a command, an error, a torque or a diagnostic channel), or the
+ * controller's next state (an integral, an adaptive gain: error field `state`), would be NaN
+ * or infinite: the arithmetic overflowed (huge inputs or gains). The output struct is left
+ * as it was and the controller's state is restored to what it was before the call.
+ */
+#define WMR_ERROR_NONFINITE_OUTPUT 8
+
+/**
+ * The largest heading magnitude a kinematic step accepts (rad), on `pose.phi` and
+ * `reference.pose.phi`. The heading error is wrapped as `x - 2 pi round(x / 2 pi)`, which
+ * at `|x| = 1e6` keeps about 1e-10 rad of precision and at 1e17 none; keep the headings
+ * unwrapped-but-bounded, or wrap them (`atan2(sin phi, cos phi)`) before the call.
+ */
+#define WMR_MAX_ANGLE 1e6
+
+/**
+ * `WmrSetup.control_period`: the shortest control period accepted (s).
+ */
+#define WMR_CONTROL_PERIOD_MIN 1e-6
+
+/**
+ * `WmrSetup.control_period`: the longest control period accepted (s).
+ */
+#define WMR_CONTROL_PERIOD_MAX 10.0
+
+/**
+ * `WmrSetup.mass`: the smallest nominal mass accepted (kg).
+ */
+#define WMR_MASS_MIN 1e-3
+
+/**
+ * `WmrSetup.mass`: the largest nominal mass accepted (kg).
+ */
+#define WMR_MASS_MAX 1e6
+
+/**
+ * `WmrSetup.inertia`: the smallest nominal moment of inertia accepted (kg m^2).
+ */
+#define WMR_INERTIA_MIN 1e-6
+
+/**
+ * `WmrSetup.inertia`: the largest nominal moment of inertia accepted (kg m^2).
+ */
+#define WMR_INERTIA_MAX 1e7
+
+/**
+ * `WmrSetup.wheel_radius` and `WmrSetup.half_track`: the smallest length accepted (m).
+ */
+#define WMR_LENGTH_MIN 1e-3
+
+/**
+ * `WmrSetup.wheel_radius` and `WmrSetup.half_track`: the largest length accepted (m).
+ */
+#define WMR_LENGTH_MAX 100.0
+
+/**
+ * `WmrTorqueQpParams.tau_max` and `motor.stall_torque`: the smallest torque accepted (N m).
+ */
+#define WMR_TORQUE_MIN 1e-6
+
+/**
+ * `WmrTorqueQpParams.tau_max` and `motor.stall_torque`: the largest torque accepted (N m).
+ */
+#define WMR_TORQUE_MAX 1e7
+
+/**
+ * `WmrTorqueQpParams.motor.free_speed`: the smallest no-load wheel speed accepted (rad/s).
+ */
+#define WMR_FREE_SPEED_MIN 1e-3
+
+/**
+ * `WmrTorqueQpParams.motor.free_speed`: the largest no-load wheel speed accepted (rad/s).
+ */
+#define WMR_FREE_SPEED_MAX 1e6
+
+/**
+ * `WmrTorqueQpParams.weights[i]`: the smallest weight accepted.
+ */
+#define WMR_WEIGHT_MIN 1e-6
+
+/**
+ * `WmrTorqueQpParams.weights[i]`: the largest weight accepted.
+ */
+#define WMR_WEIGHT_MAX 1e6
+
+/**
+ * `WmrTorqueQpParams.lambda`: the largest torque regularization accepted (the smallest is 0).
+ */
+#define WMR_LAMBDA_MAX 1e6
+
+/**
  * `WmrSmdcParams.switching`: `o(s) = sgn(s)` (eq 22); `eps` is ignored.
  */
 #define WMR_SWITCHING_SGN 0
@@ -100,28 +206,34 @@ typedef struct WmrKinematic WmrKinematic;
  * What a controller is built for: the control period and the robot's NOMINAL model (the
  * differential drive of docs/model.md, `E0` of eq 11), which the dynamic laws use through
  * `E0^-1` (eq 17). Kinematic laws read only `control_period`.
+ *
+ * Each value has a range, checked at creation (error `WMR_ERROR_PARAMETER`, field
+ * `setup.<name>`): far beyond any wheeled robot, so that a value outside is a unit or typing
+ * mistake, and narrow enough that `E0`, `E0^-1` and the Euler steps cannot overflow.
  */
 typedef struct WmrSetup {
     /**
-     * Control period `h` (s), > 0: the step of the controllers' own forward-Euler updates.
-     * Call the step functions once per period.
+     * Control period `h` (s), in [`WMR_CONTROL_PERIOD_MIN`, `WMR_CONTROL_PERIOD_MAX`] =
+     * [1e-6, 10]: the step of the controllers' own forward-Euler updates. Call the step
+     * functions once per period.
      */
     double control_period;
     /**
-     * Nominal mass `m` (kg), > 0.
+     * Nominal mass `m` (kg), in [`WMR_MASS_MIN`, `WMR_MASS_MAX`] = [1e-3, 1e6].
      */
     double mass;
     /**
      * Nominal moment of inertia `I` about the vertical axis through the axle centre
-     * (kg m^2), > 0.
+     * (kg m^2), in [`WMR_INERTIA_MIN`, `WMR_INERTIA_MAX`] = [1e-6, 1e7].
      */
     double inertia;
     /**
-     * Nominal wheel radius `r` (m), > 0.
+     * Nominal wheel radius `r` (m), in [`WMR_LENGTH_MIN`, `WMR_LENGTH_MAX`] = [1e-3, 100].
      */
     double wheel_radius;
     /**
-     * Nominal half-track `b` (m), > 0: HALF the distance between the wheels.
+     * Nominal half-track `b` (m), in [`WMR_LENGTH_MIN`, `WMR_LENGTH_MAX`] = [1e-3, 100]:
+     * HALF the distance between the wheels.
      */
     double half_track;
 } WmrSetup;
@@ -148,8 +260,8 @@ typedef struct WmrBacksteppingParams {
 
 /**
  * Why a call failed. Filled by the constructors on failure (and cleared, `code = WMR_OK`
- * and empty strings, on success); both strings are always NUL-terminated, truncated at a
- * UTF-8 character boundary if too long.
+ * and empty strings, on success), and by `wmr_*_step_error` for the last step; both strings
+ * are always NUL-terminated, truncated at a UTF-8 character boundary if too long.
  */
 typedef struct WmrError {
     /**
@@ -287,11 +399,13 @@ typedef struct WmrMotorParams {
      */
     int32_t enabled;
     /**
-     * Torque at zero speed (N m), > 0 when enabled (error field `motor.stall_torque`).
+     * Torque at zero speed (N m), in [`WMR_TORQUE_MIN`, `WMR_TORQUE_MAX`] = [1e-6, 1e7] when
+     * enabled (error field `motor.stall_torque`).
      */
     double stall_torque;
     /**
-     * No-load wheel speed (rad/s), > 0 when enabled (error field `motor.free_speed`).
+     * No-load wheel speed (rad/s), in [`WMR_FREE_SPEED_MIN`, `WMR_FREE_SPEED_MAX`] =
+     * [1e-3, 1e6] when enabled (error field `motor.free_speed`).
      */
     double free_speed;
 } WmrMotorParams;
@@ -318,7 +432,7 @@ typedef struct WmrTorqueQpParams {
      */
     struct WmrAsmdcParams asmdc;
     /**
-     * Torque limit per wheel (N m), > 0.
+     * Torque limit per wheel (N m), in [`WMR_TORQUE_MIN`, `WMR_TORQUE_MAX`] = [1e-6, 1e7].
      */
     double tau_max;
     /**
@@ -326,11 +440,13 @@ typedef struct WmrTorqueQpParams {
      */
     struct WmrMotorParams motor;
     /**
-     * `W = diag(weights)` on the acceleration error, > 0 (1, 1 is the usual choice).
+     * `W = diag(weights)` on the acceleration error, each in [`WMR_WEIGHT_MIN`,
+     * `WMR_WEIGHT_MAX`] = [1e-6, 1e6] (1, 1 is the usual choice).
      */
     double weights[2];
     /**
-     * Torque regularization `lambda`, >= 0; 0 keeps the law exact while no limit is active.
+     * Torque regularization `lambda`, in [0, `WMR_LAMBDA_MAX`] = [0, 1e6]; 0 keeps the law
+     * exact while no limit is active.
      */
     double lambda;
     /**
@@ -551,8 +667,14 @@ struct WmrDynamic *wmr_torque_qp_new(const struct WmrSetup *setup,
  * One sample of a kinematic controller: computes the tracking error `e` (eq 5) between
  * `input->reference.pose` and `input->pose` (`PoseError::between`, as the simulator does),
  * then the command `nu_c`, `nu_c'` into `output`, then advances the controller's own state
- * by one control period. Returns `WMR_OK`, or `WMR_ERROR_NULL_ARGUMENT` if an argument is
- * NULL (nothing is then changed).
+ * by one control period.
+ *
+ * Returns `WMR_OK`, or (with `output` left as it was and the controller's state as it was
+ * before the call, so that the next good step answers as if this one had not been made):
+ * `WMR_ERROR_NULL_ARGUMENT` if an argument is NULL; `WMR_ERROR_NONFINITE_INPUT` if a field of
+ * `input` is NaN or infinite; `WMR_ERROR_INPUT_RANGE` if `|pose.phi|` or
+ * `|reference.pose.phi|` exceeds `WMR_MAX_ANGLE`; `WMR_ERROR_NONFINITE_OUTPUT` if a number of
+ * the output would be NaN or infinite. `wmr_kinematic_step_error` names the field.
  *
  * # Safety
  * Each pointer is NULL or valid: `handle` from a `wmr_<law>_new` not yet freed, `input`
@@ -566,8 +688,15 @@ int32_t wmr_kinematic_step(struct WmrKinematic *handle,
  * One sample of a dynamic controller: computes the wheel torques from the command and the
  * measured velocity into `output`, then advances the controller's own state (`int e_c`,
  * `gamma_hat`, ...) by one forward-Euler step of the control period. Hold the torques until
- * the next sample. Returns `WMR_OK`, or `WMR_ERROR_NULL_ARGUMENT` if an argument is NULL
- * (nothing is then changed).
+ * the next sample.
+ *
+ * Returns `WMR_OK`, or (with `output` left as it was and the controller's state as it was
+ * before the call): `WMR_ERROR_NULL_ARGUMENT` if an argument is NULL;
+ * `WMR_ERROR_NONFINITE_INPUT` if a field of `input` is NaN or infinite;
+ * `WMR_ERROR_NONFINITE_OUTPUT` if a torque or a channel, or the controller's next state
+ * (field `state`), would be NaN or infinite. Keep the previous torque (or stop the robot)
+ * and carry on: the next good step answers as if the refused one had not been made.
+ * `wmr_dynamic_step_error` names the field.
  *
  * # Safety
  * As `wmr_kinematic_step`.
@@ -575,6 +704,30 @@ int32_t wmr_kinematic_step(struct WmrKinematic *handle,
 int32_t wmr_dynamic_step(struct WmrDynamic *handle,
                          const struct WmrDynamicInput *input,
                          struct WmrDynamicOutput *output);
+
+/**
+ * Fills `err` with why the last `wmr_kinematic_step` on `handle` failed: the code it
+ * returned, the field (`input.reference.pose.phi`, `output.nu_c_dot[1]`) and the sentence
+ * with the fix; `code = WMR_OK` and empty strings if it succeeded, or if no step was made
+ * since creation or the last reset. Returns `WMR_OK`, or `WMR_ERROR_NULL_ARGUMENT` if an
+ * argument is NULL.
+ *
+ * # Safety
+ * `handle` is NULL or from a `wmr_<law>_new` not yet freed; `err` is NULL or points to a
+ * writable `WmrError`.
+ */
+int32_t wmr_kinematic_step_error(const struct WmrKinematic *handle,
+                                 struct WmrError *err);
+
+/**
+ * Fills `err` with why the last `wmr_dynamic_step` on `handle` failed (`input.nu[0]`,
+ * `output.tau[1]`), as `wmr_kinematic_step_error` does.
+ *
+ * # Safety
+ * As `wmr_kinematic_step_error`.
+ */
+int32_t wmr_dynamic_step_error(const struct WmrDynamic *handle,
+                               struct WmrError *err);
 
 /**
  * Puts a kinematic controller back in its initial state: rebuilt from the parameters and

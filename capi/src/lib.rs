@@ -22,18 +22,27 @@
 //! refused parameter fills a [`WmrError`] with its code, the parameter's path and the full
 //! sentence with the fix, and the constructor returns NULL.
 //!
+//! A step never returns a non-finite number as a result: every step, of every law, checks
+//! its input before touching the controller (`WMR_ERROR_NONFINITE_INPUT`,
+//! `WMR_ERROR_INPUT_RANGE`) and its output before handing it over
+//! (`WMR_ERROR_NONFINITE_OUTPUT`). A refused step leaves the output struct as it was and the
+//! controller's state as it was before the call, so that the next good step answers bit for
+//! bit as if the refused one had never been made; `wmr_*_step_error` says which field.
+//!
 //! Built with `wmr-controllers`' default `std` feature, so that the transcendentals are std's
 //! and the results equal the simulator's bit for bit. Rust firmware without std uses
 //! `wmr-controllers` directly, with `default-features = false` (it then uses `libm`).
 
 #![deny(unsafe_op_in_unsafe_fn)]
 
+mod step;
+
 use std::ffi::{c_char, CStr, CString};
 use std::fmt::{self, Write as _};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::Mutex;
 use wmr_controllers::box_qp::ExactBoxQp;
-use wmr_controllers::error::positive;
+use wmr_controllers::error::{in_range, positive};
 use wmr_controllers::{
     Asmdc, AsmdcController, Backstepping, BacksteppingController, Build, BuildError,
     ComputedTorque, ComputedTorqueController, DynamicController, DynamicInput, Field, Inner,
@@ -66,6 +75,57 @@ pub const WMR_ERROR_UNSUPPORTED: i32 = 3;
 pub const WMR_ERROR_NULL_ARGUMENT: i32 = 4;
 /// An internal error: a Rust panic, caught at the boundary (please report it).
 pub const WMR_ERROR_INTERNAL: i32 = 5;
+/// A step's input holds a NaN, +inf or -inf (a glitching sensor, an uninitialized field).
+/// The step is refused before the controller is touched: the output struct is left as it
+/// was and the controller's state is untouched, so that the next finite step answers bit for
+/// bit as if this call had never been made. `wmr_*_step_error` names the field.
+pub const WMR_ERROR_NONFINITE_INPUT: i32 = 6;
+/// A step's input is finite but out of its range: a heading (`pose.phi` or
+/// `reference.pose.phi`) with `|phi| > WMR_MAX_ANGLE`. Refused as `WMR_ERROR_NONFINITE_INPUT`
+/// is: output left as it was, state untouched.
+pub const WMR_ERROR_INPUT_RANGE: i32 = 7;
+/// A step's output (a command, an error, a torque or a diagnostic channel), or the
+/// controller's next state (an integral, an adaptive gain: error field `state`), would be NaN
+/// or infinite: the arithmetic overflowed (huge inputs or gains). The output struct is left
+/// as it was and the controller's state is restored to what it was before the call.
+pub const WMR_ERROR_NONFINITE_OUTPUT: i32 = 8;
+
+/// The largest heading magnitude a kinematic step accepts (rad), on `pose.phi` and
+/// `reference.pose.phi`. The heading error is wrapped as `x - 2 pi round(x / 2 pi)`, which
+/// at `|x| = 1e6` keeps about 1e-10 rad of precision and at 1e17 none; keep the headings
+/// unwrapped-but-bounded, or wrap them (`atan2(sin phi, cos phi)`) before the call.
+pub const WMR_MAX_ANGLE: f64 = 1e6;
+
+/// `WmrSetup.control_period`: the shortest control period accepted (s).
+pub const WMR_CONTROL_PERIOD_MIN: f64 = 1e-6;
+/// `WmrSetup.control_period`: the longest control period accepted (s).
+pub const WMR_CONTROL_PERIOD_MAX: f64 = 10.0;
+/// `WmrSetup.mass`: the smallest nominal mass accepted (kg).
+pub const WMR_MASS_MIN: f64 = 1e-3;
+/// `WmrSetup.mass`: the largest nominal mass accepted (kg).
+pub const WMR_MASS_MAX: f64 = 1e6;
+/// `WmrSetup.inertia`: the smallest nominal moment of inertia accepted (kg m^2).
+pub const WMR_INERTIA_MIN: f64 = 1e-6;
+/// `WmrSetup.inertia`: the largest nominal moment of inertia accepted (kg m^2).
+pub const WMR_INERTIA_MAX: f64 = 1e7;
+/// `WmrSetup.wheel_radius` and `WmrSetup.half_track`: the smallest length accepted (m).
+pub const WMR_LENGTH_MIN: f64 = 1e-3;
+/// `WmrSetup.wheel_radius` and `WmrSetup.half_track`: the largest length accepted (m).
+pub const WMR_LENGTH_MAX: f64 = 100.0;
+/// `WmrTorqueQpParams.tau_max` and `motor.stall_torque`: the smallest torque accepted (N m).
+pub const WMR_TORQUE_MIN: f64 = 1e-6;
+/// `WmrTorqueQpParams.tau_max` and `motor.stall_torque`: the largest torque accepted (N m).
+pub const WMR_TORQUE_MAX: f64 = 1e7;
+/// `WmrTorqueQpParams.motor.free_speed`: the smallest no-load wheel speed accepted (rad/s).
+pub const WMR_FREE_SPEED_MIN: f64 = 1e-3;
+/// `WmrTorqueQpParams.motor.free_speed`: the largest no-load wheel speed accepted (rad/s).
+pub const WMR_FREE_SPEED_MAX: f64 = 1e6;
+/// `WmrTorqueQpParams.weights[i]`: the smallest weight accepted.
+pub const WMR_WEIGHT_MIN: f64 = 1e-6;
+/// `WmrTorqueQpParams.weights[i]`: the largest weight accepted.
+pub const WMR_WEIGHT_MAX: f64 = 1e6;
+/// `WmrTorqueQpParams.lambda`: the largest torque regularization accepted (the smallest is 0).
+pub const WMR_LAMBDA_MAX: f64 = 1e6;
 
 /// `WmrSmdcParams.switching`: `o(s) = sgn(s)` (eq 22); `eps` is ignored.
 pub const WMR_SWITCHING_SGN: u32 = 0;
@@ -90,20 +150,26 @@ pub const WMR_QP_SOLVER_CLARABEL: u32 = 1;
 /// What a controller is built for: the control period and the robot's NOMINAL model (the
 /// differential drive of docs/model.md, `E0` of eq 11), which the dynamic laws use through
 /// `E0^-1` (eq 17). Kinematic laws read only `control_period`.
+///
+/// Each value has a range, checked at creation (error `WMR_ERROR_PARAMETER`, field
+/// `setup.<name>`): far beyond any wheeled robot, so that a value outside is a unit or typing
+/// mistake, and narrow enough that `E0`, `E0^-1` and the Euler steps cannot overflow.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WmrSetup {
-    /// Control period `h` (s), > 0: the step of the controllers' own forward-Euler updates.
-    /// Call the step functions once per period.
+    /// Control period `h` (s), in [`WMR_CONTROL_PERIOD_MIN`, `WMR_CONTROL_PERIOD_MAX`] =
+    /// [1e-6, 10]: the step of the controllers' own forward-Euler updates. Call the step
+    /// functions once per period.
     pub control_period: f64,
-    /// Nominal mass `m` (kg), > 0.
+    /// Nominal mass `m` (kg), in [`WMR_MASS_MIN`, `WMR_MASS_MAX`] = [1e-3, 1e6].
     pub mass: f64,
     /// Nominal moment of inertia `I` about the vertical axis through the axle centre
-    /// (kg m^2), > 0.
+    /// (kg m^2), in [`WMR_INERTIA_MIN`, `WMR_INERTIA_MAX`] = [1e-6, 1e7].
     pub inertia: f64,
-    /// Nominal wheel radius `r` (m), > 0.
+    /// Nominal wheel radius `r` (m), in [`WMR_LENGTH_MIN`, `WMR_LENGTH_MAX`] = [1e-3, 100].
     pub wheel_radius: f64,
-    /// Nominal half-track `b` (m), > 0: HALF the distance between the wheels.
+    /// Nominal half-track `b` (m), in [`WMR_LENGTH_MIN`, `WMR_LENGTH_MAX`] = [1e-3, 100]:
+    /// HALF the distance between the wheels.
     pub half_track: f64,
 }
 
@@ -202,9 +268,11 @@ pub struct WmrComputedTorqueParams {
 pub struct WmrMotorParams {
     /// Non-zero: the motor line applies; 0: only `tau_max` limits the torque.
     pub enabled: i32,
-    /// Torque at zero speed (N m), > 0 when enabled (error field `motor.stall_torque`).
+    /// Torque at zero speed (N m), in [`WMR_TORQUE_MIN`, `WMR_TORQUE_MAX`] = [1e-6, 1e7] when
+    /// enabled (error field `motor.stall_torque`).
     pub stall_torque: f64,
-    /// No-load wheel speed (rad/s), > 0 when enabled (error field `motor.free_speed`).
+    /// No-load wheel speed (rad/s), in [`WMR_FREE_SPEED_MIN`, `WMR_FREE_SPEED_MAX`] =
+    /// [1e-3, 1e6] when enabled (error field `motor.free_speed`).
     pub free_speed: f64,
 }
 
@@ -223,13 +291,15 @@ pub struct WmrTorqueQpParams {
     pub smdc: WmrSmdcParams,
     /// The inner ASMDC, read when `inner == WMR_INNER_ASMDC`.
     pub asmdc: WmrAsmdcParams,
-    /// Torque limit per wheel (N m), > 0.
+    /// Torque limit per wheel (N m), in [`WMR_TORQUE_MIN`, `WMR_TORQUE_MAX`] = [1e-6, 1e7].
     pub tau_max: f64,
     /// Optional motor torque-speed line.
     pub motor: WmrMotorParams,
-    /// `W = diag(weights)` on the acceleration error, > 0 (1, 1 is the usual choice).
+    /// `W = diag(weights)` on the acceleration error, each in [`WMR_WEIGHT_MIN`,
+    /// `WMR_WEIGHT_MAX`] = [1e-6, 1e6] (1, 1 is the usual choice).
     pub weights: [f64; 2],
-    /// Torque regularization `lambda`, >= 0; 0 keeps the law exact while no limit is active.
+    /// Torque regularization `lambda`, in [0, `WMR_LAMBDA_MAX`] = [0, 1e6]; 0 keeps the law
+    /// exact while no limit is active.
     pub lambda: f64,
     /// `WMR_QP_SOLVER_EXACT` (error field `solver`).
     pub solver: u32,
@@ -317,8 +387,8 @@ pub struct WmrDynamicOutput {
 }
 
 /// Why a call failed. Filled by the constructors on failure (and cleared, `code = WMR_OK`
-/// and empty strings, on success); both strings are always NUL-terminated, truncated at a
-/// UTF-8 character boundary if too long.
+/// and empty strings, on success), and by `wmr_*_step_error` for the last step; both strings
+/// are always NUL-terminated, truncated at a UTF-8 character boundary if too long.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WmrError {
@@ -433,6 +503,19 @@ impl DynamicLaw {
     }
 }
 
+impl DynamicRun {
+    /// Whether the running state (integrals, adaptive gains) is finite.
+    fn state_is_finite(&self) -> bool {
+        match self {
+            DynamicRun::Smdc(c) => c.state_is_finite(),
+            DynamicRun::Asmdc(c) => c.state_is_finite(),
+            DynamicRun::SuperTwisting(c) => c.state_is_finite(),
+            DynamicRun::ComputedTorque(c) => c.state_is_finite(),
+            DynamicRun::TorqueQp(c) => c.state_is_finite(),
+        }
+    }
+}
+
 impl DynamicController for DynamicRun {
     #[inline]
     fn control(&mut self, input: &DynamicInput) -> wmr_controllers::DynamicOutput {
@@ -454,6 +537,9 @@ pub struct WmrKinematic {
     setup: Setup,
     controller: KinematicRun,
     names: &'static [&'static str],
+    /// Why the last step call failed; None if it succeeded (or none was made since creation
+    /// or the last reset).
+    last_step: Option<Failure>,
 }
 
 /// A running dynamic controller (SMDC, ASMDC, super-twisting, computed torque or the
@@ -465,6 +551,8 @@ pub struct WmrDynamic {
     setup: Setup,
     controller: DynamicRun,
     names: &'static [&'static str],
+    /// As `WmrKinematic::last_step`.
+    last_step: Option<Failure>,
 }
 
 impl WmrKinematic {
@@ -488,6 +576,7 @@ impl WmrKinematic {
             setup,
             controller,
             names,
+            last_step: None,
         })
     }
 }
@@ -509,6 +598,7 @@ impl WmrDynamic {
             setup,
             controller,
             names,
+            last_step: None,
         })
     }
 }
@@ -522,6 +612,76 @@ enum Failure {
     Build(BuildError),
     Null(&'static str),
     Panic(String),
+    Step(StepFault),
+}
+
+/// Why a step refused its input or its output: the field's path in the C struct
+/// (`input.nu[1]`, `output.tau[0]`) and its value.
+#[derive(Clone, Copy, Debug)]
+enum StepFault {
+    NonFiniteInput {
+        path: &'static str,
+        value: f64,
+    },
+    AngleRange {
+        path: &'static str,
+        value: f64,
+    },
+    NonFiniteOutput {
+        path: &'static str,
+        value: f64,
+    },
+    /// The output was finite, but the controller's next state would not be.
+    NonFiniteState,
+}
+
+impl From<StepFault> for Failure {
+    fn from(f: StepFault) -> Self {
+        Failure::Step(f)
+    }
+}
+
+impl StepFault {
+    fn path(&self) -> &'static str {
+        match *self {
+            StepFault::NonFiniteInput { path, .. }
+            | StepFault::AngleRange { path, .. }
+            | StepFault::NonFiniteOutput { path, .. } => path,
+            StepFault::NonFiniteState => "state",
+        }
+    }
+}
+
+impl fmt::Display for StepFault {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            StepFault::NonFiniteInput { path, value } => write!(
+                f,
+                "`{path}` is {value:?}: a step needs finite inputs (a glitching sensor, an unset \
+                 field?); the step was refused, the output left as it was and the controller's \
+                 state untouched; pass a finite value, e.g. the last good sample"
+            ),
+            StepFault::AngleRange { path, value } => write!(
+                f,
+                "`{path}` is {value:?} rad, beyond WMR_MAX_ANGLE = {WMR_MAX_ANGLE:?} rad, where \
+                 wrapping the heading error loses its precision; the step was refused, the \
+                 output left as it was and the controller's state untouched; wrap the heading \
+                 (atan2(sin phi, cos phi)) before the call"
+            ),
+            StepFault::NonFiniteOutput { path, value } => write!(
+                f,
+                "`{path}` would be {value:?}: the step overflowed (huge inputs or gains); the \
+                 step was refused, the output left as it was and the controller's state \
+                 restored to before the call; check the inputs and the gains"
+            ),
+            StepFault::NonFiniteState => f.write_str(
+                "the controller's state (an integral, an adaptive gain) would become infinite \
+                 or NaN: the step overflowed (huge inputs or gains); the step was refused, the \
+                 output left as it was and the state restored to before the call; check the \
+                 inputs and the gains",
+            ),
+        }
+    }
 }
 
 impl From<BuildError> for Failure {
@@ -538,6 +698,11 @@ impl Failure {
             Failure::Build(BuildError::Unsupported { .. }) => WMR_ERROR_UNSUPPORTED,
             Failure::Null(_) => WMR_ERROR_NULL_ARGUMENT,
             Failure::Panic(_) => WMR_ERROR_INTERNAL,
+            Failure::Step(StepFault::NonFiniteInput { .. }) => WMR_ERROR_NONFINITE_INPUT,
+            Failure::Step(StepFault::AngleRange { .. }) => WMR_ERROR_INPUT_RANGE,
+            Failure::Step(StepFault::NonFiniteOutput { .. } | StepFault::NonFiniteState) => {
+                WMR_ERROR_NONFINITE_OUTPUT
+            }
         }
     }
 }
@@ -555,13 +720,27 @@ fn unknown_kind(field: Field, what: &'static str, value: u32, max: u64) -> Build
     }
 }
 
+/// Refuses a setup value that is not finite and > 0 (the rule wmr-controllers states), then
+/// one outside the C ABI's `[min, max]`.
+fn bounded(
+    field: Field,
+    value: f64,
+    what: &'static str,
+    min: f64,
+    max: f64,
+) -> Result<(), BuildError> {
+    positive(field, value, what)?;
+    in_range(field, value, what, min, max).map(|_| ())
+}
+
 fn check_period(s: &WmrSetup) -> Result<(), BuildError> {
-    positive(
+    bounded(
         Field::key("control_period").within("setup"),
         s.control_period,
         "the control period (s)",
+        WMR_CONTROL_PERIOD_MIN,
+        WMR_CONTROL_PERIOD_MAX,
     )
-    .map(|_| ())
 }
 
 /// The setup of a kinematic law: only the control period is read.
@@ -577,25 +756,37 @@ fn kinematic_setup(s: &WmrSetup) -> Result<Setup, BuildError> {
 /// The setup of a dynamic law: a torque-driven differential drive with its nominal model.
 fn dynamic_setup(s: &WmrSetup) -> Result<Setup, BuildError> {
     check_period(s)?;
-    for (key, value, what) in [
-        ("mass", s.mass, "the nominal mass m (kg)"),
+    for (key, value, what, min, max) in [
+        (
+            "mass",
+            s.mass,
+            "the nominal mass m (kg)",
+            WMR_MASS_MIN,
+            WMR_MASS_MAX,
+        ),
         (
             "inertia",
             s.inertia,
             "the nominal moment of inertia I (kg m^2)",
+            WMR_INERTIA_MIN,
+            WMR_INERTIA_MAX,
         ),
         (
             "wheel_radius",
             s.wheel_radius,
             "the nominal wheel radius r (m)",
+            WMR_LENGTH_MIN,
+            WMR_LENGTH_MAX,
         ),
         (
             "half_track",
             s.half_track,
             "the nominal half-track b (m, half the wheel separation)",
+            WMR_LENGTH_MIN,
+            WMR_LENGTH_MAX,
         ),
     ] {
-        positive(Field::key(key).within("setup"), value, what)?;
+        bounded(Field::key(key).within("setup"), value, what, min, max)?;
     }
     Ok(Setup {
         control_period: s.control_period,
@@ -665,7 +856,7 @@ fn torque_qp(p: &WmrTorqueQpParams) -> Result<TorqueQp, BuildError> {
             ))
         }
     };
-    Ok(TorqueQp {
+    let qp = TorqueQp {
         law,
         tau_max: p.tau_max,
         motor: (p.motor.enabled != 0).then_some(Motor {
@@ -675,7 +866,48 @@ fn torque_qp(p: &WmrTorqueQpParams) -> Result<TorqueQp, BuildError> {
         weights: p.weights,
         lambda: p.lambda,
         solver,
-    })
+    };
+    // wmr-controllers' rules first (their messages), then the C ABI's ranges on the limits.
+    qp.check()?;
+    qp_ranges(&qp)?;
+    Ok(qp)
+}
+
+/// The ranges of the torque QP's limits, weights and regularization (`WMR_TORQUE_MIN`...).
+fn qp_ranges(qp: &TorqueQp) -> Result<(), BuildError> {
+    let torque = |field, value, what| in_range(field, value, what, WMR_TORQUE_MIN, WMR_TORQUE_MAX);
+    torque(Field::key("tau_max"), qp.tau_max, "the torque limit (N m)")?;
+    if let Some(m) = qp.motor {
+        torque(
+            Field::key("stall_torque").within("motor"),
+            m.stall_torque,
+            "the stall torque (N m)",
+        )?;
+        in_range(
+            Field::key("free_speed").within("motor"),
+            m.free_speed,
+            "the no-load wheel speed (rad/s)",
+            WMR_FREE_SPEED_MIN,
+            WMR_FREE_SPEED_MAX,
+        )?;
+    }
+    for (i, w) in qp.weights.iter().enumerate() {
+        in_range(
+            Field::element("weights", i),
+            *w,
+            "an acceleration weight",
+            WMR_WEIGHT_MIN,
+            WMR_WEIGHT_MAX,
+        )?;
+    }
+    in_range(
+        Field::key("lambda"),
+        qp.lambda,
+        "the torque regularization",
+        0.0,
+        WMR_LAMBDA_MAX,
+    )
+    .map(|_| ())
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -742,6 +974,10 @@ fn fill_error(err: Option<&mut WmrError>, f: &Failure) {
                 &mut e.message,
                 format_args!("the argument `{arg}` is NULL; pass a pointer to a filled struct"),
             );
+        }
+        Failure::Step(fault) => {
+            write_c(&mut e.field, format_args!("{}", fault.path()));
+            write_c(&mut e.message, format_args!("{fault}"));
         }
         Failure::Panic(what) => {
             e.field[0] = 0;
@@ -835,11 +1071,55 @@ unsafe fn construct<P, H: Handle>(
     })
 }
 
-/// The status code of a step-like call's failure.
-fn status(r: Result<(), Failure>) -> i32 {
-    match r {
-        Ok(()) => WMR_OK,
-        Err(f) => f.code(),
+/// The status code of a call's result.
+fn status(r: &Result<(), Failure>) -> i32 {
+    r.as_ref().err().map_or(WMR_OK, Failure::code)
+}
+
+/// The body of `wmr_*_step_error`: `last` is the handle's last step failure (None for a NULL
+/// handle).
+///
+/// # Safety
+/// `err` is NULL or points to a writable `WmrError`.
+unsafe fn step_error(last: Option<&Option<Failure>>, err: *mut WmrError) -> i32 {
+    // SAFETY: the caller's contract on `err`.
+    let Some(e) = (unsafe { err.as_mut() }) else {
+        return WMR_ERROR_NULL_ARGUMENT;
+    };
+    match last {
+        None => {
+            fill_error(Some(e), &Failure::Null("handle"));
+            WMR_ERROR_NULL_ARGUMENT
+        }
+        Some(None) => {
+            clear_error(Some(e));
+            WMR_OK
+        }
+        Some(Some(f)) => {
+            fill_error(Some(e), f);
+            WMR_OK
+        }
+    }
+}
+
+impl step::Stepped for WmrKinematic {
+    type Controller = KinematicRun;
+    fn parts(&mut self) -> (&mut KinematicRun, &mut Option<Failure>) {
+        (&mut self.controller, &mut self.last_step)
+    }
+    /// Both kinematic laws are stateless.
+    fn state_is_finite(_: &KinematicRun) -> bool {
+        true
+    }
+}
+
+impl step::Stepped for WmrDynamic {
+    type Controller = DynamicRun;
+    fn parts(&mut self) -> (&mut DynamicRun, &mut Option<Failure>) {
+        (&mut self.controller, &mut self.last_step)
+    }
+    fn state_is_finite(c: &DynamicRun) -> bool {
+        c.state_is_finite()
     }
 }
 
@@ -1035,8 +1315,14 @@ fn channels(values: &[f64]) -> ([f64; WMR_MAX_CHANNELS], u32) {
 /// One sample of a kinematic controller: computes the tracking error `e` (eq 5) between
 /// `input->reference.pose` and `input->pose` (`PoseError::between`, as the simulator does),
 /// then the command `nu_c`, `nu_c'` into `output`, then advances the controller's own state
-/// by one control period. Returns `WMR_OK`, or `WMR_ERROR_NULL_ARGUMENT` if an argument is
-/// NULL (nothing is then changed).
+/// by one control period.
+///
+/// Returns `WMR_OK`, or (with `output` left as it was and the controller's state as it was
+/// before the call, so that the next good step answers as if this one had not been made):
+/// `WMR_ERROR_NULL_ARGUMENT` if an argument is NULL; `WMR_ERROR_NONFINITE_INPUT` if a field of
+/// `input` is NaN or infinite; `WMR_ERROR_INPUT_RANGE` if `|pose.phi|` or
+/// `|reference.pose.phi|` exceeds `WMR_MAX_ANGLE`; `WMR_ERROR_NONFINITE_OUTPUT` if a number of
+/// the output would be NaN or infinite. `wmr_kinematic_step_error` names the field.
 ///
 /// # Safety
 /// Each pointer is NULL or valid: `handle` from a `wmr_<law>_new` not yet freed, `input`
@@ -1047,47 +1333,53 @@ pub unsafe extern "C" fn wmr_kinematic_step(
     input: *const WmrKinematicInput,
     output: *mut WmrKinematicOutput,
 ) -> i32 {
-    status(guarded(|| {
-        // SAFETY: the caller's contract: NULL or valid, exclusively ours for this call.
-        let (h, i, o) = unsafe {
-            (
-                handle.as_mut().ok_or(Failure::Null("handle"))?,
-                arg(input, "input")?,
-                output.as_mut().ok_or(Failure::Null("output"))?,
-            )
-        };
-        let reference = RefSample {
-            pose: pose(&i.reference.pose),
-            nu: vec2(i.reference.nu),
-            nu_dot: vec2(i.reference.nu_dot),
-        };
-        let measured = pose(&i.pose);
-        let error = PoseError::between(&reference.pose, &measured);
-        let out = h.controller.command(&KinematicInput {
-            t: i.t,
-            pose: measured,
-            nu: vec2(i.nu),
-            reference: &reference,
-            error,
-        });
-        let (values, n) = channels(out.channels.values());
-        let c = out.command;
-        *o = WmrKinematicOutput {
-            nu_c: [c.nu_c[0], c.nu_c[1]],
-            nu_c_dot: [c.nu_c_dot[0], c.nu_c_dot[1]],
-            error: [error.e1, error.e2, error.e3],
-            channels: values,
-            n_channels: n,
-        };
-        Ok(())
-    }))
+    // SAFETY: forwarded from this function's contract.
+    unsafe {
+        step::step(
+            handle,
+            input,
+            output,
+            |controller, i: &WmrKinematicInput| {
+                let reference = RefSample {
+                    pose: pose(&i.reference.pose),
+                    nu: vec2(i.reference.nu),
+                    nu_dot: vec2(i.reference.nu_dot),
+                };
+                let measured = pose(&i.pose);
+                let error = PoseError::between(&reference.pose, &measured);
+                let out = controller.command(&KinematicInput {
+                    t: i.t,
+                    pose: measured,
+                    nu: vec2(i.nu),
+                    reference: &reference,
+                    error,
+                });
+                let (values, n) = channels(out.channels.values());
+                let c = out.command;
+                WmrKinematicOutput {
+                    nu_c: [c.nu_c[0], c.nu_c[1]],
+                    nu_c_dot: [c.nu_c_dot[0], c.nu_c_dot[1]],
+                    error: [error.e1, error.e2, error.e3],
+                    channels: values,
+                    n_channels: n,
+                }
+            },
+        )
+    }
 }
 
 /// One sample of a dynamic controller: computes the wheel torques from the command and the
 /// measured velocity into `output`, then advances the controller's own state (`int e_c`,
 /// `gamma_hat`, ...) by one forward-Euler step of the control period. Hold the torques until
-/// the next sample. Returns `WMR_OK`, or `WMR_ERROR_NULL_ARGUMENT` if an argument is NULL
-/// (nothing is then changed).
+/// the next sample.
+///
+/// Returns `WMR_OK`, or (with `output` left as it was and the controller's state as it was
+/// before the call): `WMR_ERROR_NULL_ARGUMENT` if an argument is NULL;
+/// `WMR_ERROR_NONFINITE_INPUT` if a field of `input` is NaN or infinite;
+/// `WMR_ERROR_NONFINITE_OUTPUT` if a torque or a channel, or the controller's next state
+/// (field `state`), would be NaN or infinite. Keep the previous torque (or stop the robot)
+/// and carry on: the next good step answers as if the refused one had not been made.
+/// `wmr_dynamic_step_error` names the field.
 ///
 /// # Safety
 /// As `wmr_kinematic_step`.
@@ -1097,31 +1389,57 @@ pub unsafe extern "C" fn wmr_dynamic_step(
     input: *const WmrDynamicInput,
     output: *mut WmrDynamicOutput,
 ) -> i32 {
-    status(guarded(|| {
-        // SAFETY: the caller's contract: NULL or valid, exclusively ours for this call.
-        let (h, i, o) = unsafe {
-            (
-                handle.as_mut().ok_or(Failure::Null("handle"))?,
-                arg(input, "input")?,
-                output.as_mut().ok_or(Failure::Null("output"))?,
-            )
-        };
-        let out = h.controller.control(&DynamicInput {
-            t: i.t,
-            nu: vec2(i.nu),
-            command: VelocityCommand {
-                nu_c: vec2(i.nu_c),
-                nu_c_dot: vec2(i.nu_c_dot),
-            },
-        });
-        let (values, n) = channels(out.channels.values());
-        *o = WmrDynamicOutput {
-            tau: [out.u[0], out.u[1]],
-            channels: values,
-            n_channels: n,
-        };
-        Ok(())
-    }))
+    // SAFETY: forwarded from this function's contract.
+    unsafe {
+        step::step(handle, input, output, |controller, i: &WmrDynamicInput| {
+            let out = controller.control(&DynamicInput {
+                t: i.t,
+                nu: vec2(i.nu),
+                command: VelocityCommand {
+                    nu_c: vec2(i.nu_c),
+                    nu_c_dot: vec2(i.nu_c_dot),
+                },
+            });
+            let (values, n) = channels(out.channels.values());
+            WmrDynamicOutput {
+                tau: [out.u[0], out.u[1]],
+                channels: values,
+                n_channels: n,
+            }
+        })
+    }
+}
+
+/// Fills `err` with why the last `wmr_kinematic_step` on `handle` failed: the code it
+/// returned, the field (`input.reference.pose.phi`, `output.nu_c_dot[1]`) and the sentence
+/// with the fix; `code = WMR_OK` and empty strings if it succeeded, or if no step was made
+/// since creation or the last reset. Returns `WMR_OK`, or `WMR_ERROR_NULL_ARGUMENT` if an
+/// argument is NULL.
+///
+/// # Safety
+/// `handle` is NULL or from a `wmr_<law>_new` not yet freed; `err` is NULL or points to a
+/// writable `WmrError`.
+#[no_mangle]
+pub unsafe extern "C" fn wmr_kinematic_step_error(
+    handle: *const WmrKinematic,
+    err: *mut WmrError,
+) -> i32 {
+    // SAFETY: the caller's contract on both pointers.
+    unsafe { step_error(handle.as_ref().map(|h| &h.last_step), err) }
+}
+
+/// Fills `err` with why the last `wmr_dynamic_step` on `handle` failed (`input.nu[0]`,
+/// `output.tau[1]`), as `wmr_kinematic_step_error` does.
+///
+/// # Safety
+/// As `wmr_kinematic_step_error`.
+#[no_mangle]
+pub unsafe extern "C" fn wmr_dynamic_step_error(
+    handle: *const WmrDynamic,
+    err: *mut WmrError,
+) -> i32 {
+    // SAFETY: the caller's contract on both pointers.
+    unsafe { step_error(handle.as_ref().map(|h| &h.last_step), err) }
 }
 
 /// Puts a kinematic controller back in its initial state: rebuilt from the parameters and
@@ -1132,10 +1450,11 @@ pub unsafe extern "C" fn wmr_dynamic_step(
 /// `handle` is NULL or from a `wmr_<law>_new` not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn wmr_kinematic_reset(handle: *mut WmrKinematic) -> i32 {
-    status(guarded(|| {
+    status(&guarded(|| {
         // SAFETY: the caller's contract on `handle`.
         let h = unsafe { handle.as_mut() }.ok_or(Failure::Null("handle"))?;
         h.controller = h.law.build(&h.setup)?;
+        h.last_step = None;
         Ok(())
     }))
 }
@@ -1148,10 +1467,11 @@ pub unsafe extern "C" fn wmr_kinematic_reset(handle: *mut WmrKinematic) -> i32 {
 /// `handle` is NULL or from a `wmr_<law>_new` not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn wmr_dynamic_reset(handle: *mut WmrDynamic) -> i32 {
-    status(guarded(|| {
+    status(&guarded(|| {
         // SAFETY: the caller's contract on `handle`.
         let h = unsafe { handle.as_mut() }.ok_or(Failure::Null("handle"))?;
         h.controller = h.law.build(&h.setup)?;
+        h.last_step = None;
         Ok(())
     }))
 }

@@ -122,6 +122,12 @@ impl AsmdcController {
     pub fn gamma_hat(&self) -> Vec2 {
         self.gamma_hat
     }
+
+    /// Whether every number of the running state (integrals, adaptive gains) is finite: a C
+    /// step refuses, and undoes, a step that would leave it infinite or NaN.
+    pub fn state_is_finite(&self) -> bool {
+        self.surface.is_finite() && self.gamma_hat.iter().all(|g| g.is_finite())
+    }
 }
 
 const CHANNELS: [&str; 4] = ["s1", "s2", "gamma1", "gamma2"];

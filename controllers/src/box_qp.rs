@@ -29,13 +29,15 @@ pub fn inside(tau: &Vec2, l: &Vec2) -> bool {
 /// objective lies on the boundary; on each of the four edges (`tau_i = +-l_i`) the
 /// restriction is a convex parabola in `tau_j`, minimized by its stationary point clamped to
 /// `[-l_j, l_j]`. The best of the four edge minimizers is the answer (corners included).
+/// If no edge's objective is below +inf (a NaN in `g` or `H`), the answer is NaN, never a
+/// made-up torque such as zero.
 #[inline]
 pub fn solve(h: &Mat2, g: &Vec2, l: &Vec2) -> Vec2 {
     let free = unconstrained(h, g);
     if inside(&free, l) {
         return free;
     }
-    let mut best = Vec2::zeros();
+    let mut best = Vec2::repeat(f64::NAN);
     let mut best_f = f64::INFINITY;
     for i in 0..2 {
         let j = 1 - i;
@@ -113,5 +115,17 @@ mod tests {
         assert!(inside(&t, &l));
         assert!(objective(&h, &g, &t) <= best + 1e-12);
         assert!(objective(&h, &g, &t) > best - 1e-3, "the grid comes close");
+    }
+
+    #[test]
+    fn a_non_finite_problem_gives_nan_not_a_torque() {
+        let h = Mat2::new(2.0, 0.0, 0.0, 5.0);
+        let l = Vec2::new(1.0, 1.0);
+        // NaN in either component of g (a NaN input through the law's desired acceleration);
+        // before, every edge's objective was NaN, none won, and the answer was zero torque.
+        for g in [Vec2::new(f64::NAN, 1.0), Vec2::new(1.0, f64::NAN)] {
+            let t = solve(&h, &g, &l);
+            assert!(t[0].is_nan() && t[1].is_nan(), "{g:?} gave {t:?}");
+        }
     }
 }

@@ -70,6 +70,14 @@ pub struct ComputedTorqueController {
     surface: Surface,
 }
 
+impl ComputedTorqueController {
+    /// Whether every number of the running state (integrals, adaptive gains) is finite: a C
+    /// step refuses, and undoes, a step that would leave it infinite or NaN.
+    pub fn state_is_finite(&self) -> bool {
+        self.surface.is_finite()
+    }
+}
+
 const CHANNELS: [&str; 2] = ["ec1", "ec2"];
 
 impl DynamicController for ComputedTorqueController {

@@ -83,6 +83,13 @@ pub enum Rule {
     Positive { what: &'static str, value: f64 },
     /// Must be >= 0.
     NonNegative { what: &'static str, value: f64 },
+    /// Must lie in the closed range `[min, max]`.
+    Range {
+        what: &'static str,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
     /// A stability or well-posedness condition `value > bound`: `condition` states it
     /// (`k1 > sqrt(k2)`), `fix` says what to change.
     Exceeds {
@@ -119,6 +126,15 @@ impl fmt::Display for Rule {
             Rule::NonNegative { what, value } => write!(
                 f,
                 "{what} must be >= 0, got {value:?}; give zero or a positive value"
+            ),
+            Rule::Range {
+                what,
+                value,
+                min,
+                max,
+            } => write!(
+                f,
+                "{what} must be in [{min:?}, {max:?}], got {value:?}; give a value in that range"
             ),
             Rule::Exceeds {
                 condition,
@@ -272,6 +288,30 @@ pub fn non_negative(field: Field, value: f64, what: &'static str) -> Result<f64,
         Err(BuildError::Parameter {
             field,
             rule: Rule::NonNegative { what, value },
+        })
+    }
+}
+
+/// Refuses a value that is not finite or lies outside `[min, max]`.
+pub fn in_range(
+    field: Field,
+    value: f64,
+    what: &'static str,
+    min: f64,
+    max: f64,
+) -> Result<f64, BuildError> {
+    finite(field, value)?;
+    if (min..=max).contains(&value) {
+        Ok(value)
+    } else {
+        Err(BuildError::Parameter {
+            field,
+            rule: Rule::Range {
+                what,
+                value,
+                min,
+                max,
+            },
         })
     }
 }

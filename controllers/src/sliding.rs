@@ -245,6 +245,12 @@ impl Surface {
     pub fn period(&self) -> f64 {
         self.h
     }
+
+    /// Whether `z` is finite.
+    #[inline]
+    pub fn is_finite(&self) -> bool {
+        self.z.iter().all(|v| v.is_finite())
+    }
 }
 
 /// A sliding surface gain `beta` must be positive (eq 14).

@@ -84,6 +84,14 @@ pub struct SmdcController {
     surface: Surface,
 }
 
+impl SmdcController {
+    /// Whether every number of the running state (integrals, adaptive gains) is finite: a C
+    /// step refuses, and undoes, a step that would leave it infinite or NaN.
+    pub fn state_is_finite(&self) -> bool {
+        self.surface.is_finite()
+    }
+}
+
 const CHANNELS: [&str; 2] = ["s1", "s2"];
 
 impl SlidingLaw for SmdcController {

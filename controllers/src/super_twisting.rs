@@ -93,6 +93,14 @@ pub struct SuperTwistingController {
     v: Vec2,
 }
 
+impl SuperTwistingController {
+    /// Whether every number of the running state (integrals, adaptive gains) is finite: a C
+    /// step refuses, and undoes, a step that would leave it infinite or NaN.
+    pub fn state_is_finite(&self) -> bool {
+        self.surface.is_finite() && self.v.iter().all(|v| v.is_finite())
+    }
+}
+
 const CHANNELS: [&str; 2] = ["s1", "s2"];
 
 impl DynamicController for SuperTwistingController {

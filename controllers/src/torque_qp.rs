@@ -244,6 +244,16 @@ impl<S> TorqueQpController<S> {
             None => Vec2::new(self.tau_max, self.tau_max),
         }
     }
+
+    /// Whether every number of the running state (the inner law's integrals and adaptive
+    /// gains) is finite: a C step refuses, and undoes, a step that would leave it infinite or
+    /// NaN.
+    pub fn state_is_finite(&self) -> bool {
+        match &self.law {
+            InnerController::Smdc(l) => l.state_is_finite(),
+            InnerController::Asmdc(l) => l.state_is_finite(),
+        }
+    }
 }
 
 impl<S: BoxQpSolver> DynamicController for TorqueQpController<S> {

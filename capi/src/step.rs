@@ -1,0 +1,229 @@
+//! The one body of every step of the C ABI, whatever the law: NULL arguments refused, the
+//! input checked before the controller is touched, the controller stepped with its state
+//! saved, the output checked, and only then the output written and the new state kept.
+
+use super::{
+    arg, guarded, Failure, StepFault, WmrDynamicInput, WmrDynamicOutput, WmrKinematicInput,
+    WmrKinematicOutput, WMR_ERROR_NULL_ARGUMENT, WMR_MAX_ANGLE,
+};
+
+/// A C struct of a step as the flat list of its numbers, each with its path in the struct:
+/// what the checks read.
+pub(crate) trait Flat<const N: usize> {
+    /// The paths of [`Flat::values`], in order (`input.nu[1]`).
+    const PATHS: [&'static str; N];
+    /// The indices of the headings among the values, bounded by `WMR_MAX_ANGLE`.
+    const ANGLES: &'static [usize] = &[];
+    /// The numbers, in the order of [`Flat::PATHS`].
+    fn values(&self) -> [f64; N];
+}
+
+impl Flat<13> for WmrKinematicInput {
+    const PATHS: [&'static str; 13] = [
+        "input.t",
+        "input.pose.x",
+        "input.pose.y",
+        "input.pose.phi",
+        "input.nu[0]",
+        "input.nu[1]",
+        "input.reference.pose.x",
+        "input.reference.pose.y",
+        "input.reference.pose.phi",
+        "input.reference.nu[0]",
+        "input.reference.nu[1]",
+        "input.reference.nu_dot[0]",
+        "input.reference.nu_dot[1]",
+    ];
+    const ANGLES: &'static [usize] = &[3, 8];
+    #[inline]
+    fn values(&self) -> [f64; 13] {
+        let (p, r) = (&self.pose, &self.reference);
+        [
+            self.t,
+            p.x,
+            p.y,
+            p.phi,
+            self.nu[0],
+            self.nu[1],
+            r.pose.x,
+            r.pose.y,
+            r.pose.phi,
+            r.nu[0],
+            r.nu[1],
+            r.nu_dot[0],
+            r.nu_dot[1],
+        ]
+    }
+}
+
+impl Flat<7> for WmrDynamicInput {
+    const PATHS: [&'static str; 7] = [
+        "input.t",
+        "input.nu[0]",
+        "input.nu[1]",
+        "input.nu_c[0]",
+        "input.nu_c[1]",
+        "input.nu_c_dot[0]",
+        "input.nu_c_dot[1]",
+    ];
+    #[inline]
+    fn values(&self) -> [f64; 7] {
+        [
+            self.t,
+            self.nu[0],
+            self.nu[1],
+            self.nu_c[0],
+            self.nu_c[1],
+            self.nu_c_dot[0],
+            self.nu_c_dot[1],
+        ]
+    }
+}
+
+impl Flat<13> for WmrKinematicOutput {
+    const PATHS: [&'static str; 13] = [
+        "output.nu_c[0]",
+        "output.nu_c[1]",
+        "output.nu_c_dot[0]",
+        "output.nu_c_dot[1]",
+        "output.error[0]",
+        "output.error[1]",
+        "output.error[2]",
+        "output.channels[0]",
+        "output.channels[1]",
+        "output.channels[2]",
+        "output.channels[3]",
+        "output.channels[4]",
+        "output.channels[5]",
+    ];
+    #[inline]
+    fn values(&self) -> [f64; 13] {
+        let c = &self.channels;
+        [
+            self.nu_c[0],
+            self.nu_c[1],
+            self.nu_c_dot[0],
+            self.nu_c_dot[1],
+            self.error[0],
+            self.error[1],
+            self.error[2],
+            c[0],
+            c[1],
+            c[2],
+            c[3],
+            c[4],
+            c[5],
+        ]
+    }
+}
+
+impl Flat<8> for WmrDynamicOutput {
+    const PATHS: [&'static str; 8] = [
+        "output.tau[0]",
+        "output.tau[1]",
+        "output.channels[0]",
+        "output.channels[1]",
+        "output.channels[2]",
+        "output.channels[3]",
+        "output.channels[4]",
+        "output.channels[5]",
+    ];
+    #[inline]
+    fn values(&self) -> [f64; 8] {
+        let c = &self.channels;
+        [self.tau[0], self.tau[1], c[0], c[1], c[2], c[3], c[4], c[5]]
+    }
+}
+
+/// The path and value of the first non-finite number of `x`, if any.
+#[inline]
+fn first_non_finite<const N: usize, T: Flat<N>>(x: &T) -> Option<(&'static str, f64)> {
+    let values = x.values();
+    if values.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    values
+        .iter()
+        .zip(T::PATHS)
+        .find(|(v, _)| !v.is_finite())
+        .map(|(v, path)| (path, *v))
+}
+
+/// Refuses an input with a non-finite number, or a heading beyond `WMR_MAX_ANGLE`.
+#[inline]
+fn check_input<const N: usize, T: Flat<N>>(input: &T) -> Result<(), StepFault> {
+    if let Some((path, value)) = first_non_finite(input) {
+        return Err(StepFault::NonFiniteInput { path, value });
+    }
+    let values = input.values();
+    match T::ANGLES.iter().find(|&&k| values[k].abs() > WMR_MAX_ANGLE) {
+        Some(&k) => Err(StepFault::AngleRange {
+            path: T::PATHS[k],
+            value: values[k],
+        }),
+        None => Ok(()),
+    }
+}
+
+/// A handle as the step body sees it: its running controller (plain data, saved before each
+/// step) and the failure of its last step.
+pub(crate) trait Stepped {
+    type Controller: Clone;
+    /// The controller and the slot of the last step's failure.
+    fn parts(&mut self) -> (&mut Self::Controller, &mut Option<Failure>);
+    /// Whether every number of the controller's running state is finite.
+    fn state_is_finite(controller: &Self::Controller) -> bool;
+}
+
+/// The body of every step function: `run` turns the checked input into the output on the
+/// controller; a refused input never reaches it, and a non-finite output (or next state)
+/// puts the state it had before back. The output struct is written only on success; the failure is kept for
+/// `wmr_*_step_error`.
+///
+/// # Safety
+/// Each pointer is NULL or valid: `handle` from a constructor not yet freed, `input`
+/// readable, `output` writable.
+#[inline]
+pub(crate) unsafe fn step<H, I, O, const NI: usize, const NO: usize>(
+    handle: *mut H,
+    input: *const I,
+    output: *mut O,
+    run: impl FnOnce(&mut H::Controller, &I) -> O,
+) -> i32
+where
+    H: Stepped,
+    I: Flat<NI>,
+    O: Flat<NO>,
+{
+    // SAFETY: the caller's contract: NULL or valid, exclusively ours for this call.
+    let Some(h) = (unsafe { handle.as_mut() }) else {
+        return WMR_ERROR_NULL_ARGUMENT;
+    };
+    let (controller, last) = h.parts();
+    let result = guarded(|| {
+        // SAFETY: the caller's contract on `input` and `output`.
+        let (i, o) = unsafe {
+            (
+                arg(input, "input")?,
+                output.as_mut().ok_or(Failure::Null("output"))?,
+            )
+        };
+        check_input(i)?;
+        let before = controller.clone();
+        let out = run(controller, i);
+        let fault = match first_non_finite(&out) {
+            Some((path, value)) => Some(StepFault::NonFiniteOutput { path, value }),
+            None if !H::state_is_finite(controller) => Some(StepFault::NonFiniteState),
+            None => None,
+        };
+        if let Some(fault) = fault {
+            *controller = before;
+            return Err(fault.into());
+        }
+        *o = out;
+        Ok(())
+    });
+    let code = super::status(&result);
+    *last = result.err();
+    code
+}
