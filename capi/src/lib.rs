@@ -45,8 +45,8 @@ use wmr_controllers::box_qp::ExactBoxQp;
 use wmr_controllers::error::{in_range, positive};
 use wmr_controllers::{
     Asmdc, AsmdcController, Backstepping, BacksteppingController, Build, BuildError,
-    ComputedTorque, ComputedTorqueController, DynamicController, DynamicInput, Field, Inner,
-    InputKind, KinematicController, KinematicInput, Motor, NominalModel, Pose, PoseError,
+    ComputedTorque, ComputedTorqueController, DynamicController, DynamicInput, DynamicState, Field,
+    Inner, InputKind, KinematicController, KinematicInput, Motor, NominalModel, Pose, PoseError,
     PurePursuit, PurePursuitController, QpSolver, RefSample, Rule, Setup, Smdc, SmdcController,
     SuperTwisting, SuperTwistingController, Switching, TorqueQp, TorqueQpController, Vec2,
     VelocityCommand,
@@ -504,14 +504,27 @@ impl DynamicLaw {
 }
 
 impl DynamicRun {
-    /// Whether the running state (integrals, adaptive gains) is finite.
-    fn state_is_finite(&self) -> bool {
+    /// The running state: everything a step changes.
+    #[inline]
+    fn state(&self) -> DynamicState {
         match self {
-            DynamicRun::Smdc(c) => c.state_is_finite(),
-            DynamicRun::Asmdc(c) => c.state_is_finite(),
-            DynamicRun::SuperTwisting(c) => c.state_is_finite(),
-            DynamicRun::ComputedTorque(c) => c.state_is_finite(),
-            DynamicRun::TorqueQp(c) => c.state_is_finite(),
+            DynamicRun::Smdc(c) => c.state(),
+            DynamicRun::Asmdc(c) => c.state(),
+            DynamicRun::SuperTwisting(c) => c.state(),
+            DynamicRun::ComputedTorque(c) => c.state(),
+            DynamicRun::TorqueQp(c) => c.state(),
+        }
+    }
+
+    /// Puts back a state [`DynamicRun::state`] gave.
+    #[inline]
+    fn set_state(&mut self, s: &DynamicState) {
+        match self {
+            DynamicRun::Smdc(c) => c.set_state(s),
+            DynamicRun::Asmdc(c) => c.set_state(s),
+            DynamicRun::SuperTwisting(c) => c.set_state(s),
+            DynamicRun::ComputedTorque(c) => c.set_state(s),
+            DynamicRun::TorqueQp(c) => c.set_state(s),
         }
     }
 }
@@ -1102,24 +1115,33 @@ unsafe fn step_error(last: Option<&Option<Failure>>, err: *mut WmrError) -> i32 
     }
 }
 
+/// Both kinematic laws are stateless: nothing to save, nothing to check.
 impl step::Stepped for WmrKinematic {
     type Controller = KinematicRun;
+    type State = [f64; 0];
     fn parts(&mut self) -> (&mut KinematicRun, &mut Option<Failure>) {
         (&mut self.controller, &mut self.last_step)
     }
-    /// Both kinematic laws are stateless.
-    fn state_is_finite(_: &KinematicRun) -> bool {
-        true
+    fn state(_: &KinematicRun) -> [f64; 0] {
+        []
     }
+    fn set_state(_: &mut KinematicRun, _: &[f64; 0]) {}
 }
 
 impl step::Stepped for WmrDynamic {
     type Controller = DynamicRun;
+    type State = [f64; 4];
     fn parts(&mut self) -> (&mut DynamicRun, &mut Option<Failure>) {
         (&mut self.controller, &mut self.last_step)
     }
-    fn state_is_finite(c: &DynamicRun) -> bool {
-        c.state_is_finite()
+    #[inline]
+    fn state(c: &DynamicRun) -> [f64; 4] {
+        let [a, b] = c.state();
+        [a[0], a[1], b[0], b[1]]
+    }
+    #[inline]
+    fn set_state(c: &mut DynamicRun, s: &[f64; 4]) {
+        c.set_state(&[Vec2::new(s[0], s[1]), Vec2::new(s[2], s[3])]);
     }
 }
 

@@ -139,7 +139,7 @@ impl Flat<8> for WmrDynamicOutput {
 #[inline]
 fn first_non_finite<const N: usize, T: Flat<N>>(x: &T) -> Option<(&'static str, f64)> {
     let values = x.values();
-    if values.iter().all(|v| v.is_finite()) {
+    if all_finite(&values) {
         return None;
     }
     values
@@ -165,14 +165,25 @@ fn check_input<const N: usize, T: Flat<N>>(input: &T) -> Result<(), StepFault> {
     }
 }
 
-/// A handle as the step body sees it: its running controller (plain data, saved before each
-/// step) and the failure of its last step.
+/// A handle as the step body sees it: its running controller, whose state (everything a step
+/// changes) is saved before each step, and the failure of its last step.
 pub(crate) trait Stepped {
-    type Controller: Clone;
+    type Controller;
+    /// The controller's running state as numbers.
+    type State: AsRef<[f64]>;
     /// The controller and the slot of the last step's failure.
     fn parts(&mut self) -> (&mut Self::Controller, &mut Option<Failure>);
-    /// Whether every number of the controller's running state is finite.
-    fn state_is_finite(controller: &Self::Controller) -> bool;
+    /// The controller's running state.
+    fn state(controller: &Self::Controller) -> Self::State;
+    /// Puts back a state `state` gave.
+    fn set_state(controller: &mut Self::Controller, state: &Self::State);
+}
+
+/// Whether every number of `values` is finite: not short-circuiting, so one vector compare
+/// and no branch per value.
+#[inline]
+fn all_finite(values: &[f64]) -> bool {
+    values.iter().fold(true, |ok, v| ok & (v.abs() <= f64::MAX))
 }
 
 /// The body of every step function: `run` turns the checked input into the output on the
@@ -209,15 +220,15 @@ where
             )
         };
         check_input(i)?;
-        let before = controller.clone();
+        let before = H::state(controller);
         let out = run(controller, i);
         let fault = match first_non_finite(&out) {
             Some((path, value)) => Some(StepFault::NonFiniteOutput { path, value }),
-            None if !H::state_is_finite(controller) => Some(StepFault::NonFiniteState),
+            None if !all_finite(H::state(controller).as_ref()) => Some(StepFault::NonFiniteState),
             None => None,
         };
         if let Some(fault) = fault {
-            *controller = before;
+            H::set_state(controller, &before);
             return Err(fault.into());
         }
         *o = out;

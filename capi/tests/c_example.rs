@@ -1,6 +1,7 @@
 //! examples/c/paper_loop.c builds with the system C compiler (`CC`, or `cc`) against
-//! libwmr_capi.a, runs, and prints the four numbers of the framework's own `paper-asmdc` run
-//! (position-error RMS and max over 5-10 s and 15-30 s) to 1e-9 relative.
+//! libwmr_capi.a, runs, shows a refused parameter and a refused NaN measurement (checked from
+//! C: code, field, torque held), and prints the four numbers of the framework's own
+//! `paper-asmdc` run (position-error RMS and max over 5-10 s and 15-30 s) to 1e-9 relative.
 //!
 //! Where the static library comes from: `cargo test` builds this package's library with all
 //! its crate types (staticlib, cdylib, rlib) before it links this test against the rlib, and
@@ -179,6 +180,16 @@ fn c_example_reproduces_the_frameworks_paper_asmdc_numbers() {
     // The error path is shown: the refused rho[1] with BuildError's sentence.
     assert!(
         stdout.lines().any(|l| l.starts_with("refused code 1 field rho[1] message `rho[1]`: the adaptation gain rho of eq 24 must be > 0, got -50.0; give a positive value")),
+        "{stdout}"
+    );
+
+    // A NaN velocity is refused from C with the new code, the field named, the torque held;
+    // the numbers below, equal to the framework's, show that it left the state untouched.
+    assert!(
+        stdout.lines().any(|l| l.starts_with(
+            "refused step code 6 field input.nu[0] message `input.nu[0]` is NaN: a step needs \
+             finite inputs"
+        )),
         "{stdout}"
     );
 

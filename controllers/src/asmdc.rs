@@ -1,6 +1,8 @@
 //! Adaptive sliding-mode dynamic control, eqs 24-25: the paper's proposal.
 
-use crate::controller::{Build, Channels, DynamicController, DynamicInput, DynamicOutput};
+use crate::controller::{
+    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
+};
 use crate::error::{non_negative_each, positive_each, BuildError};
 use crate::setup::Setup;
 use crate::signal::{Mat2, Vec2};
@@ -123,10 +125,17 @@ impl AsmdcController {
         self.gamma_hat
     }
 
-    /// Whether every number of the running state (integrals, adaptive gains) is finite: a C
-    /// step refuses, and undoes, a step that would leave it infinite or NaN.
-    pub fn state_is_finite(&self) -> bool {
-        self.surface.is_finite() && self.gamma_hat.iter().all(|g| g.is_finite())
+    /// The running state: everything a step changes (see [`DynamicState`]).
+    #[inline]
+    pub fn state(&self) -> DynamicState {
+        [self.surface.z(), self.gamma_hat]
+    }
+
+    /// Puts back a state [`Self::state`] gave: the controller then steps as it did then.
+    #[inline]
+    pub fn set_state(&mut self, s: &DynamicState) {
+        self.surface.set_z(s[0]);
+        self.gamma_hat = s[1];
     }
 }
 

@@ -101,6 +101,12 @@ pub struct DynamicOutput {
     pub channels: Channels,
 }
 
+/// The running state of a built-in dynamic controller as plain numbers, per channel: the
+/// integral `z = int e_c`, then the ASMDC's `gamma_hat` or the super-twisting `v` (zero for a
+/// law without). Everything a step changes, so that a caller can save it before a step and put
+/// it back to undo the step (the C ABI does, for a step whose result it refuses).
+pub type DynamicState = [Vec2; 2];
+
 /// A running kinematic (outer-loop) controller.
 ///
 /// Sampled, as on a real robot: [`KinematicController::command`] computes the command from

@@ -78,8 +78,8 @@ pub use backstepping::{Backstepping, BacksteppingController};
 pub use cascade::{Cascade, CascadeController, CascadeOutput};
 pub use computed_torque::{ComputedTorque, ComputedTorqueController};
 pub use controller::{
-    Build, Channels, DynamicController, DynamicInput, DynamicOutput, KinematicController,
-    KinematicInput, KinematicOutput, MAX_CHANNELS,
+    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
+    KinematicController, KinematicInput, KinematicOutput, MAX_CHANNELS,
 };
 pub use error::{BuildError, Field, PlantOffer, Rule};
 pub use passthrough::{Passthrough, PassthroughController};

@@ -246,10 +246,10 @@ impl Surface {
         self.h
     }
 
-    /// Whether `z` is finite.
+    /// Sets `z` (a state saved with [`Surface::z`]).
     #[inline]
-    pub fn is_finite(&self) -> bool {
-        self.z.iter().all(|v| v.is_finite())
+    pub fn set_z(&mut self, z: Vec2) {
+        self.z = z;
     }
 }
 

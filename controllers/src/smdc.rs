@@ -1,6 +1,8 @@
 //! Sliding-mode dynamic control, eqs 22 and 23.
 
-use crate::controller::{Build, Channels, DynamicController, DynamicInput, DynamicOutput};
+use crate::controller::{
+    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
+};
 use crate::error::{positive_each, BuildError};
 use crate::setup::Setup;
 use crate::signal::{Mat2, Vec2};
@@ -85,10 +87,16 @@ pub struct SmdcController {
 }
 
 impl SmdcController {
-    /// Whether every number of the running state (integrals, adaptive gains) is finite: a C
-    /// step refuses, and undoes, a step that would leave it infinite or NaN.
-    pub fn state_is_finite(&self) -> bool {
-        self.surface.is_finite()
+    /// The running state: everything a step changes (see [`DynamicState`]).
+    #[inline]
+    pub fn state(&self) -> DynamicState {
+        [self.surface.z(), Vec2::zeros()]
+    }
+
+    /// Puts back a state [`Self::state`] gave: the controller then steps as it did then.
+    #[inline]
+    pub fn set_state(&mut self, s: &DynamicState) {
+        self.surface.set_z(s[0]);
     }
 }
 

@@ -1,6 +1,8 @@
 //! Super-twisting (second-order sliding-mode) control on the PI surface of eq 14.
 
-use crate::controller::{Build, Channels, DynamicController, DynamicInput, DynamicOutput};
+use crate::controller::{
+    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
+};
 use crate::error::{positive_each, BuildError, Field, Rule};
 use crate::math;
 use crate::setup::Setup;
@@ -94,10 +96,17 @@ pub struct SuperTwistingController {
 }
 
 impl SuperTwistingController {
-    /// Whether every number of the running state (integrals, adaptive gains) is finite: a C
-    /// step refuses, and undoes, a step that would leave it infinite or NaN.
-    pub fn state_is_finite(&self) -> bool {
-        self.surface.is_finite() && self.v.iter().all(|v| v.is_finite())
+    /// The running state: everything a step changes (see [`DynamicState`]).
+    #[inline]
+    pub fn state(&self) -> DynamicState {
+        [self.surface.z(), self.v]
+    }
+
+    /// Puts back a state [`Self::state`] gave: the controller then steps as it did then.
+    #[inline]
+    pub fn set_state(&mut self, s: &DynamicState) {
+        self.surface.set_z(s[0]);
+        self.v = s[1];
     }
 }
 

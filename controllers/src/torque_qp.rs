@@ -3,7 +3,9 @@
 
 use crate::asmdc::{Asmdc, AsmdcController};
 use crate::box_qp::{self, BoxQpSolver, ExactBoxQp};
-use crate::controller::{Build, Channels, DynamicController, DynamicInput, DynamicOutput};
+use crate::controller::{
+    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
+};
 use crate::error::{non_negative, positive, positive_each, BuildError, Field};
 use crate::setup::{NominalModel, Setup};
 use crate::signal::{Mat2, Vec2};
@@ -245,13 +247,21 @@ impl<S> TorqueQpController<S> {
         }
     }
 
-    /// Whether every number of the running state (the inner law's integrals and adaptive
-    /// gains) is finite: a C step refuses, and undoes, a step that would leave it infinite or
-    /// NaN.
-    pub fn state_is_finite(&self) -> bool {
+    /// The running state, the inner law's: everything a step changes (see [`DynamicState`]).
+    #[inline]
+    pub fn state(&self) -> DynamicState {
         match &self.law {
-            InnerController::Smdc(l) => l.state_is_finite(),
-            InnerController::Asmdc(l) => l.state_is_finite(),
+            InnerController::Smdc(l) => l.state(),
+            InnerController::Asmdc(l) => l.state(),
+        }
+    }
+
+    /// Puts back a state [`Self::state`] gave: the controller then steps as it did then.
+    #[inline]
+    pub fn set_state(&mut self, s: &DynamicState) {
+        match &mut self.law {
+            InnerController::Smdc(l) => l.set_state(s),
+            InnerController::Asmdc(l) => l.set_state(s),
         }
     }
 }

@@ -10,8 +10,9 @@
  * RK4 step of dt with the disturbance evaluated at each stage time.
  *
  * Prints the RMS and max of the position error over the windows 5-10 s and 15-30 s, one per
- * line ("window 5-10s rms <x> max <y>", %.17g), after showing how a refused parameter is
- * reported. Exit status 0 on success.
+ * line ("window 5-10s rms <x> max <y>", %.17g), after showing how a refused parameter and a
+ * refused (NaN) measurement are reported. The refused step changes nothing: the numbers are
+ * those of a run without it. Exit status 0 on success.
  *
  * Build (see examples/c/README.md):
  *   cc -std=c99 -Wall -Wextra -O2 -ffp-contract=off -Icapi/include examples/c/paper_loop.c \
@@ -188,6 +189,26 @@ int main(void) {
         fprintf(stderr, "asmdc: %s\n", err.message);
         wmr_kinematic_free(kin);
         return 1;
+    }
+
+    /* A glitching encoder: a NaN velocity is refused before it reaches the controller, the
+     * output is left as it was and the controller's state untouched. */
+    {
+        WmrDynamicInput glitch = {0.0, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}};
+        WmrDynamicOutput held;
+        int rc;
+        glitch.nu[0] = NAN;
+        held.tau[0] = 0.25;
+        held.tau[1] = -0.25;
+        rc = wmr_dynamic_step(dyn, &glitch, &held);
+        if (rc != WMR_ERROR_NONFINITE_INPUT || held.tau[0] != 0.25 || held.tau[1] != -0.25 ||
+            wmr_dynamic_step_error(dyn, &err) != WMR_OK) {
+            fprintf(stderr, "a NaN velocity was not refused (code %d)\n", rc);
+            wmr_kinematic_free(kin);
+            wmr_dynamic_free(dyn);
+            return 1;
+        }
+        printf("refused step code %d field %s message %s\n", rc, err.field, err.message);
     }
 
     for (k = 0; k <= STEPS; k++) {
