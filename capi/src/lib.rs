@@ -632,14 +632,17 @@ enum Failure {
 /// (`input.nu[1]`, `output.tau[0]`) and its value.
 #[derive(Clone, Copy, Debug)]
 enum StepFault {
+    /// An input number is NaN or infinite.
     NonFiniteInput {
         path: &'static str,
         value: f64,
     },
+    /// A heading beyond `WMR_MAX_ANGLE`.
     AngleRange {
         path: &'static str,
         value: f64,
     },
+    /// An output number would be NaN or infinite.
     NonFiniteOutput {
         path: &'static str,
         value: f64,
@@ -676,7 +679,7 @@ impl fmt::Display for StepFault {
             ),
             StepFault::AngleRange { path, value } => write!(
                 f,
-                "`{path}` is {value:?} rad, beyond WMR_MAX_ANGLE = {WMR_MAX_ANGLE:?} rad, where \
+                "`{path}` is {value:?} rad, beyond WMR_MAX_ANGLE = {WMR_MAX_ANGLE:e} rad, where \
                  wrapping the heading error loses its precision; the step was refused, the \
                  output left as it was and the controller's state untouched; wrap the heading \
                  (atan2(sin phi, cos phi)) before the call"

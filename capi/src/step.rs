@@ -188,8 +188,8 @@ fn all_finite(values: &[f64]) -> bool {
 
 /// The body of every step function: `run` turns the checked input into the output on the
 /// controller; a refused input never reaches it, and a non-finite output (or next state)
-/// puts the state it had before back. The output struct is written only on success; the failure is kept for
-/// `wmr_*_step_error`.
+/// puts the state it had before back. The output struct is written only on success; the
+/// failure is kept for `wmr_*_step_error`.
 ///
 /// # Safety
 /// Each pointer is NULL or valid: `handle` from a constructor not yet freed, `input`
