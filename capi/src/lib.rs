@@ -633,20 +633,11 @@ enum Failure {
 #[derive(Clone, Copy, Debug)]
 enum StepFault {
     /// An input number is NaN or infinite.
-    NonFiniteInput {
-        path: &'static str,
-        value: f64,
-    },
+    NonFiniteInput { path: &'static str, value: f64 },
     /// A heading beyond `WMR_MAX_ANGLE`.
-    AngleRange {
-        path: &'static str,
-        value: f64,
-    },
+    AngleRange { path: &'static str, value: f64 },
     /// An output number would be NaN or infinite.
-    NonFiniteOutput {
-        path: &'static str,
-        value: f64,
-    },
+    NonFiniteOutput { path: &'static str, value: f64 },
     /// The output was finite, but the controller's next state would not be.
     NonFiniteState,
 }
