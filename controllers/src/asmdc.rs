@@ -1,6 +1,8 @@
 //! Adaptive sliding-mode dynamic control, eqs 24-25: the paper's proposal.
 
-use crate::controller::{Build, Channels, DynamicController, DynamicInput, DynamicOutput};
+use crate::controller::{
+    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
+};
 use crate::error::{non_negative_each, positive_each, BuildError};
 use crate::setup::Setup;
 use crate::signal::{Mat2, Vec2};
@@ -121,6 +123,19 @@ impl AsmdcController {
     /// The current adaptive gains `gamma_hat`.
     pub fn gamma_hat(&self) -> Vec2 {
         self.gamma_hat
+    }
+
+    /// The running state: everything a step changes (see [`DynamicState`]).
+    #[inline]
+    pub fn state(&self) -> DynamicState {
+        [self.surface.z(), self.gamma_hat]
+    }
+
+    /// Puts back a state [`Self::state`] gave: the controller then steps as it did then.
+    #[inline]
+    pub fn set_state(&mut self, s: &DynamicState) {
+        self.surface.set_z(s[0]);
+        self.gamma_hat = s[1];
     }
 }
 

@@ -1,6 +1,8 @@
 //! Computed-torque control with PI velocity feedback, the classic baseline.
 
-use crate::controller::{Build, Channels, DynamicController, DynamicInput, DynamicOutput};
+use crate::controller::{
+    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
+};
 use crate::error::{non_negative_each, positive_each, BuildError};
 use crate::setup::Setup;
 use crate::signal::Vec2;
@@ -68,6 +70,20 @@ impl Build for ComputedTorque {
 pub struct ComputedTorqueController {
     params: ComputedTorque,
     surface: Surface,
+}
+
+impl ComputedTorqueController {
+    /// The running state: everything a step changes (see [`DynamicState`]).
+    #[inline]
+    pub fn state(&self) -> DynamicState {
+        [self.surface.z(), Vec2::zeros()]
+    }
+
+    /// Puts back a state [`Self::state`] gave: the controller then steps as it did then.
+    #[inline]
+    pub fn set_state(&mut self, s: &DynamicState) {
+        self.surface.set_z(s[0]);
+    }
 }
 
 const CHANNELS: [&str; 2] = ["ec1", "ec2"];

@@ -245,6 +245,12 @@ impl Surface {
     pub fn period(&self) -> f64 {
         self.h
     }
+
+    /// Sets `z` (a state saved with [`Surface::z`]).
+    #[inline]
+    pub fn set_z(&mut self, z: Vec2) {
+        self.z = z;
+    }
 }
 
 /// A sliding surface gain `beta` must be positive (eq 14).

@@ -1,6 +1,8 @@
 //! Sliding-mode dynamic control, eqs 22 and 23.
 
-use crate::controller::{Build, Channels, DynamicController, DynamicInput, DynamicOutput};
+use crate::controller::{
+    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
+};
 use crate::error::{positive_each, BuildError};
 use crate::setup::Setup;
 use crate::signal::{Mat2, Vec2};
@@ -82,6 +84,20 @@ pub struct SmdcController {
     /// `params.switching` as it runs (`1 / eps` precomputed).
     switch: Switch,
     surface: Surface,
+}
+
+impl SmdcController {
+    /// The running state: everything a step changes (see [`DynamicState`]).
+    #[inline]
+    pub fn state(&self) -> DynamicState {
+        [self.surface.z(), Vec2::zeros()]
+    }
+
+    /// Puts back a state [`Self::state`] gave: the controller then steps as it did then.
+    #[inline]
+    pub fn set_state(&mut self, s: &DynamicState) {
+        self.surface.set_z(s[0]);
+    }
 }
 
 const CHANNELS: [&str; 2] = ["s1", "s2"];

@@ -1,6 +1,8 @@
 //! Super-twisting (second-order sliding-mode) control on the PI surface of eq 14.
 
-use crate::controller::{Build, Channels, DynamicController, DynamicInput, DynamicOutput};
+use crate::controller::{
+    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
+};
 use crate::error::{positive_each, BuildError, Field, Rule};
 use crate::math;
 use crate::setup::Setup;
@@ -91,6 +93,21 @@ pub struct SuperTwistingController {
     params: SuperTwisting,
     surface: Surface,
     v: Vec2,
+}
+
+impl SuperTwistingController {
+    /// The running state: everything a step changes (see [`DynamicState`]).
+    #[inline]
+    pub fn state(&self) -> DynamicState {
+        [self.surface.z(), self.v]
+    }
+
+    /// Puts back a state [`Self::state`] gave: the controller then steps as it did then.
+    #[inline]
+    pub fn set_state(&mut self, s: &DynamicState) {
+        self.surface.set_z(s[0]);
+        self.v = s[1];
+    }
 }
 
 const CHANNELS: [&str; 2] = ["s1", "s2"];

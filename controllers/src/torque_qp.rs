@@ -3,7 +3,9 @@
 
 use crate::asmdc::{Asmdc, AsmdcController};
 use crate::box_qp::{self, BoxQpSolver, ExactBoxQp};
-use crate::controller::{Build, Channels, DynamicController, DynamicInput, DynamicOutput};
+use crate::controller::{
+    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
+};
 use crate::error::{non_negative, positive, positive_each, BuildError, Field};
 use crate::setup::{NominalModel, Setup};
 use crate::signal::{Mat2, Vec2};
@@ -242,6 +244,24 @@ impl<S> TorqueQpController<S> {
                 Vec2::new(l(w[0]), l(w[1]))
             }
             None => Vec2::new(self.tau_max, self.tau_max),
+        }
+    }
+
+    /// The running state, the inner law's: everything a step changes (see [`DynamicState`]).
+    #[inline]
+    pub fn state(&self) -> DynamicState {
+        match &self.law {
+            InnerController::Smdc(l) => l.state(),
+            InnerController::Asmdc(l) => l.state(),
+        }
+    }
+
+    /// Puts back a state [`Self::state`] gave: the controller then steps as it did then.
+    #[inline]
+    pub fn set_state(&mut self, s: &DynamicState) {
+        match &mut self.law {
+            InnerController::Smdc(l) => l.set_state(s),
+            InnerController::Asmdc(l) => l.set_state(s),
         }
     }
 }
