@@ -193,6 +193,7 @@ RUN = """
 FIRST_IMPORT = """
     print("ready", flush=True)
     import wmr
+    print("imported", flush=True)
     while True:
         wmr.run("paper-asmdc")
 """
@@ -204,6 +205,15 @@ def test_ctrl_c_at_any_time_of_the_first_runs_is_a_keyboard_interrupt_never_a_pa
     script, delay
 ):
     done, took = child(RUN if script == "run" else FIRST_IMPORT, delay, bound=5.0)
+    if script == "import then run" and "imported" not in done.stdout:
+        # The signal came during `import wmr`, inside numpy's own import: numpy turns the
+        # KeyboardInterrupt raised there into its ImportError (as `import numpy` alone does).
+        # Not wmr's to change; what holds is no panic, no hang, and the import failing.
+        assert "Panic" not in done.stderr and "panicked" not in done.stderr, done.stderr
+        assert done.returncode == -signal.SIGINT or (
+            done.returncode == 1 and "ImportError" in done.stderr
+        ), (done.returncode, done.stderr)
+        return
     last = assert_keyboard_interrupt(done, "KeyboardInterrupt")
     # Bare: Python's own, raised in Python code (the import, between runs); else wmr's.
     assert last in ("KeyboardInterrupt", "KeyboardInterrupt: wmr.run: stopped by Ctrl-C (a run has no partial result)"), last
