@@ -33,6 +33,80 @@ pub enum Problem {
     Message(String),
 }
 
+/// Whether `c` is a control character (U+0000 to U+001F, U+007F to U+009F).
+pub fn is_control(c: char) -> bool {
+    matches!(c, '\u{0}'..='\u{1f}' | '\u{7f}'..='\u{9f}')
+}
+
+/// `text` with every control character but the line feed and the tab written as its escape
+/// (`\u{1b}`), so that text a user wrote cannot drive the terminal it is printed on.
+pub fn printable(text: &str) -> String {
+    let mut s = String::with_capacity(text.len());
+    for c in text.chars() {
+        if is_control(c) && !matches!(c, '\n' | '\t') {
+            s.extend(c.escape_unicode());
+        } else {
+            s.push(c);
+        }
+    }
+    s
+}
+
+/// Refuses a name (a free-text field of a file, such as a window's) holding a control
+/// character, naming the field and the character.
+pub fn plain_name(field: &str, name: &str) -> Result<(), ConfigError> {
+    match name.chars().find(|c| is_control(*c)) {
+        None => Ok(()),
+        Some(c) => Err(ConfigError::at(
+            field,
+            format!(
+                "{} holds the control character {}; a name is printed, so use visible \
+                 characters only",
+                printable(&format!("{name:?}")),
+                c.escape_unicode()
+            ),
+        )),
+    }
+}
+
+/// An `f64` in a message: as `Display` writes it between 1e-5 and 1e16 in magnitude (and 0),
+/// else in the shortest scientific form that reads back to it (`1e150`, not 151 digits).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shown(pub f64);
+
+impl fmt::Display for Shown {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let a = self.0.abs();
+        if !a.is_finite() || a == 0.0 || (1e-5..1e16).contains(&a) {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}
+
+/// The largest magnitude of an angle a file gives, and of the heading during a run (rad):
+/// beyond it an `f64` angle keeps too few digits below one turn for wrapping to
+/// `(-pi, pi]` to mean anything (at 1e6 rad the spacing of doubles is 1.2e-10 rad, at 1e17
+/// rad it is 16 rad).
+pub const MAX_ANGLE: f64 = 1e6;
+
+/// Refuses an angle (rad) that is not finite or whose magnitude exceeds [`MAX_ANGLE`].
+pub fn angle(field: &str, value: f64) -> Result<(), ConfigError> {
+    if value.is_finite() && value.abs() <= MAX_ANGLE {
+        Ok(())
+    } else {
+        Err(ConfigError::at(
+            field,
+            format!(
+                "{} rad is not an angle within +-{MAX_ANGLE:e} rad, beyond which wrapping \
+                 it loses every digit that matters; give the same angle modulo 2 pi",
+                Shown(value)
+            ),
+        ))
+    }
+}
+
 impl ConfigError {
     /// `message` about the field `field` (a key, or a dotted path such as `nominal.mass`).
     pub fn at(field: &str, message: impl Into<String>) -> Self {
@@ -108,11 +182,18 @@ impl From<BuildError> for ConfigError {
 }
 
 impl fmt::Display for ConfigError {
+    /// The field and the message, control characters escaped ([`printable`]): both may
+    /// quote what the user wrote.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.0.path.is_empty() {
-            write!(f, "{}", self.message())
+            write!(f, "{}", printable(&self.message()))
         } else {
-            write!(f, "`{}`: {}", self.field(), self.message())
+            write!(
+                f,
+                "`{}`: {}",
+                printable(&self.field()),
+                printable(&self.message())
+            )
         }
     }
 }
@@ -130,7 +211,7 @@ impl std::error::Error for ConfigError {
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum SimError {
     /// A state, command or output became NaN or infinite.
-    #[error("diverged at t = {t} s: {quantity} is not finite ({value})")]
+    #[error("diverged at t = {} s: {quantity} is not finite ({value})", Shown(*.t))]
     NonFinite {
         t: f64,
         quantity: &'static str,
@@ -139,12 +220,19 @@ pub enum SimError {
     /// The position error left the divergence bound (`sim.max_position_error`, or its
     /// default that follows the reference's extent).
     #[error(
-        "diverged at t = {t} s: position error {value} m exceeds the divergence bound {bound} m (sim.max_position_error)"
+        "diverged at t = {} s: position error {} m exceeds the divergence bound {} m (sim.max_position_error)",
+        Shown(*.t), Shown(*.value), Shown(*.bound)
     )]
     ErrorBound { t: f64, value: f64, bound: f64 },
+    /// The heading left `+-`[`MAX_ANGLE`], beyond which its wrapped error means nothing.
+    #[error(
+        "diverged at t = {} s: heading phi = {} rad exceeds +-{MAX_ANGLE:e} rad, beyond which its wrapped error means nothing",
+        Shown(*.t), Shown(*.value)
+    )]
+    Angle { t: f64, value: f64 },
     /// A controller reported a different number of diagnostic channels than at the first
     /// sample (a plug-in bug: a controller's channels are fixed for a run).
-    #[error("at t = {t} s the {side} controller reported {got} diagnostic channels, {expected} at t = 0; a controller's channels must not change during a run")]
+    #[error("at t = {} s the {side} controller reported {got} diagnostic channels, {expected} at t = 0; a controller's channels must not change during a run", Shown(*.t))]
     Channels {
         t: f64,
         side: &'static str,
@@ -159,7 +247,55 @@ impl SimError {
         match self {
             SimError::NonFinite { t, .. }
             | SimError::ErrorBound { t, .. }
+            | SimError::Angle { t, .. }
             | SimError::Channels { t, .. } => *t,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_number_in_a_message_is_short_at_any_magnitude() {
+        let shown = |x: f64| Shown(x).to_string();
+        // As Display writes it in the usual range (messages there are unchanged).
+        assert_eq!(shown(12.5), "12.5");
+        assert_eq!(shown(2.0), "2");
+        assert_eq!(shown(-0.001), "-0.001");
+        assert_eq!(shown(0.0), "0");
+        assert_eq!(shown(f64::NAN), "NaN");
+        assert_eq!(shown(f64::NEG_INFINITY), "-inf");
+        // Beyond it, the shortest scientific form that reads back (not 151 digits).
+        assert_eq!(shown(1e150), "1e150");
+        assert_eq!(shown(-1.5e-300), "-1.5e-300");
+        assert_eq!(shown(f64::MAX).parse::<f64>(), Ok(f64::MAX));
+        let e = SimError::ErrorBound {
+            t: 3.0,
+            value: 1.25e150,
+            bound: 1e150,
+        };
+        assert_eq!(
+            e.to_string(),
+            "diverged at t = 3 s: position error 1.25e150 m exceeds the divergence bound \
+             1e150 m (sim.max_position_error)"
+        );
+    }
+
+    #[test]
+    fn text_a_user_wrote_cannot_drive_the_terminal() {
+        assert_eq!(
+            printable("a\u{1b}]0;x\u{7}\u{9b}b\u{7f}\n\tc"),
+            "a\\u{1b}]0;x\\u{7}\\u{9b}b\\u{7f}\n\tc"
+        );
+        let e = ConfigError::at("windows.name", "no window `\u{1b}[2J`");
+        assert_eq!(e.to_string(), "`windows.name`: no window `\\u{1b}[2J`");
+        assert!(plain_name("name", "15-30s").is_ok());
+        let refused = plain_name("name", "a\u{85}").unwrap_err().to_string();
+        assert!(refused.contains("holds the control character \\u{85}"), "{refused}");
+        assert_eq!(angle("phi", 1e6), Ok(()));
+        assert!(angle("phi", -1.000001e6).is_err());
+        assert!(angle("phi", f64::NAN).is_err());
     }
 }

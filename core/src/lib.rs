@@ -26,6 +26,7 @@ pub mod plant;
 pub mod proptest;
 pub mod reference;
 pub mod scenario;
+pub mod unsigned;
 pub mod schedule;
 pub mod sensor;
 pub mod sim;

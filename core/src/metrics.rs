@@ -42,6 +42,7 @@ impl Window {
     /// with `0 <= start < end <= t_end`, and at least one control sample (a multiple of `h`)
     /// inside it.
     pub fn validate(&self, t_end: f64, h: f64) -> Result<(), ConfigError> {
+        crate::error::plain_name("name", &self.name)?;
         if self.name == ALL {
             return Err(ConfigError::at(
                 "name",
@@ -168,8 +169,9 @@ pub fn number<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
     }
 }
 
-/// See [`number`].
-struct Number(f64);
+/// An `f64` that serializes through [`number`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Number(pub f64);
 
 impl Serialize for Number {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {

@@ -106,6 +106,22 @@ impl Spread {
         }
     }
 
+    /// The largest value a draw can practically take (six standard deviations for a normal).
+    fn practical_max(&self) -> f64 {
+        match *self {
+            Spread::Fixed(v) => v,
+            Spread::Uniform([_, hi]) => hi,
+            Spread::Normal([mean, std]) => mean + 6.0 * std,
+        }
+    }
+
+    /// An angle offset must stay within [`crate::error::MAX_ANGLE`] over every practical draw.
+    fn validate_angle(&self, field: &str) -> Result<(), ConfigError> {
+        self.validate(field)?;
+        crate::error::angle(field, self.practical_min())?;
+        crate::error::angle(field, self.practical_max())
+    }
+
     /// A factor must stay positive over every practical draw.
     fn validate_factor(&self, field: &str) -> Result<(), ConfigError> {
         self.validate(field)?;
@@ -199,10 +215,13 @@ impl Default for DisturbanceSpread {
 #[serde(deny_unknown_fields)]
 pub struct MonteCarlo {
     /// Number of runs.
-    #[serde(default = "MonteCarlo::default_runs")]
+    #[serde(
+        default = "MonteCarlo::default_runs",
+        serialize_with = "crate::unsigned::serialize"
+    )]
     pub runs: u64,
     /// Seed of every draw.
-    #[serde(default)]
+    #[serde(default, with = "crate::unsigned")]
     pub seed: u64,
     /// A run succeeds when it completes and its max position error after `transient` is
     /// below this (m).
@@ -333,7 +352,7 @@ impl MonteCarlo {
         }
         self.initial.x.validate("initial.x")?;
         self.initial.y.validate("initial.y")?;
-        self.initial.phi.validate("initial.phi")?;
+        self.initial.phi.validate_angle("initial.phi")?;
         let d = &self.disturbance;
         d.amplitude.validate("disturbance.amplitude")?;
         if d.amplitude.practical_min() < 0.0 {

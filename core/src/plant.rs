@@ -183,9 +183,10 @@ impl Initial {
         }
     }
 
+    /// Refuses a non-finite value, and a heading beyond [`crate::error::MAX_ANGLE`].
     pub fn validate(&self) -> Result<(), ConfigError> {
         match self.state().first_non_finite() {
-            None => Ok(()),
+            None => crate::error::angle("phi", self.phi),
             Some((name, v)) => Err(ConfigError::at(
                 name,
                 format!("must be a finite number, got {v}"),

@@ -4,7 +4,7 @@
 use crate::cascade::{self, BoxedPair};
 use crate::disturbance::Disturbance;
 use crate::dynamic::DynamicLaw;
-use crate::error::ConfigError;
+use crate::error::{printable, ConfigError};
 use crate::kinematic::KinematicLaw;
 use crate::locate;
 use crate::metrics::{Window, MAX_WINDOWS};
@@ -90,15 +90,16 @@ pub enum ScenarioError {
 }
 
 /// A parse error's text with every line cut to 200 characters (the error quotes the line of
-/// the file, which may be megabytes long).
+/// the file, which may be megabytes long) and its control characters escaped (it quotes
+/// what the user wrote: [`printable`]).
 fn shorten(message: &str) -> String {
     message
         .lines()
         .map(|l| {
             if l.chars().count() > 200 {
-                l.chars().take(200).collect::<String>() + " [...]"
+                printable(&l.chars().take(200).collect::<String>()) + " [...]"
             } else {
-                l.to_string()
+                printable(l)
             }
         })
         .collect::<Vec<_>>()
@@ -235,6 +236,8 @@ impl Scenario {
     /// Checks every part, as a run would before its first step; the error names the field.
     pub fn validate(&self) -> Result<(), ConfigError> {
         check_name(&self.name)?;
+        // The description is printed too: lines and tabs, but no other control character.
+        crate::error::plain_name("description", &self.description.replace(['\n', '\t'], " "))?;
         if self.disturbances.len() > MAX_DISTURBANCES {
             return Err(ConfigError::at(
                 "disturbances",

@@ -35,7 +35,7 @@ pub struct Sensor {
     #[serde(default)]
     pub delay: u32,
     /// Seed of the noise.
-    #[serde(default)]
+    #[serde(default, with = "crate::unsigned")]
     pub seed: u64,
 }
 

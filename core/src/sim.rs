@@ -7,7 +7,7 @@
 //! disturbances evaluated at every stage (docs/model.md, "Sampled control").
 
 use crate::disturbance::{Disturbance, Perturbation};
-use crate::error::{positive, ConfigError, Field, SimError};
+use crate::error::{positive, ConfigError, Field, SimError, MAX_ANGLE};
 use crate::plant::{rk4_step, Plant, PlantState, StagePerturbations};
 use crate::reference::Reference;
 use crate::sensor::{Sensor, SensorState};
@@ -300,6 +300,7 @@ where
             fallbacks: 0,
         };
         let (mut n_dyn, mut n_kin) = (0, 0);
+        check_state(0.0, initial)?;
         let mut x = *initial;
         // The disturbance at the end of one RK4 step is the one at the start of the next.
         let mut d_start = Perturbation::at(self.disturbances, 0.0);
@@ -385,18 +386,26 @@ where
                 x = rk4_step(self.plant, t_j, dt, &x, &applied, &d);
                 d_start = d.end;
             }
-            if let Some((quantity, value)) = x.first_non_finite() {
-                return Err(SimError::NonFinite {
-                    t: ((k + 1) * m) as f64 * dt,
-                    quantity,
-                    value,
-                }
-                .into());
-            }
+            check_state(((k + 1) * m) as f64 * dt, &x)?;
         }
         info.fallbacks = self.controller.fallbacks();
         Ok(info)
     }
+}
+
+/// Refuses a state with a non-finite value, or a heading beyond [`MAX_ANGLE`].
+#[inline(always)]
+fn check_state(t: f64, x: &PlantState) -> Result<(), SimError> {
+    if let Some((quantity, value)) = x.first_non_finite() {
+        return Err(SimError::NonFinite { t, quantity, value });
+    }
+    if x.pose.phi.abs() > MAX_ANGLE {
+        return Err(SimError::Angle {
+            t,
+            value: x.pose.phi,
+        });
+    }
+    Ok(())
 }
 
 fn check_output(t: f64, c: &VelocityCommand, u: &Vec2) -> Result<(), SimError> {

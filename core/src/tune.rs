@@ -37,7 +37,7 @@
 //! max = 10.0
 //! ```
 
-use crate::error::ConfigError;
+use crate::error::{ConfigError, Shown};
 use crate::metrics::{WindowMetrics, ALL};
 use crate::scenario::Scenario;
 use serde::{Deserialize, Serialize};
@@ -62,6 +62,17 @@ pub const SUCCESS_PROBABILITY: &str = "success_probability";
 
 /// The most tuned parameters.
 pub const MAX_PARAMETERS: usize = 32;
+
+/// The most training draws (`runs`) and the most validation draws (`validation.runs`), as
+/// for a Monte Carlo study.
+pub const MAX_RUNS: u64 = 1_000_000;
+
+/// The largest `budget` (evaluations; the history keeps each one).
+pub const MAX_BUDGET: u64 = 100_000;
+
+/// The most simulations a tuning may run, `runs * budget` (the training draws of every
+/// evaluation).
+pub const MAX_SIMULATIONS: u64 = 100_000_000;
 
 /// Metric `name` (one of [`METRICS`]) of a window; `None` for an unknown name.
 pub fn metric(name: &str, w: &WindowMetrics) -> Option<f64> {
@@ -190,8 +201,9 @@ impl Constraint {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Validation {
+    #[serde(serialize_with = "crate::unsigned::serialize")]
     pub runs: u64,
-    #[serde(default)]
+    #[serde(default, with = "crate::unsigned")]
     pub seed: u64,
 }
 
@@ -204,13 +216,19 @@ pub struct Tune {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub constraints: Vec<Constraint>,
     /// Training draws (every candidate sees the same ones).
-    #[serde(default = "Tune::default_runs")]
+    #[serde(
+        default = "Tune::default_runs",
+        serialize_with = "crate::unsigned::serialize"
+    )]
     pub runs: u64,
     /// Seed of the training draws and of the optimizer.
-    #[serde(default)]
+    #[serde(default, with = "crate::unsigned")]
     pub seed: u64,
     /// Objective evaluations, the scenario's own values first.
-    #[serde(default = "Tune::default_budget")]
+    #[serde(
+        default = "Tune::default_budget",
+        serialize_with = "crate::unsigned::serialize"
+    )]
     pub budget: u64,
     /// Held-out draws [default: as many as `runs`, seed `seed + 1`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -424,6 +442,7 @@ impl Tune {
                 ),
             ));
         }
+        self.check_counts()?;
         let mut tree = tree(scenario);
         let mut resolved: Vec<String> = Vec::new();
         for (i, p) in self.parameters.iter().enumerate() {
@@ -451,18 +470,40 @@ impl Tune {
                     format!("must be finite, got {}", p.high),
                 ));
             }
+            let (lo, hi) = (Shown(p.low), Shown(p.high));
             if p.low >= p.high {
                 return Err(param_error(
                     i,
                     "high",
-                    format!("needs low < high, got [{}, {}]", p.low, p.high),
+                    format!("needs low < high, got [{lo}, {hi}]"),
+                ));
+            }
+            if !(p.high - p.low).is_finite() {
+                return Err(param_error(
+                    i,
+                    "high",
+                    format!(
+                        "[{lo}, {hi}] is wider than a number can hold (high - low overflows), \
+                         so every candidate would sit at a bound; narrow it"
+                    ),
                 ));
             }
             if p.scale == Scale::Log && p.low <= 0.0 {
                 return Err(param_error(
                     i,
                     "low",
-                    format!("a log scale needs low > 0, got {}", p.low),
+                    format!("a log scale needs low > 0, got {lo}"),
+                ));
+            }
+            if p.scale == Scale::Log && !(p.high / p.low).is_finite() {
+                return Err(param_error(
+                    i,
+                    "high",
+                    format!(
+                        "a log scale over [{lo}, {hi}] spans more than a number can hold \
+                         (high / low overflows), so every candidate would sit at a bound; \
+                         narrow it"
+                    ),
                 ));
             }
             if !(p.low..=p.high).contains(&x) {
@@ -470,9 +511,10 @@ impl Tune {
                     i,
                     "low",
                     format!(
-                        "the scenario's own value {x} of `{}` (the starting point) lies outside \
-                         [{}, {}]",
-                        p.path, p.low, p.high
+                        "the scenario's own value {} of `{}` (the starting point) lies outside \
+                         [{lo}, {hi}]",
+                        Shown(x),
+                        p.path
                     ),
                 ));
             }
@@ -575,21 +617,48 @@ impl Tune {
                 }
             }
         }
-        if self.runs == 0 {
-            return Err(ConfigError::at("runs", "must be >= 1"));
-        }
+        Ok(())
+    }
+
+    /// Checks the counts against their limits ([`MAX_RUNS`], [`MAX_BUDGET`],
+    /// [`MAX_SIMULATIONS`]) before anything is allocated for them; the error names the field.
+    pub fn check_counts(&self) -> Result<(), ConfigError> {
+        count("runs", self.runs, MAX_RUNS, "training draws")?;
         if self.budget == 0 {
             return Err(ConfigError::at(
                 "budget",
                 "must be >= 1 (the first evaluation is the scenario's own values)",
             ));
         }
+        count("budget", self.budget, MAX_BUDGET, "evaluations")?;
         if let Some(v) = &self.validation {
-            if v.runs == 0 {
-                return Err(ConfigError::at("validation.runs", "must be >= 1"));
-            }
+            count("validation.runs", v.runs, MAX_RUNS, "validation draws")?;
+        }
+        if self.runs * self.budget > MAX_SIMULATIONS {
+            return Err(ConfigError::at(
+                "budget",
+                format!(
+                    "runs * budget = {} * {} = {} simulations, more than the {MAX_SIMULATIONS} a \
+                     tuning may run; lower `runs` or `budget`",
+                    self.runs,
+                    self.budget,
+                    self.runs * self.budget
+                ),
+            ));
         }
         Ok(())
+    }
+}
+
+/// Refuses a count outside `1..=max` (of `what`), naming the field, the limit and the fix.
+fn count(field: &str, n: u64, max: u64, what: &str) -> Result<(), ConfigError> {
+    if (1..=max).contains(&n) {
+        Ok(())
+    } else {
+        Err(ConfigError::at(
+            field,
+            format!("{n} {what}: give 1 to {max} (the limit of a tuning)"),
+        ))
     }
 }
 
@@ -617,7 +686,9 @@ fn param_error(i: usize, field: &str, message: impl Into<String>) -> ConfigError
     ConfigError::at(field, message).within(&format!("parameters[{i}]"))
 }
 
-/// The scenario's TOML value tree, which [`locate`] reads and edits.
+/// The scenario's TOML value tree, which [`locate`] reads and edits. Every scenario
+/// serializes: its values are numbers, strings and tables, and its `u64` fields (seeds,
+/// counts) go through [`crate::unsigned`], which writes any `u64` TOML can hold.
 pub fn tree(scenario: &Scenario) -> Value {
     Value::try_from(scenario).expect("a scenario always serializes to a TOML table")
 }

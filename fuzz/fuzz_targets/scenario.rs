@@ -3,7 +3,7 @@
 //! field or a line (`../check.rs`).
 //!
 //! `RUSTC_BOOTSTRAP=1 cargo fuzz run -s none scenario` on a stable toolchain; CI runs it for
-//! a minute from the seed corpus `fuzz/corpus/scenario/`, which `cargo test` also replays.
+//! 40 s from the seed corpus `fuzz/corpus/scenario/`, which `cargo test` also replays.
 
 #![no_main]
 

@@ -20,6 +20,7 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::ops::Range;
 use wmr_core::{ConfigError, Metrics, MonteCarlo, RunError, Scenario, Window, WindowMetrics};
+use wmr_core::metrics::{number, Number};
 
 /// The window name of the post-transient metrics.
 pub const POST: &str = "post-transient";
@@ -64,7 +65,8 @@ pub struct Study {
     pub runs: Vec<RunResult>,
 }
 
-/// What `wmr montecarlo` reports.
+/// What `wmr montecarlo` reports; in `summary.json` a non-finite number is the string
+/// `"NaN"`, `"inf"` or `"-inf"`, never `null`.
 #[derive(Clone, Debug, Serialize)]
 pub struct Summary {
     pub scenario: String,
@@ -72,17 +74,31 @@ pub struct Summary {
     pub seed: u64,
     pub diverged: u64,
     /// Quantiles of the post-transient max position error over completed runs (m).
+    #[serde(serialize_with = "number")]
     pub post_max_mean: f64,
+    #[serde(serialize_with = "number")]
     pub post_max_p05: f64,
+    #[serde(serialize_with = "number")]
     pub post_max_p50: f64,
+    #[serde(serialize_with = "number")]
     pub post_max_p95: f64,
+    #[serde(serialize_with = "number")]
     pub post_max_max: f64,
+    #[serde(serialize_with = "number")]
     pub threshold: f64,
+    #[serde(serialize_with = "number")]
     pub transient: f64,
     pub successes: u64,
+    #[serde(serialize_with = "number")]
     pub success_probability: f64,
     /// Clopper-Pearson 95% interval of the success probability.
+    #[serde(serialize_with = "pair")]
     pub ci95: (f64, f64),
+}
+
+/// A pair of `f64` as a JSON array through [`number`].
+fn pair<S: serde::Serializer>(v: &(f64, f64), s: S) -> Result<S::Ok, S::Error> {
+    (Number(v.0), Number(v.1)).serialize(s)
 }
 
 /// Runs every draw of `spec` on `base` with `threads` workers (rayon's default: one per

@@ -25,7 +25,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
-use wmr_core::tune::{metric, Parameter, Scale, METRICS, SUCCESS_PROBABILITY};
+use wmr_core::tune::{metric, Parameter, Scale, MAX_BUDGET, METRICS, SUCCESS_PROBABILITY};
 use wmr_core::{ConfigError, Metrics, MonteCarlo, RunError, Scenario, Tune, Window, WindowMetrics};
 
 /// The initial step size of the search in the unit cube of the bounds.
@@ -33,6 +33,14 @@ pub const SIGMA0: f64 = 0.25;
 
 /// The stream of the optimizer's random numbers (the draws use streams `0..runs`).
 const OPTIMIZER_STREAM: u64 = u64::MAX;
+
+/// The most draws an evaluation holds at once: candidates are scored in groups of about
+/// this many draws (one candidate at a time past it), which bounds the memory of a
+/// generation whatever its population and `runs`; the scores do not depend on it.
+const DRAWS_AT_ONCE: u64 = 1 << 16;
+
+/// The largest population (`lambda`) a search may have.
+pub const MAX_LAMBDA: usize = 10_000;
 
 /// Set by a Ctrl-C handler (or anyone): the tuner stops after the generation under way.
 pub static STOP: AtomicBool = AtomicBool::new(false);
@@ -195,8 +203,18 @@ impl Problem {
     }
 
     /// Scores every candidate on `draws`, candidates x draws in parallel on the current rayon
-    /// pool, reduced in order (the result does not depend on the thread count).
+    /// pool, reduced in order (the result does not depend on the thread count); at most
+    /// [`DRAWS_AT_ONCE`] draws (or one candidate's) are held at a time.
     pub fn evaluate(&self, candidates: &[Vec<f64>], draws: Draws) -> Vec<Scores> {
+        let group = (DRAWS_AT_ONCE / draws.runs.max(1)).max(1) as usize;
+        candidates
+            .chunks(group)
+            .flat_map(|c| self.evaluate_group(c, draws))
+            .collect()
+    }
+
+    /// [`Problem::evaluate`] of one group of candidates, all held at once.
+    fn evaluate_group(&self, candidates: &[Vec<f64>], draws: Draws) -> Vec<Scores> {
         let mut spec = self.spec.clone();
         spec.runs = draws.runs;
         spec.seed = draws.seed;
@@ -418,7 +436,14 @@ impl<'a> Tuner<'a> {
         self
     }
 
+    /// Runs the search; a population outside `2..=`[`MAX_LAMBDA`] is refused.
     pub fn run(mut self) -> Result<Outcome, StudyError> {
+        if let Some(l) = self.lambda.filter(|l| !(2..=MAX_LAMBDA).contains(l)) {
+            return Err(ConfigError::whole(format!(
+                "a population (lambda) of {l}: give 2 to {MAX_LAMBDA} candidates a generation"
+            ))
+            .into());
+        }
         let mut pool = rayon::ThreadPoolBuilder::new();
         if let Some(t) = self.threads {
             pool = pool.num_threads(t);
@@ -869,6 +894,12 @@ pub fn command(
     let started = std::time::Instant::now();
     crate::montecarlo::check_threads(threads)?;
     let mut s = crate::cli::load(scenario)?;
+    if let Some(b) = budget.filter(|b| !(1..=MAX_BUDGET).contains(b)) {
+        return Err(ConfigError::whole(format!(
+            "--budget {b}: give 1 to {MAX_BUDGET} evaluations"
+        ))
+        .into());
+    }
     if let Some(t) = s.tune.as_mut() {
         if let Some(b) = budget {
             t.budget = b;

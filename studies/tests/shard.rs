@@ -404,7 +404,7 @@ fn wmr_merge_refuses_folders_that_are_not_the_shards_of_one_study_naming_the_fol
         (
             vec![g1, s(&moved), g2],
             s(&moved).to_string(),
-            "shard 3/3 of 10 runs holds runs 3..6, not 6..10",
+            "its part holds runs 3..6, but shard 3/3 of 10 runs is runs 6..10",
         ),
         (
             vec![g1, s(&seed[0]), g3],

@@ -277,7 +277,7 @@ fn wmr_tune_writes_a_tuned_scenario_that_wmr_run_accepts() {
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("`tune.budget`"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--budget 0: give 1 to 100000"));
     let o = Command::new(wmr)
         .args(["tune", "paper-asmdc"])
         .output()
@@ -543,4 +543,59 @@ weights = { rms_position = 1.0 }
     // A candidate that breaks a law's condition is refused by the law, naming the field.
     let e = tune.apply(&s, &[-0.1, 3.5, 12.0], false).unwrap_err();
     assert_eq!(e.field(), "dynamic.switching.eps[0]", "{e}");
+}
+
+#[test]
+fn a_search_over_wide_but_valid_bounds_explores_them() {
+    // Spans of 2e307 (linear) and a ratio of 1e300 (log) are finite: the first generation
+    // spreads over them (sigma0 = 0.25 of the unit cube), no candidate pinned to a bound.
+    let text = OPEN_LOOP
+        .replace("low = 0.01\nhigh = 1.0", "low = 1e-150\nhigh = 1e150")
+        .replace("low = -0.5\nhigh = 0.5", "low = -1e307\nhigh = 1e307")
+        .replace("budget = 300", "budget = 7");
+    let s = Scenario::from_toml(&text, "wide.toml").unwrap();
+    let problem = Problem::new(&s).unwrap();
+    let mut search = Search::new(&problem, None);
+    let first = search.ask().unwrap();
+    assert_eq!(first, [vec![0.3, 0.2]]);
+    search
+        .tell(problem.evaluate(&first, problem.training()))
+        .unwrap();
+    let generation = search.ask().unwrap();
+    assert!(generation.len() >= 2);
+    for (k, (low, high)) in [(1e-150, 1e150), (-1e307, 1e307)].into_iter().enumerate() {
+        let xs: Vec<f64> = generation.iter().map(|c| c[k]).collect();
+        assert!(
+            xs.iter().all(|x| x.is_finite() && *x > low && *x < high),
+            "parameter {k} at a bound: {xs:?}"
+        );
+        let (lo, hi) = xs
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)));
+        // Unit-cube coordinates 0.25 apart at least: a factor of 1e10 on the log scale, 1e305
+        // on the linear one, whatever the draw (lambda = 6 normal steps of 0.25).
+        let apart = if k == 0 { hi / lo > 1e10 } else { hi - lo > 1e305 };
+        assert!(apart, "parameter {k} does not explore: {xs:?}");
+    }
+}
+
+#[test]
+fn a_heading_past_the_angle_limit_diverges_the_run() {
+    // phi' = w = 1e6 rad/s from 0: |phi| passes 1e6 rad just after t = 1 s (dt = 0.01).
+    let text = OPEN_LOOP.replace("w = 0.2", "w = 1e6");
+    let text = &text[..text.find("[tune]").unwrap()];
+    let s = Scenario::from_toml(text, "spin.toml").unwrap();
+    let mut metrics = wmr_core::Metrics::new(&[]);
+    match s.run(&mut metrics) {
+        Err(wmr_core::RunError::Diverged(e @ wmr_core::SimError::Angle { t, value })) => {
+            assert!((1.0..1.015).contains(&t), "t = {t}");
+            assert!((1e6..1.011e6).contains(&value), "phi = {value}");
+            let m = e.to_string();
+            assert!(
+                m.contains(&format!("heading phi = {value} rad exceeds +-1e6 rad")),
+                "{m}"
+            );
+        }
+        other => panic!("not an angle divergence: {other:?}"),
+    }
 }

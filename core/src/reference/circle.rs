@@ -45,7 +45,7 @@ impl Reference for Circle {
     fn validate(&self) -> Result<(), ConfigError> {
         finite(Field::element("center", 0), self.center[0])?;
         finite(Field::element("center", 1), self.center[1])?;
-        finite(Field::key("phase"), self.phase)?;
+        crate::error::angle("phase", self.phase)?;
         positive(Field::key("radius"), self.radius, "the radius")?;
         finite(Field::key("omega"), self.omega)?;
         positive_speed("omega", self.radius * self.omega.abs())

@@ -42,7 +42,7 @@ impl Reference for Line {
     fn validate(&self) -> Result<(), ConfigError> {
         finite(Field::element("start", 0), self.start[0])?;
         finite(Field::element("start", 1), self.start[1])?;
-        finite(Field::key("heading"), self.heading)?;
+        crate::error::angle("heading", self.heading)?;
         positive(Field::key("speed"), self.speed, "the speed")?;
         positive_speed("speed", self.speed)
     }

@@ -54,7 +54,7 @@ impl Reference for Sinusoid {
         finite(Field::key("y0"), self.y0)?;
         finite(Field::key("amplitude"), self.amplitude)?;
         finite(Field::key("omega"), self.omega)?;
-        finite(Field::key("phase"), self.phase)?;
+        crate::error::angle("phase", self.phase)?;
         positive(Field::key("speed"), self.speed, "the forward speed")?;
         positive_speed("speed", self.speed)
     }

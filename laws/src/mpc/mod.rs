@@ -42,13 +42,14 @@ pub const MAX_HORIZON: usize = 60;
 /// `w_j = w_r,j - u2_j`, condensed to a dense QP in `U`. The default solver, `structured`
 /// ([`structured`]), condenses in O(N^2) and solves by a warm-started primal active set,
 /// allocation-free, to a primal feasibility of 1e-9 (a few microseconds at N = 10); on
-/// hitting its iteration cap (4N + 20) it keeps its best feasible plan and channel
-/// `mpc_capped` is 1. `solver = "clarabel"` condenses with faer (O(N^3)) and solves with
+/// hitting its iteration cap (4N + 20) it keeps its best feasible plan, channel
+/// `mpc_capped` is 1 and the run counts the sample as a fallback. `solver = "clarabel"` condenses with faer (O(N^3)) and solves with
 /// clarabel's interior point at 1e-12, the reference option. The command is the plan's first
 /// input; its derivative, which torque laws need, is the plan's first difference
 /// `(nu_1 - nu_0) / T`. If the QP has no solution (bounds that cannot all hold), the command
 /// falls back to the feedforward `(v_r cos e3, w_r)`; channel `mpc_fallback` is 1 on such
-/// samples and the run counts them.
+/// samples and the run counts them. Each weight times `8 N (1 + T)^2` must be finite (the
+/// QP's sums stay finite).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LtvMpc {
@@ -145,6 +146,29 @@ fn rows(n: usize) -> Vec<Vec<(usize, f64)>> {
 }
 
 impl LtvMpc {
+    /// Refuses a weight so large that the QP's sums overflow: the condensed Hessian adds up
+    /// to `N` stage weights times `(1 + T)^2`-sized factors, so each of `q` and `r` times
+    /// `8 N (1 + T)^2` must stay finite. Weights only matter through their ratios, so the fix
+    /// is to scale `Q` and `R` down together.
+    fn check_weights(&self) -> Result<(), ConfigError> {
+        let growth = 8.0 * self.horizon as f64 * (1.0 + self.step).powi(2);
+        for (name, w) in [("q", &self.q[..]), ("r", &self.r[..])] {
+            if let Some(i) = w.iter().position(|x| !(x * growth).is_finite()) {
+                return Err(ConfigError::at_element(
+                    name,
+                    i,
+                    format!(
+                        "{:e} overflows the QP's arithmetic (times 8 N (1 + T)^2, its sums are \
+                         not finite); the weights only matter through their ratios, so scale \
+                         q and r down together",
+                        w[i]
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// Checks every parameter; the error names the field.
     pub fn check(&self) -> Result<(), BuildError> {
         if self.horizon == 0 || self.horizon > MAX_HORIZON {
@@ -186,6 +210,7 @@ impl LtvMpc {
 impl KinematicLaw for LtvMpc {
     fn build(&self, setup: &Setup) -> Result<Box<dyn KinematicController>, ConfigError> {
         self.check()?;
+        self.check_weights()?;
         let n = self.horizon;
         let backend = match self.solver {
             MpcSolver::Structured => {
@@ -320,7 +345,9 @@ impl KinematicController for LtvMpcController {
                 }
             }
         };
-        if !solved {
+        // A plan cut by the iteration cap is not the optimum: counted like an infeasible QP,
+        // so a run that caps at most samples is `degraded`.
+        if !solved || capped {
             self.fallbacks += 1;
         }
         let nu = |j: usize| Vec2::new(self.vr[j] * c3 - u[2 * j], self.wr[j] - u[2 * j + 1]);

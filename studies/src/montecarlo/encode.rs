@@ -7,6 +7,7 @@ use super::{RunResult, Study};
 use crate::error::StudyError;
 use crate::exact::{self, Exact};
 use serde::{Deserialize, Serialize};
+use wmr_core::error::printable;
 use wmr_core::metrics::{ErrorStats, InputStats};
 use wmr_core::{Scenario, WindowMetrics};
 
@@ -32,6 +33,33 @@ struct RunText {
     diverged: Option<String>,
     post: WindowText,
     all: WindowText,
+}
+
+impl RunText {
+    /// The first metric of a window with samples that is not finite (`post.position[1]`),
+    /// or a drawn value that is not (`values[2]`).
+    fn non_finite(&self) -> Option<String> {
+        if let Some(i) = self.values.iter().position(|v| !v.0.is_finite()) {
+            return Some(format!("values[{i}]"));
+        }
+        [("post", &self.post), ("all", &self.all)]
+            .into_iter()
+            .filter(|(_, w)| w.samples > 0)
+            .find_map(|(name, w)| {
+                [
+                    ("position", &w.position[..]),
+                    ("heading", &w.heading[..]),
+                    ("commanded", &w.commanded[..]),
+                    ("applied", &w.applied[..]),
+                ]
+                .into_iter()
+                .find_map(|(stat, v)| {
+                    v.iter()
+                        .position(|x| !x.0.is_finite())
+                        .map(|i| format!("{name}.{stat}[{i}]"))
+                })
+            })
+    }
 }
 
 impl From<&RunResult> for RunText {
@@ -136,10 +164,12 @@ impl Study {
     /// a scenario that does not load, runs that are not exactly its range, drawn values that
     /// do not match its columns.
     pub fn decode(text: &str) -> Result<Study, StudyError> {
+        // `why` may quote the text (a parser's message): its control characters are escaped.
         let bad = |why: String| {
             StudyError::Parts(format!(
-                "not a Monte Carlo part written by this wmr: {why}; write it again with the \
-                 same wmr (`wmr montecarlo --shard`, or the engine that ran it)"
+                "not a Monte Carlo part written by this wmr: {}; write it again with the \
+                 same wmr (`wmr montecarlo --shard`, or the engine that ran it)",
+                printable(&why)
             ))
         };
         let format = serde_json::from_str::<FormatOnly>(text)
@@ -195,6 +225,15 @@ impl Study {
                 r.values.len(),
                 p.columns.len()
             )));
+        }
+        for r in p.runs.iter().filter(|r| r.diverged.is_none()) {
+            if let Some(field) = r.non_finite() {
+                return Err(bad(format!(
+                    "run {} completed but its `{field}` is not a finite number; a completed \
+                     run's metrics are finite",
+                    r.run
+                )));
+            }
         }
         Ok(Study {
             scenario: p.scenario,

@@ -9,6 +9,7 @@ use crate::results::ResultDir;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use wmr_core::error::printable;
 
 /// The manifest's file name in a shard folder.
 pub const MANIFEST: &str = "shard.json";
@@ -59,32 +60,41 @@ pub fn write(dir: &ResultDir, shard: Shard, study: &Study) -> Result<(), StudyEr
 }
 
 /// One shard folder, read.
-struct Folder {
-    label: String,
-    wmr: String,
-    shard: Shard,
-    study: Study,
+pub struct Folder {
+    /// The folder, as the errors name it.
+    pub label: String,
+    /// The version of the `wmr` that ran the shard.
+    pub wmr: String,
+    pub shard: Shard,
+    /// The shard's part of the study.
+    pub study: Study,
 }
 
 /// Reads the shard folder `dir`; refused, naming it, unless it holds a complete manifest of
 /// this format whose part is the shard's.
 fn read(dir: &Path) -> Result<Folder, StudyError> {
     let label = dir.display().to_string();
-    let refuse = |why: String| StudyError::Parts(format!("{label}: {why}"));
-    let path = dir.join(MANIFEST);
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        refuse(format!(
-            "not a shard folder: cannot read {MANIFEST} ({e}); give the folders that `wmr \
-             montecarlo ... --shard I/N` wrote"
+    let text = std::fs::read_to_string(dir.join(MANIFEST)).map_err(|e| {
+        StudyError::Parts(format!(
+            "{label}: not a shard folder: cannot read {MANIFEST} ({e}); give the folders that \
+             `wmr montecarlo ... --shard I/N` wrote"
         ))
     })?;
+    parse(&text, label)
+}
+
+/// The manifest text `text` of the shard folder `label`; refused, naming the folder, unless
+/// it is a complete manifest of this format whose part is the shard's.
+pub fn parse(text: &str, label: String) -> Result<Folder, StudyError> {
+    // `why` may quote the file (a parser's message): its control characters are escaped.
+    let refuse = |why: String| StudyError::Parts(format!("{label}: {}", printable(&why)));
     let garbled = |why: String| {
         refuse(format!(
             "{MANIFEST} is damaged ({why}); run this shard again with `wmr montecarlo ... \
              --shard I/N`"
         ))
     };
-    let format = serde_json::from_str::<serde_json::Value>(&text)
+    let format = serde_json::from_str::<serde_json::Value>(text)
         .map_err(|e| garbled(e.to_string()))?
         .get("format")
         .and_then(serde_json::Value::as_u64);
@@ -95,17 +105,24 @@ fn read(dir: &Path) -> Result<Folder, StudyError> {
             format.map_or("(none)".to_string(), |f| f.to_string())
         )));
     }
-    let m: Manifest = serde_json::from_str(&text).map_err(|e| garbled(e.to_string()))?;
+    let m: Manifest = serde_json::from_str(text).map_err(|e| garbled(e.to_string()))?;
     let shard: Shard = m
         .shard
         .parse()
         .map_err(|e: StudyError| garbled(e.to_string()))?;
     let study = Study::decode(&m.part.to_string()).map_err(|e| garbled(e.to_string()))?;
     let expected = shard.range(study.spec.runs);
-    if study.range != expected || m.runs != [expected.start, expected.end] {
+    if study.range != expected {
         return Err(garbled(format!(
-            "shard {shard} of {} runs holds runs {}..{}, not {}..{}",
-            study.spec.runs, study.range.start, study.range.end, expected.start, expected.end
+            "its part holds runs {}..{}, but shard {shard} of {} runs is runs {}..{}",
+            study.range.start, study.range.end, study.spec.runs, expected.start, expected.end
+        )));
+    }
+    if m.runs != [expected.start, expected.end] {
+        return Err(garbled(format!(
+            "its `runs` field says [{}, {}], but shard {shard} of {} runs (the part it holds) \
+             is runs [{}, {}]",
+            m.runs[0], m.runs[1], study.spec.runs, expected.start, expected.end
         )));
     }
     Ok(Folder {
