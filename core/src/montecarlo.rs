@@ -23,7 +23,7 @@
 //! ```
 
 use crate::disturbance::{Disturbance, Variation};
-use crate::error::{finite, positive, ConfigError, Field};
+use crate::error::{finite, positive, ConfigError, Field, Shown};
 use crate::plant::Plant;
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
@@ -87,7 +87,11 @@ impl Spread {
                 if lo > hi {
                     return Err(ConfigError::at(
                         field,
-                        format!("uniform = [low, high] needs low <= high, got [{lo}, {hi}]"),
+                        format!(
+                            "uniform = [low, high] needs low <= high, got [{}, {}]",
+                            Shown(lo),
+                            Shown(hi)
+                        ),
                     ));
                 }
                 Ok(())
@@ -98,7 +102,7 @@ impl Spread {
                 if std < 0.0 {
                     return Err(ConfigError::at(
                         field,
-                        format!("normal = [mean, std] needs std >= 0, got {std}"),
+                        format!("normal = [mean, std] needs std >= 0, got {}", Shown(std)),
                     ));
                 }
                 Ok(())
@@ -338,7 +342,11 @@ impl MonteCarlo {
         if !(self.transient >= 0.0 && self.transient < t_end) {
             return Err(ConfigError::at(
                 "transient",
-                format!("must lie in [0, t_end = {t_end}), got {}", self.transient),
+                format!(
+                    "must lie in [0, t_end = {}), got {}",
+                    Shown(t_end),
+                    Shown(self.transient)
+                ),
             ));
         }
         let mut plant = dyn_clone::clone_box(plant);

@@ -576,7 +576,7 @@ impl Tune {
             if !w.is_finite() || *w < 0.0 {
                 return Err(ConfigError::at(
                     &field,
-                    format!("a weight must be finite and >= 0, got {w}"),
+                    format!("a weight must be finite and >= 0, got {}", Shown(*w)),
                 ));
             }
         }
@@ -612,7 +612,7 @@ impl Tune {
                 if lo > hi {
                     return Err(within(ConfigError::at(
                         "max",
-                        format!("needs min <= max, got [{lo}, {hi}]"),
+                        format!("needs min <= max, got [{}, {}]", Shown(lo), Shown(hi)),
                     )));
                 }
             }
@@ -667,7 +667,7 @@ fn check_aggregate(a: &Aggregate) -> Result<(), ConfigError> {
         if !(0.0..=1.0).contains(&q) {
             return Err(ConfigError::at(
                 "aggregate.quantile",
-                format!("must lie in [0, 1], got {q}"),
+                format!("must lie in [0, 1], got {}", Shown(q)),
             ));
         }
     }

@@ -599,3 +599,20 @@ fn a_heading_past_the_angle_limit_diverges_the_run() {
         other => panic!("not an angle divergence: {other:?}"),
     }
 }
+
+#[test]
+fn a_population_outside_its_limits_is_refused_before_the_search() {
+    let s = Scenario::from_toml(OPEN_LOOP, "open-loop.toml").unwrap();
+    let problem = Problem::new(&s).unwrap();
+    for lambda in [0, 1, 10_001, usize::MAX] {
+        let e = Tuner::new(&problem)
+            .lambda(lambda)
+            .run()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(&format!("a population (lambda) of {lambda}: give 2 to 10000")),
+            "{e}"
+        );
+    }
+}
