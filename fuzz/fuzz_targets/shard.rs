@@ -9,6 +9,8 @@
 
 use libfuzzer_sys::fuzz_target;
 
+// Each target runs one of the checks (the corpus test, `tests/fuzz_corpus.rs`, runs both).
+#[allow(dead_code)]
 #[path = "../check.rs"]
 mod check;
 
