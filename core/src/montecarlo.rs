@@ -23,7 +23,7 @@
 //! ```
 
 use crate::disturbance::{Disturbance, Variation};
-use crate::error::{finite, positive, ConfigError, Field};
+use crate::error::{finite, positive, ConfigError, Field, Shown};
 use crate::plant::Plant;
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
@@ -87,7 +87,11 @@ impl Spread {
                 if lo > hi {
                     return Err(ConfigError::at(
                         field,
-                        format!("uniform = [low, high] needs low <= high, got [{lo}, {hi}]"),
+                        format!(
+                            "uniform = [low, high] needs low <= high, got [{}, {}]",
+                            Shown(lo),
+                            Shown(hi)
+                        ),
                     ));
                 }
                 Ok(())
@@ -98,12 +102,28 @@ impl Spread {
                 if std < 0.0 {
                     return Err(ConfigError::at(
                         field,
-                        format!("normal = [mean, std] needs std >= 0, got {std}"),
+                        format!("normal = [mean, std] needs std >= 0, got {}", Shown(std)),
                     ));
                 }
                 Ok(())
             }
         }
+    }
+
+    /// The largest value a draw can practically take (six standard deviations for a normal).
+    fn practical_max(&self) -> f64 {
+        match *self {
+            Spread::Fixed(v) => v,
+            Spread::Uniform([_, hi]) => hi,
+            Spread::Normal([mean, std]) => mean + 6.0 * std,
+        }
+    }
+
+    /// An angle offset must stay within [`crate::error::MAX_ANGLE`] over every practical draw.
+    fn validate_angle(&self, field: &str) -> Result<(), ConfigError> {
+        self.validate(field)?;
+        crate::error::angle(field, self.practical_min())?;
+        crate::error::angle(field, self.practical_max())
     }
 
     /// A factor must stay positive over every practical draw.
@@ -199,10 +219,13 @@ impl Default for DisturbanceSpread {
 #[serde(deny_unknown_fields)]
 pub struct MonteCarlo {
     /// Number of runs.
-    #[serde(default = "MonteCarlo::default_runs")]
+    #[serde(
+        default = "MonteCarlo::default_runs",
+        serialize_with = "crate::unsigned::serialize"
+    )]
     pub runs: u64,
     /// Seed of every draw.
-    #[serde(default)]
+    #[serde(default, with = "crate::unsigned")]
     pub seed: u64,
     /// A run succeeds when it completes and its max position error after `transient` is
     /// below this (m).
@@ -319,7 +342,11 @@ impl MonteCarlo {
         if !(self.transient >= 0.0 && self.transient < t_end) {
             return Err(ConfigError::at(
                 "transient",
-                format!("must lie in [0, t_end = {t_end}), got {}", self.transient),
+                format!(
+                    "must lie in [0, t_end = {}), got {}",
+                    Shown(t_end),
+                    Shown(self.transient)
+                ),
             ));
         }
         let mut plant = dyn_clone::clone_box(plant);
@@ -333,7 +360,7 @@ impl MonteCarlo {
         }
         self.initial.x.validate("initial.x")?;
         self.initial.y.validate("initial.y")?;
-        self.initial.phi.validate("initial.phi")?;
+        self.initial.phi.validate_angle("initial.phi")?;
         let d = &self.disturbance;
         d.amplitude.validate("disturbance.amplitude")?;
         if d.amplitude.practical_min() < 0.0 {
