@@ -70,10 +70,12 @@ pub fn say(text: &str) -> Result<(), u8> {
     }
 }
 
-/// Prints `error: message` on standard error (never panics, even if standard error is
-/// closed).
+/// Prints `error: message` on standard error, control characters escaped (a name the user
+/// typed, `wmr run $'\e[2J'`, cannot drive the terminal); never panics, even if standard error
+/// is closed.
 pub fn complain(message: &str) {
     use std::io::Write;
+    let message = wmr_core::error::printable(message);
     let _ = writeln!(std::io::stderr().lock(), "error: {message}");
 }
 

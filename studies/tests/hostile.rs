@@ -678,6 +678,25 @@ fn class_19_control_characters_are_refused_in_names_and_escaped_when_echoed() {
 }
 
 #[test]
+fn class_19_control_characters_typed_on_the_command_line_are_escaped_when_echoed() {
+    let tmp = tempfile::tempdir().unwrap();
+    for args in [
+        vec!["run", "no-such\u{1b}]0;pwned\u{7}\u{1b}[2J"],
+        vec!["run", "paper-asmdc", "--no-trace", "--out", "a\u{1b}[2J/../.."],
+        vec!["montecarlo", "x\u{9b}2J.toml"],
+    ] {
+        let o = run_in(tmp.path(), &args);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert!(e.contains("\\u{1b}") || e.contains("\\u{9b}"), "{args:?}: not escaped: {e:?}");
+        assert!(
+            !o.stderr.iter().any(|&b| b == 0x1b || b == 0x07) && !e.contains('\u{9b}'),
+            "{args:?}: a raw control character reached the terminal: {e:?}"
+        );
+    }
+}
+
+#[test]
 fn class_19_merge_names_what_differs_and_refuses_a_nan_in_a_completed_run() {
     let tmp = tempfile::tempdir().unwrap();
     let p = tmp.path();
