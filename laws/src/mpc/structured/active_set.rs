@@ -193,6 +193,7 @@ impl ActiveSet {
         }
         // Number the free components in the order of their first variables, so that with
         // no constraint in W the numbering is the identity.
+        #[allow(clippy::needless_range_loop)] // reads `free[k - 2]` while writing `free[k]`
         for k in 0..nv {
             if self.free[k] == PENDING {
                 if k >= 2 && ds[k] != 0 {

@@ -116,6 +116,7 @@ impl Condenser {
                 next[i][i] += qi;
             }
             // Symmetrize against rounding drift.
+            #[allow(clippy::needless_range_loop)] // reads and writes the pair (i, j), (j, i)
             for i in 0..3 {
                 for j in 0..i {
                     let m = 0.5 * (next[i][j] + next[j][i]);
