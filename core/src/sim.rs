@@ -393,19 +393,34 @@ where
     }
 }
 
-/// Refuses a state with a non-finite value, or a heading beyond [`MAX_ANGLE`].
+/// Refuses a state with a non-finite value, or a heading beyond [`MAX_ANGLE`]: one
+/// branch-free test inline (NaN fails both comparisons), the error built out of line so the
+/// step's loop stays as small as it was before the angle bound.
 #[inline(always)]
 fn check_state(t: f64, x: &PlantState) -> Result<(), SimError> {
-    if let Some((quantity, value)) = x.first_non_finite() {
-        return Err(SimError::NonFinite { t, quantity, value });
+    let ok = (x.pose.x.abs() <= f64::MAX)
+        & (x.pose.y.abs() <= f64::MAX)
+        & (x.pose.phi.abs() <= MAX_ANGLE)
+        & (x.nu[0].abs() <= f64::MAX)
+        & (x.nu[1].abs() <= f64::MAX);
+    if ok {
+        Ok(())
+    } else {
+        Err(state_error(t, x))
     }
-    if x.pose.phi.abs() > MAX_ANGLE {
-        return Err(SimError::Angle {
+}
+
+/// Why [`check_state`] refused `x`: its first non-finite component, else its heading.
+#[cold]
+#[inline(never)]
+fn state_error(t: f64, x: &PlantState) -> SimError {
+    match x.first_non_finite() {
+        Some((quantity, value)) => SimError::NonFinite { t, quantity, value },
+        None => SimError::Angle {
             t,
             value: x.pose.phi,
-        });
+        },
     }
-    Ok(())
 }
 
 fn check_output(t: f64, c: &VelocityCommand, u: &Vec2) -> Result<(), SimError> {
