@@ -11,9 +11,11 @@
 //! check enters only the subfolders the marker lists). Then it takes a lock on `.NAME.lock`
 //! beside the target (opened without following a symlink and without blocking; anything but
 //! a regular file there is refused; a second writer of the same folder is refused at once),
-//! removes the leftovers of dead writers (`.NAME.staging`, `.NAME.old`, `.NAME.staging-` + 12
-//! letters or digits, of any type), and makes an empty staging folder
-//! `.NAME.staging-XXXXXXXXXXXX` (a fresh random name, mode 0700).
+//! removes the leftovers of dead writers (`.NAME.staging-` + 12 letters or digits, of any
+//! type; and, off Linux, `.NAME.old`), and makes an empty staging folder
+//! `.NAME.staging-XXXXXXXXXXXX` (a fresh random name, mode 0700). The fixed names earlier
+//! versions used (`.NAME.staging`, `.NAME.old`) are left alone: nothing uses them now, so
+//! they block nothing, and a folder of the user's by that name is not deleted.
 //!
 //! Files are written into the staging folder through its handle (`openat`): each file is
 //! created new (`O_EXCL`) and nothing is opened through a symlink, so a path swapped by
@@ -21,7 +23,10 @@
 //! the staging folder into place in one rename relative to the parent's handle (Linux's
 //! `renameat2(RENAME_EXCHANGE)` when an older result exists, a plain rename otherwise), and
 //! only then removes the older result (never following a symlink, one folder open at a time,
-//! so a tree of any depth goes). If the program fails, is interrupted or is killed before
+//! so a tree of any depth goes). Just before the swap, and again on the older folder just
+//! after it, the ownership check runs once more under the lock: a file put into the folder
+//! while the result was written (or a folder made meanwhile) is not replaced unless forced;
+//! the older folder is swapped back and the commit refused. If the program fails, is interrupted or is killed before
 //! that, the target is untouched; the next writer removes the leftover staging folder. The
 //! handle-based code is Unix-only (Linux for the exchange; elsewhere three renames). Files
 //! are flushed, not fsynced: a crash of the program leaves no partial result, a power
@@ -113,8 +118,12 @@ impl Options {
                 .as_encoded_bytes()
                 .strip_prefix(staging_prefix.as_encoded_bytes())
                 .is_some_and(|r| r.len() == RANDOM && r.iter().all(u8::is_ascii_alphanumeric));
-            let stale = random || name == hidden("staging") || name == hidden("old");
-            if stale {
+            // The fixed names of earlier versions (`.NAME.staging`, and on Linux `.NAME.old`)
+            // are left alone: nothing uses them any more, so they block nothing, and a user's
+            // folder of that name is not ours to delete. Elsewhere the exchange's three
+            // renames pass through `.NAME.old`, so one left there is this code's.
+            let old = cfg!(not(target_os = "linux")) && name == hidden("old");
+            if random || old {
                 parent.remove(&name).map_err(|e| {
                     refused(format!(
                         "cannot remove {}, left by an earlier run ({e}); remove it by hand",
@@ -132,6 +141,7 @@ impl Options {
             staging_name,
             staging,
             written: Mutex::new(BTreeSet::new()),
+            force: self.force,
             _lock: lock,
             committed: false,
         })
@@ -221,6 +231,8 @@ pub struct ResultDir {
     staging: Dir,
     /// Every file and subfolder (`a/`) staged, for the marker.
     written: Mutex<BTreeSet<String>>,
+    /// Whether the older folder may hold files wmr did not write (`--force`).
+    force: bool,
     /// Held (an advisory lock on `.NAME.lock`) until the value is dropped; the kernel releases
     /// it if the process dies.
     _lock: File,
@@ -377,11 +389,21 @@ impl ResultDir {
             .map_err(StudyError::io(&self.target))?
         {
             Some(Kind::Folder) => {
+                // Under the lock, again: files put into the folder since `begin` (or into a
+                // folder made meanwhile) are not replaced unless forced.
+                self.refuse_foreign(&self.name)?;
                 self.parent
                     .exchange(&self.staging_name, &self.name)
                     .map_err(io)?;
+                // The staging name now holds the older result. A file that slipped in between
+                // the check and the swap puts the older folder back.
+                if let Err(e) = self.refuse_foreign(&self.staging_name) {
+                    self.parent
+                        .exchange(&self.staging_name, &self.name)
+                        .map_err(StudyError::io(&self.target))?;
+                    return Err(e);
+                }
                 self.committed = true;
-                // The staging name now holds the older result.
                 self.parent
                     .remove(&self.staging_name)
                     .map_err(StudyError::io(&self.target))?;
@@ -403,6 +425,29 @@ impl ResultDir {
             }
         }
         Ok(self.target.clone())
+    }
+}
+
+impl ResultDir {
+    /// Refuses, unless forced, when the folder `name` of the parent holds entries its marker
+    /// does not list (the older result about to be replaced).
+    fn refuse_foreign(&self, name: &OsStr) -> Result<(), StudyError> {
+        if self.force {
+            return Ok(());
+        }
+        let io = StudyError::io(&self.target);
+        let folder = self.parent.sub(name).map_err(StudyError::io(&self.target))?;
+        let found = marker::foreign(&folder).map_err(io)?;
+        if found.is_empty() {
+            return Ok(());
+        }
+        Err(StudyError::Refused {
+            path: self.target.clone(),
+            why: format!(
+                "{} (they came while the result was being written; nothing was replaced)",
+                foreign_message(&found)
+            ),
+        })
     }
 }
 
@@ -661,11 +706,45 @@ mod tests {
             fs::write(tmp.path().join(n), b"").unwrap();
         }
         begin(&target).unwrap().commit().unwrap();
-        let mut expected = vec![".u.lock", "outside", "u"];
+        // The fixed names of earlier versions are nobody's leftovers now: left as they were.
+        let mut expected = vec![".u.lock", ".u.old", ".u.staging", "outside", "u"];
         expected.extend(other);
         expected.sort();
         assert_eq!(names(tmp.path()), expected);
         assert_eq!(names(&outside), ["keep"], "a symlink was followed");
+    }
+
+    #[test]
+    fn files_that_come_into_the_folder_while_it_is_written_are_not_replaced() {
+        let tmp = tempfile::tempdir().unwrap();
+        let target = tmp.path().join("out");
+        // Into an older result, after `begin` checked it.
+        let r = begin(&target).unwrap();
+        r.write("a", b"1").unwrap();
+        r.commit().unwrap();
+        let r = begin(&target).unwrap();
+        r.write("a", b"2").unwrap();
+        fs::write(target.join("notes.txt"), b"mine").unwrap();
+        let e = r.commit().unwrap_err();
+        assert!(matches!(e, StudyError::Refused { .. }), "{e}");
+        assert!(e.to_string().contains("`notes.txt`"), "{e}");
+        assert_eq!(fs::read(target.join("notes.txt")).unwrap(), b"mine");
+        assert_eq!(fs::read(target.join("a")).unwrap(), b"1", "the older result stays");
+        // Into a folder made after `begin`, where there was none.
+        let fresh = tmp.path().join("fresh");
+        let r = begin(&fresh).unwrap();
+        r.write("a", b"1").unwrap();
+        fs::create_dir(&fresh).unwrap();
+        fs::write(fresh.join("paper.tex"), b"draft").unwrap();
+        assert!(r.commit().is_err());
+        assert_eq!(names(&fresh), ["paper.tex"]);
+        // Forced, the folder is replaced as the user asked.
+        let r = ResultDir::options("test").force(true).begin(&fresh).unwrap();
+        r.write("a", b"1").unwrap();
+        r.commit().unwrap();
+        assert!(!fresh.join("paper.tex").exists());
+        let staging = names(tmp.path()).into_iter().filter(|n| n.contains("staging")).count();
+        assert_eq!(staging, 0, "no staging folder is left behind");
     }
 
     #[test]

@@ -342,8 +342,10 @@ fn cases() -> Vec<Case> {
             setup: |r| std::fs::write(r.join(".u.staging"), b"old").unwrap(),
             code: 0,
             may_change: U,
+            // An earlier version's fixed name: nothing uses it now, so it blocks nothing and
+            // is not deleted (it could be a user's folder).
             then: |r| {
-                assert!(!r.join(".u.staging").exists());
+                assert_eq!(std::fs::read(r.join(".u.staging")).unwrap(), b"old");
                 assert!(r.join("u/metrics.json").exists());
             },
             ..base
@@ -358,15 +360,18 @@ fn cases() -> Vec<Case> {
             },
             code: 0,
             may_change: U,
-            then: |r| assert!(!r.join(".u.staging").exists() && !r.join(".u.old").exists()),
+            then: |r| {
+                assert!(r.join(".u.staging").exists() && r.join(".u.old").is_symlink());
+                assert!(r.join("u/metrics.json").exists() && r.join("elsewhere/keep").exists());
+            },
             ..base
         },
         Case {
-            what: "class 3: a 30 000-deep leftover tree at .u.staging",
+            what: "class 3: a 30 000-deep leftover tree at .u.staging (left alone, blocks nothing)",
             setup: |r| deep_tree(r, &r.join(".u.staging")),
             code: 0,
-            may_change: U,
-            then: |r| assert!(!r.join(".u.staging").exists()),
+            may_change: &["u", ".u.lock"],
+            then: |r| assert!(r.join(".u.staging/a").is_dir() && r.join("u/metrics.json").exists()),
             ..base
         },
         Case {

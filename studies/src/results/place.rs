@@ -113,8 +113,10 @@ pub fn check(target: &Path, inputs: &[PathBuf]) -> Result<Place, StudyError> {
              --force); choose another --out",
         ));
     }
-    let home = std::env::var_os("HOME").map(PathBuf::from);
-    if let Some(home) = home.and_then(|h| std::fs::canonicalize(h).ok()) {
+    // `$HOME` and the home folder the password database gives (which an unset or edited
+    // `$HOME` does not hide).
+    let homes = [std::env::var_os("HOME").map(PathBuf::from), account_home()];
+    for home in homes.into_iter().flatten().filter_map(|h| std::fs::canonicalize(h).ok()) {
         if home.starts_with(&path) {
             return Err(refused(
                 target,
@@ -148,4 +150,54 @@ pub fn check(target: &Path, inputs: &[PathBuf]) -> Result<Place, StudyError> {
         }
     }
     Ok(place)
+}
+
+/// The home folder of the account running the program, from the password database.
+fn account_home() -> Option<PathBuf> {
+    use std::os::unix::ffi::OsStrExt;
+    let mut record: libc::passwd = unsafe { std::mem::zeroed() };
+    let mut buffer = vec![0 as libc::c_char; 16 * 1024];
+    let mut found: *mut libc::passwd = std::ptr::null_mut();
+    // SAFETY: every pointer is valid for the call: `record` and `found` are ours, `buffer`
+    // holds `buffer.len()` bytes that `getpwuid_r` may fill; `getuid` cannot fail.
+    let r = unsafe {
+        libc::getpwuid_r(
+            libc::getuid(),
+            &mut record,
+            buffer.as_mut_ptr(),
+            buffer.len(),
+            &mut found,
+        )
+    };
+    if r != 0 || found.is_null() || record.pw_dir.is_null() {
+        return None;
+    }
+    // SAFETY: `pw_dir` points into `buffer`, NUL-terminated by `getpwuid_r`.
+    let dir = unsafe { std::ffi::CStr::from_ptr(record.pw_dir) };
+    Some(PathBuf::from(std::ffi::OsStr::from_bytes(dir.to_bytes())))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_account_home_is_the_password_database_s_whatever_home_says() {
+        // An independent reading: `getent passwd UID`, sixth field.
+        let uid = unsafe { libc::getuid() }.to_string();
+        let out = std::process::Command::new("getent")
+            .args(["passwd", &uid])
+            .output()
+            .unwrap();
+        let line = String::from_utf8(out.stdout).unwrap();
+        let home = line.trim_end().split(':').nth(5).map(PathBuf::from);
+        assert!(home.is_some(), "getent found no account {uid}: {line:?}");
+        assert_eq!(account_home(), home);
+        // And it is refused as an --out whatever `$HOME` says (it is not read here).
+        let home = home.unwrap();
+        if let Ok(canonical) = std::fs::canonicalize(&home) {
+            let e = check(&canonical, &[]).unwrap_err().to_string();
+            assert!(e.contains("home folder") || e.contains("current folder"), "{e}");
+        }
+    }
 }
