@@ -33,9 +33,14 @@ pub enum Problem {
     Message(String),
 }
 
-/// Whether `c` is a control character (U+0000 to U+001F, U+007F to U+009F).
+/// Whether `c` is a control character (U+0000 to U+001F, U+007F to U+009F) or a
+/// bidirectional override or isolate (U+202A to U+202E, U+2066 to U+2069), which reorders
+/// the text printed after it.
 pub fn is_control(c: char) -> bool {
-    matches!(c, '\u{0}'..='\u{1f}' | '\u{7f}'..='\u{9f}')
+    matches!(
+        c,
+        '\u{0}'..='\u{1f}' | '\u{7f}'..='\u{9f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}'
+    )
 }
 
 /// `text` with every control character but the line feed and the tab written as its escape

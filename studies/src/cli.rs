@@ -59,6 +59,8 @@ pub fn exit_code(e: &StudyError) -> u8 {
 /// error and gives [`UNWRITTEN`].
 pub fn say(text: &str) -> Result<(), u8> {
     use std::io::Write;
+    // A path or a name the user typed (`--out $'x\e[2J'`) is printed escaped.
+    let text = wmr_core::error::printable(text);
     let mut out = std::io::stdout().lock();
     match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
         Ok(()) => Ok(()),

@@ -658,6 +658,7 @@ fn class_19_control_characters_are_refused_in_names_and_escaped_when_echoed() {
     let cases: Vec<(&str, String, &str)> = vec![
         ("a window name", edited("name = \"15-30s\"", "name = \"a\\u001b]0;pwned\\u0007\\u001b[2J\""), "`windows[1].name`: \"a\\u{1b}]0;pwned\\u{7}\\u{1b}[2J\" holds the control character \\u{1b}"),
         ("a C1 control in a window name", edited("name = \"15-30s\"", "name = \"a\\u009b2J\""), "`windows[1].name`"),
+        ("a bidi override in a window name", edited("name = \"15-30s\"", "name = \"a\\u202eb\""), "`windows[1].name`"),
         ("the description", edited("description = \"Koubaa", "description = \"\\u001b[2J Koubaa"), "`description`"),
         ("an unknown type", edited("type = \"backstepping\"", "type = \"\\u001b]0;pwned\\u0007\""), "`kinematic.type`: `\\u{1b}]0;pwned\\u{7}` is not a known `kinematic` plug-in"),
         ("an unknown field", edited("k3 = 10.0", "k3 = 10.0\n\"k\\u001b[2J\" = 1.0"), "\\u{1b}[2J"),
@@ -694,6 +695,12 @@ fn class_19_control_characters_typed_on_the_command_line_are_escaped_when_echoed
             "{args:?}: a raw control character reached the terminal: {e:?}"
         );
     }
+    // A success line names the folder as typed: escaped too.
+    let o = run_in(tmp.path(), &["run", "paper-asmdc", "--no-trace", "--out", "x\u{1b}[2J"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(out.contains("x\\u{1b}[2J"), "{out:?}");
+    assert!(!o.stdout.contains(&0x1b), "a raw ESC reached the terminal: {out:?}");
 }
 
 #[test]
