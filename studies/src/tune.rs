@@ -881,7 +881,8 @@ impl TuneObserver for Progress {
 /// writes the four files and returns the text to print (the initial-vs-tuned table on
 /// validation draws).
 /// `progress` shows the search on stderr. Ctrl-C stops after the generation under way and
-/// still writes the best so far.
+/// still writes the best so far; the second value then says the tuning was interrupted (the
+/// program exits 1: results written, not complete).
 pub fn command(
     scenario: &str,
     budget: Option<u64>,
@@ -890,7 +891,7 @@ pub fn command(
     out: Option<PathBuf>,
     force: bool,
     progress: bool,
-) -> Result<String, StudyError> {
+) -> Result<(String, bool), StudyError> {
     let started = std::time::Instant::now();
     crate::montecarlo::check_threads(threads)?;
     let mut s = crate::cli::load(scenario)?;
@@ -961,5 +962,9 @@ pub fn command(
         dir.join("report.json").display(),
         dir.join("convergence.svg").display()
     );
-    Ok(text)
+    let interrupted = stop.load(Ordering::SeqCst);
+    if interrupted {
+        text.push_str("stopped by Ctrl-C: the best so far is written, the budget was not spent\n");
+    }
+    Ok((text, interrupted))
 }

@@ -616,3 +616,45 @@ fn a_population_outside_its_limits_is_refused_before_the_search() {
         );
     }
 }
+
+#[test]
+fn ctrl_c_stops_wmr_tune_after_a_generation_writes_the_best_and_exits_1() {
+    use std::time::{Duration, Instant};
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("t");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_wmr"))
+        .args(["tune", "tune-smdc", "--budget", "100000", "--quiet", "--out"])
+        .arg(&out)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_secs(3));
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if start.elapsed() > Duration::from_secs(120) {
+            child.kill().unwrap();
+            panic!("wmr tune still running 120 s after SIGINT");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    let o = child.wait_with_output().unwrap();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr),
+    );
+    assert_eq!(status.code(), Some(1), "{stdout}\n{stderr}");
+    assert!(stdout.contains("stopped by Ctrl-C") && stdout.contains("(stopped early)"), "{stdout}");
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let evaluations = history.lines().count() - 1;
+    assert!((1..100_000).contains(&evaluations), "{evaluations} evaluations");
+    assert!(out.join("tuned.toml").is_file() && out.join("report.json").is_file());
+}

@@ -177,7 +177,11 @@ fn main() -> ExitCode {
             let tuned =
                 wmr_studies::tune::command(&scenario, budget, seed, threads, out, force, progress);
             match tuned {
-                Ok(text) => say(&text).err().unwrap_or(cli::DONE),
+                Ok((text, interrupted)) => say(&text).err().unwrap_or(if interrupted {
+                    cli::NOT_COMPLETE
+                } else {
+                    cli::DONE
+                }),
                 Err(e) => fail(&e),
             }
         }
