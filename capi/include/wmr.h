@@ -60,8 +60,10 @@
 
 /**
  * A step's input is finite but out of its range: a heading (`pose.phi` or
- * `reference.pose.phi`) with `|phi| > WMR_MAX_ANGLE`. Refused as `WMR_ERROR_NONFINITE_INPUT`
- * is: output left as it was, state untouched.
+ * `reference.pose.phi`) with `|phi| > WMR_MAX_ANGLE`, or any number with a magnitude above
+ * `WMR_MAX_INPUT` (a glitch such as `nu[0] = 1e200`, which an adaptive law would otherwise
+ * take into its gains for good). Refused as `WMR_ERROR_NONFINITE_INPUT` is: output left as
+ * it was, state untouched.
  */
 #define WMR_ERROR_INPUT_RANGE 7
 
@@ -80,6 +82,14 @@
  * unwrapped-but-bounded, or wrap them (`atan2(sin phi, cos phi)`) before the call.
  */
 #define WMR_MAX_ANGLE 1e6
+
+/**
+ * The largest magnitude of any number of a step's input (SI units: s, m, rad, m/s, rad/s,
+ * m/s^2, rad/s^2). Far beyond any wheeled robot (and it admits map coordinates such as UTM's
+ * ~5e6 m northings), so that only a glitch is refused; a plausible but wrong sample still
+ * reaches the law.
+ */
+#define WMR_MAX_INPUT 1e9
 
 /**
  * `WmrSetup.control_period`: the shortest control period accepted (s).

@@ -81,8 +81,10 @@ pub const WMR_ERROR_INTERNAL: i32 = 5;
 /// bit as if this call had never been made. `wmr_*_step_error` names the field.
 pub const WMR_ERROR_NONFINITE_INPUT: i32 = 6;
 /// A step's input is finite but out of its range: a heading (`pose.phi` or
-/// `reference.pose.phi`) with `|phi| > WMR_MAX_ANGLE`. Refused as `WMR_ERROR_NONFINITE_INPUT`
-/// is: output left as it was, state untouched.
+/// `reference.pose.phi`) with `|phi| > WMR_MAX_ANGLE`, or any number with a magnitude above
+/// `WMR_MAX_INPUT` (a glitch such as `nu[0] = 1e200`, which an adaptive law would otherwise
+/// take into its gains for good). Refused as `WMR_ERROR_NONFINITE_INPUT` is: output left as
+/// it was, state untouched.
 pub const WMR_ERROR_INPUT_RANGE: i32 = 7;
 /// A step's output (a command, an error, a torque or a diagnostic channel), or the
 /// controller's next state (an integral, an adaptive gain: error field `state`), would be NaN
@@ -95,6 +97,12 @@ pub const WMR_ERROR_NONFINITE_OUTPUT: i32 = 8;
 /// at `|x| = 1e6` keeps about 1e-10 rad of precision and at 1e17 none; keep the headings
 /// unwrapped-but-bounded, or wrap them (`atan2(sin phi, cos phi)`) before the call.
 pub const WMR_MAX_ANGLE: f64 = 1e6;
+
+/// The largest magnitude of any number of a step's input (SI units: s, m, rad, m/s, rad/s,
+/// m/s^2, rad/s^2). Far beyond any wheeled robot (and it admits map coordinates such as UTM's
+/// ~5e6 m northings), so that only a glitch is refused; a plausible but wrong sample still
+/// reaches the law.
+pub const WMR_MAX_INPUT: f64 = 1e9;
 
 /// `WmrSetup.control_period`: the shortest control period accepted (s).
 pub const WMR_CONTROL_PERIOD_MIN: f64 = 1e-6;
@@ -636,6 +644,8 @@ enum StepFault {
     NonFiniteInput { path: &'static str, value: f64 },
     /// A heading beyond `WMR_MAX_ANGLE`.
     AngleRange { path: &'static str, value: f64 },
+    /// A number beyond `WMR_MAX_INPUT`.
+    InputRange { path: &'static str, value: f64 },
     /// An output number would be NaN or infinite.
     NonFiniteOutput { path: &'static str, value: f64 },
     /// The output was finite, but the controller's next state would not be.
@@ -653,6 +663,7 @@ impl StepFault {
         match *self {
             StepFault::NonFiniteInput { path, .. }
             | StepFault::AngleRange { path, .. }
+            | StepFault::InputRange { path, .. }
             | StepFault::NonFiniteOutput { path, .. } => path,
             StepFault::NonFiniteState => "state",
         }
@@ -674,6 +685,13 @@ impl fmt::Display for StepFault {
                  wrapping the heading error loses its precision; the step was refused, the \
                  output left as it was and the controller's state untouched; wrap the heading \
                  (atan2(sin phi, cos phi)) before the call"
+            ),
+            StepFault::InputRange { path, value } => write!(
+                f,
+                "`{path}` is {value:e}, beyond WMR_MAX_INPUT = {WMR_MAX_INPUT:e} (SI units), \
+                 which no wheeled robot reaches: a glitch; the step was refused, the output left \
+                 as it was and the controller's state untouched; pass a sane value, e.g. the \
+                 last good sample"
             ),
             StepFault::NonFiniteOutput { path, value } => write!(
                 f,
@@ -706,7 +724,9 @@ impl Failure {
             Failure::Null(_) => WMR_ERROR_NULL_ARGUMENT,
             Failure::Panic(_) => WMR_ERROR_INTERNAL,
             Failure::Step(StepFault::NonFiniteInput { .. }) => WMR_ERROR_NONFINITE_INPUT,
-            Failure::Step(StepFault::AngleRange { .. }) => WMR_ERROR_INPUT_RANGE,
+            Failure::Step(StepFault::AngleRange { .. } | StepFault::InputRange { .. }) => {
+                WMR_ERROR_INPUT_RANGE
+            }
             Failure::Step(StepFault::NonFiniteOutput { .. } | StepFault::NonFiniteState) => {
                 WMR_ERROR_NONFINITE_OUTPUT
             }

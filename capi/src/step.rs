@@ -4,7 +4,7 @@
 
 use super::{
     arg, guarded, Failure, StepFault, WmrDynamicInput, WmrDynamicOutput, WmrKinematicInput,
-    WmrKinematicOutput, WMR_ERROR_NULL_ARGUMENT, WMR_MAX_ANGLE,
+    WmrKinematicOutput, WMR_ERROR_NULL_ARGUMENT, WMR_MAX_ANGLE, WMR_MAX_INPUT,
 };
 
 /// A C struct of a step as the flat list of its numbers, each with its path in the struct:
@@ -149,15 +149,30 @@ fn first_non_finite<const N: usize, T: Flat<N>>(x: &T) -> Option<(&'static str, 
         .map(|(v, path)| (path, *v))
 }
 
-/// Refuses an input with a non-finite number, or a heading beyond `WMR_MAX_ANGLE`.
+/// Refuses an input with a non-finite number, a heading beyond `WMR_MAX_ANGLE` or a number
+/// beyond `WMR_MAX_INPUT`: one branch-free test over the values on the way in (NaN fails it
+/// too), the fault classified only when it fails.
 #[inline]
 fn check_input<const N: usize, T: Flat<N>>(input: &T) -> Result<(), StepFault> {
+    let values = input.values();
+    let sane = values
+        .iter()
+        .fold(true, |ok, v| ok & (v.abs() <= WMR_MAX_INPUT));
+    let angles = T::ANGLES.iter().fold(true, |ok, &k| ok & (values[k].abs() <= WMR_MAX_ANGLE));
+    if sane & angles {
+        return Ok(());
+    }
     if let Some((path, value)) = first_non_finite(input) {
         return Err(StepFault::NonFiniteInput { path, value });
     }
-    let values = input.values();
-    match T::ANGLES.iter().find(|&&k| values[k].abs() > WMR_MAX_ANGLE) {
-        Some(&k) => Err(StepFault::AngleRange {
+    if let Some(&k) = T::ANGLES.iter().find(|&&k| values[k].abs() > WMR_MAX_ANGLE) {
+        return Err(StepFault::AngleRange {
+            path: T::PATHS[k],
+            value: values[k],
+        });
+    }
+    match (0..N).find(|&k| values[k].abs() > WMR_MAX_INPUT) {
+        Some(k) => Err(StepFault::InputRange {
             path: T::PATHS[k],
             value: values[k],
         }),

@@ -3,7 +3,7 @@
 //! - NaN, +inf or -inf in any input field: `WMR_ERROR_NONFINITE_INPUT`, the field named, the
 //!   output struct untouched, and the following steps bit for bit those of a twin controller
 //!   that never saw the bad sample;
-//! - a heading beyond `WMR_MAX_ANGLE`: `WMR_ERROR_INPUT_RANGE`, likewise;
+//! - a heading beyond `WMR_MAX_ANGLE`, or any number beyond `WMR_MAX_INPUT`: `WMR_ERROR_INPUT_RANGE`, likewise;
 //! - a step whose output or next state would overflow: `WMR_ERROR_NONFINITE_OUTPUT`, the
 //!   state restored (the twin agrees afterwards);
 //! - setup values and torque-QP limits outside their documented ranges are refused at
@@ -326,28 +326,34 @@ fn a_heading_beyond_the_limit_is_refused() {
     }
 }
 
-/// Inputs that overflow every law's arithmetic: positions 2e308 apart (kinematic), a
-/// velocity error of 2e308 (dynamic).
-fn overflow(i: &mut [f64]) {
-    if i.len() == KIN_FIELDS.len() {
-        (i[1], i[6]) = (1e308, -1e308);
-    } else {
-        (i[1], i[3]) = (-1e308, 1e308);
+#[test]
+fn a_finite_glitch_beyond_the_input_bound_is_refused_and_changes_nothing() {
+    // `nu[0] = 1e200` is finite, yet taken by an adaptive law it would raise its gains for
+    // good: every number of an input is bounded by WMR_MAX_INPUT = 1e9.
+    assert_eq!(WMR_MAX_INPUT, 1e9);
+    for (name, law) in every_law() {
+        let h = law.handle();
+        let (fields, _) = random_input(&h, &mut Rng(1), 0);
+        for (k, field) in fields.iter().enumerate() {
+            let angle = field.ends_with(".phi");
+            for bad in [1e200, -1.0000001e9, f64::MAX] {
+                let err = refused_step_changes_nothing(
+                    &format!("{name}, {field} = {bad:e}"),
+                    &law,
+                    WMR_ERROR_INPUT_RANGE,
+                    |i| i[k] = bad,
+                );
+                assert_eq!(err.field_str(), *field, "{name}");
+                let m = err.message_str();
+                let says = if angle { "WMR_MAX_ANGLE" } else { "WMR_MAX_INPUT" };
+                assert!(m.starts_with(&format!("`{field}` is ")) && m.contains(says), "{name}: {m}");
+            }
+        }
     }
 }
 
 #[test]
 fn an_overflowing_step_is_refused_and_the_state_restored() {
-    for (name, law) in every_law() {
-        let err = refused_step_changes_nothing(name, &law, WMR_ERROR_NONFINITE_OUTPUT, overflow);
-        let (field, m) = (err.field_str(), err.message_str());
-        assert!(field.starts_with("output."), "{name}: {field}");
-        assert!(
-            m.starts_with(&format!("`{field}` would be "))
-                && m.contains("state restored to before the call"),
-            "{name}: {m}"
-        );
-    }
     // Huge (valid) gains on ordinary inputs: e1 = 3 m times k1 = 1.7e308 overflows.
     let law = Law::Backstepping(WmrBacksteppingParams {
         k1: 1.7e308,
