@@ -73,9 +73,13 @@ pub fn shard(data: &[u8]) {
     match folder::parse(text, "fuzz-shard".into()) {
         Ok(f) => {
             let own = f.study.encode();
-            let back = Study::decode(&own)
-                .unwrap_or_else(|e| panic!("its own part does not decode: {e}"));
-            assert_eq!(back.encode(), own, "its own part does not read back the same");
+            let back =
+                Study::decode(&own).unwrap_or_else(|e| panic!("its own part does not decode: {e}"));
+            assert_eq!(
+                back.encode(),
+                own,
+                "its own part does not read back the same"
+            );
             assert_eq!(f.shard.range(f.study.spec.runs), f.study.range);
         }
         Err(e) => {

@@ -31,8 +31,14 @@ fn every_shard_corpus_input_passes_the_fuzz_check() {
         let text = std::fs::read_to_string(p).unwrap_or_default();
         wmr::studies::montecarlo::folder::parse(&text, String::new()).is_ok()
     };
-    assert!(inputs.iter().filter(|p| reads(p)).count() >= 2, "{inputs:?}");
-    assert!(inputs.iter().filter(|p| !reads(p)).count() >= 4, "{inputs:?}");
+    assert!(
+        inputs.iter().filter(|p| reads(p)).count() >= 2,
+        "{inputs:?}"
+    );
+    assert!(
+        inputs.iter().filter(|p| !reads(p)).count() >= 4,
+        "{inputs:?}"
+    );
     replay(&inputs, check::shard);
 }
 

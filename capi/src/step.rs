@@ -158,7 +158,9 @@ fn check_input<const N: usize, T: Flat<N>>(input: &T) -> Result<(), StepFault> {
     let sane = values
         .iter()
         .fold(true, |ok, v| ok & (v.abs() <= WMR_MAX_INPUT));
-    let angles = T::ANGLES.iter().fold(true, |ok, &k| ok & (values[k].abs() <= WMR_MAX_ANGLE));
+    let angles = T::ANGLES
+        .iter()
+        .fold(true, |ok, &k| ok & (values[k].abs() <= WMR_MAX_ANGLE));
     if sane & angles {
         return Ok(());
     }

@@ -345,8 +345,15 @@ fn a_finite_glitch_beyond_the_input_bound_is_refused_and_changes_nothing() {
                 );
                 assert_eq!(err.field_str(), *field, "{name}");
                 let m = err.message_str();
-                let says = if angle { "WMR_MAX_ANGLE" } else { "WMR_MAX_INPUT" };
-                assert!(m.starts_with(&format!("`{field}` is ")) && m.contains(says), "{name}: {m}");
+                let says = if angle {
+                    "WMR_MAX_ANGLE"
+                } else {
+                    "WMR_MAX_INPUT"
+                };
+                assert!(
+                    m.starts_with(&format!("`{field}` is ")) && m.contains(says),
+                    "{name}: {m}"
+                );
             }
         }
     }

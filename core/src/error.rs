@@ -298,7 +298,10 @@ mod tests {
         assert_eq!(e.to_string(), "`windows.name`: no window `\\u{1b}[2J`");
         assert!(plain_name("name", "15-30s").is_ok());
         let refused = plain_name("name", "a\u{85}").unwrap_err().to_string();
-        assert!(refused.contains("holds the control character \\u{85}"), "{refused}");
+        assert!(
+            refused.contains("holds the control character \\u{85}"),
+            "{refused}"
+        );
         assert_eq!(angle("phi", 1e6), Ok(()));
         assert!(angle("phi", -1.000001e6).is_err());
         assert!(angle("phi", f64::NAN).is_err());

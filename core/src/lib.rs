@@ -26,12 +26,12 @@ pub mod plant;
 pub mod proptest;
 pub mod reference;
 pub mod scenario;
-pub mod unsigned;
 pub mod schedule;
 pub mod sensor;
 pub mod sim;
 pub mod trace;
 pub mod tune;
+pub mod unsigned;
 
 pub use cascade::{Cascade, CascadeController, CascadeOutput};
 pub use disturbance::{Disturbance, Harmonic, Level, Perturbation, Variable, Variation};

@@ -41,7 +41,8 @@ impl<'de> Visitor<'de> for SeedVisitor {
         if v.is_empty() || !v.bytes().all(|b| b.is_ascii_digit()) {
             return Err(E::invalid_value(Unexpected::Str(v), &self));
         }
-        v.parse().map_err(|_| E::invalid_value(Unexpected::Str(v), &self))
+        v.parse()
+            .map_err(|_| E::invalid_value(Unexpected::Str(v), &self))
     }
 }
 
@@ -76,7 +77,15 @@ mod tests {
 
     #[test]
     fn negatives_fractions_and_non_digits_are_refused_with_the_range() {
-        for bad in ["-1", "1.5", "\"12a\"", "\"\"", "\"-3\"", "\"18446744073709551616\"", "true"] {
+        for bad in [
+            "-1",
+            "1.5",
+            "\"12a\"",
+            "\"\"",
+            "\"-3\"",
+            "\"18446744073709551616\"",
+            "true",
+        ] {
             let e = read(&format!("seed = {bad}")).unwrap_err();
             assert!(e.contains("0 to 18446744073709551615"), "{bad}: {e}");
         }

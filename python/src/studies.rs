@@ -156,8 +156,15 @@ pub fn montecarlo(
                 ),
                 None => "wmr.montecarlo: stopped by Ctrl-C before any run".to_string(),
             };
-            let partial = study.map(|s| study_files(&s).into_pyobject(py)).transpose()?;
-            Err(interrupted(py, raised, message, partial.map(Bound::into_any)))
+            let partial = study
+                .map(|s| study_files(&s).into_pyobject(py))
+                .transpose()?;
+            Err(interrupted(
+                py,
+                raised,
+                message,
+                partial.map(Bound::into_any),
+            ))
         }
     }
 }
@@ -196,7 +203,10 @@ pub fn tune(
         mc::check_threads(threads)?;
         let outcome = Tuner::new(&problem).threads(threads).stop_on(&stop).run()?;
         let report = Report::new(&problem, &outcome, threads)?;
-        Ok((outcome.history.len(), tuning_files(&problem, &outcome, &report)?))
+        Ok((
+            outcome.history.len(),
+            tuning_files(&problem, &outcome, &report)?,
+        ))
     });
     match (result, raised) {
         (Ok((_, files)), None) => Ok(files),

@@ -20,8 +20,8 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
-use wmr_core::{ConfigError, Metrics, MonteCarlo, RunError, Scenario, Window, WindowMetrics};
 use wmr_core::metrics::{number, Number};
+use wmr_core::{ConfigError, Metrics, MonteCarlo, RunError, Scenario, Window, WindowMetrics};
 
 /// The window name of the post-transient metrics.
 pub const POST: &str = "post-transient";
@@ -183,8 +183,12 @@ pub fn run_range_until(
     let mut chunks = || -> Result<(), StudyError> {
         while done < runs.end && !stop.load(Ordering::Relaxed) {
             let next = runs.end.min(done.saturating_add(chunk));
-            let part: Vec<RunResult> =
-                pool.install(|| (done..next).into_par_iter().map(one).collect::<Result<_, _>>())?;
+            let part: Vec<RunResult> = pool.install(|| {
+                (done..next)
+                    .into_par_iter()
+                    .map(one)
+                    .collect::<Result<_, _>>()
+            })?;
             results.extend(part);
             done = next;
         }

@@ -436,7 +436,10 @@ impl ResultDir {
             return Ok(());
         }
         let io = StudyError::io(&self.target);
-        let folder = self.parent.sub(name).map_err(StudyError::io(&self.target))?;
+        let folder = self
+            .parent
+            .sub(name)
+            .map_err(StudyError::io(&self.target))?;
         let found = marker::foreign(&folder).map_err(io)?;
         if found.is_empty() {
             return Ok(());
@@ -729,7 +732,11 @@ mod tests {
         assert!(matches!(e, StudyError::Refused { .. }), "{e}");
         assert!(e.to_string().contains("`notes.txt`"), "{e}");
         assert_eq!(fs::read(target.join("notes.txt")).unwrap(), b"mine");
-        assert_eq!(fs::read(target.join("a")).unwrap(), b"1", "the older result stays");
+        assert_eq!(
+            fs::read(target.join("a")).unwrap(),
+            b"1",
+            "the older result stays"
+        );
         // Into a folder made after `begin`, where there was none.
         let fresh = tmp.path().join("fresh");
         let r = begin(&fresh).unwrap();
@@ -739,11 +746,17 @@ mod tests {
         assert!(r.commit().is_err());
         assert_eq!(names(&fresh), ["paper.tex"]);
         // Forced, the folder is replaced as the user asked.
-        let r = ResultDir::options("test").force(true).begin(&fresh).unwrap();
+        let r = ResultDir::options("test")
+            .force(true)
+            .begin(&fresh)
+            .unwrap();
         r.write("a", b"1").unwrap();
         r.commit().unwrap();
         assert!(!fresh.join("paper.tex").exists());
-        let staging = names(tmp.path()).into_iter().filter(|n| n.contains("staging")).count();
+        let staging = names(tmp.path())
+            .into_iter()
+            .filter(|n| n.contains("staging"))
+            .count();
         assert_eq!(staging, 0, "no staging folder is left behind");
     }
 

@@ -558,7 +558,10 @@ fn class_19_seeds_are_any_u64_in_every_program_and_round_trip() {
     let p = tmp.path();
     std::fs::write(p.join("t.toml"), tuned_paper("budget = 2", "budget = 2")).unwrap();
     // tune: the flag, and tuned.toml writing it as a string that loads back.
-    let o = run_in(p, &["tune", "t.toml", "--seed", BIG, "--out", "tu", "--quiet"]);
+    let o = run_in(
+        p,
+        &["tune", "t.toml", "--seed", BIG, "--out", "tu", "--quiet"],
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let tuned = std::fs::read_to_string(p.join("tu/tuned.toml")).unwrap();
     assert!(tuned.contains(&format!("seed = \"{BIG}\"")), "{tuned}");
@@ -579,7 +582,15 @@ fn class_19_seeds_are_any_u64_in_every_program_and_round_trip() {
     // montecarlo, its shards and merge: the same runs, the seed in summary.json.
     std::fs::write(p.join("mc.toml"), paper()).unwrap();
     let mc = |extra: &[&str]| {
-        let mut a = vec!["montecarlo", "mc.toml", "--runs", "4", "--seed", BIG, "--quiet"];
+        let mut a = vec![
+            "montecarlo",
+            "mc.toml",
+            "--runs",
+            "4",
+            "--seed",
+            BIG,
+            "--quiet",
+        ];
         a.extend_from_slice(extra);
         let o = run_in(p, &a);
         assert_eq!(o.status.code(), Some(0), "{extra:?}: {}", stderr(&o));
@@ -596,15 +607,24 @@ fn class_19_seeds_are_any_u64_in_every_program_and_round_trip() {
         std::fs::read(p.join("whole/runs.csv")).unwrap()
     );
     // The sensor's seed.
-    let text = edited("[sim]\n", &format!("[sim]\nsensor = {{ pose_std = [0.01, 0.01, 0.0], seed = \"{BIG}\" }}\n"));
+    let text = edited(
+        "[sim]\n",
+        &format!("[sim]\nsensor = {{ pose_std = [0.01, 0.01, 0.0], seed = \"{BIG}\" }}\n"),
+    );
     let (o, _dir) = with_file(&text, &["run", "--no-trace"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     // Not a seed: negative, a fraction, not digits, too large.
     for bad in ["-1", "1.5", "\"12x\"", "\"18446744073709551616\""] {
-        let (o, _dir) = with_file(&tuned_paper("seed = 1", &format!("seed = {bad}")), &["tune"]);
+        let (o, _dir) = with_file(
+            &tuned_paper("seed = 1", &format!("seed = {bad}")),
+            &["tune"],
+        );
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{bad}: {e}");
-        assert!(e.contains("0 to 18446744073709551615") && e.contains("seed"), "{bad}: {e}");
+        assert!(
+            e.contains("0 to 18446744073709551615") && e.contains("seed"),
+            "{bad}: {e}"
+        );
         assert!(!e.contains("panicked"), "{e}");
     }
 }
@@ -612,13 +632,51 @@ fn class_19_seeds_are_any_u64_in_every_program_and_round_trip() {
 #[test]
 fn class_19_counts_are_bounded_before_anything_is_allocated() {
     let cases: Vec<(&str, String, &[&str], &str)> = vec![
-        ("tune runs 10^9", tuned_paper("runs = 2\n", "runs = 1000000000\n"), &[], "`tune.runs`: 1000000000 training draws: give 1 to 1000000"),
-        ("tune runs 2e6", tuned_paper("runs = 2\n", "runs = 2000000\n"), &[], "`tune.runs`: 2000000 training draws: give 1 to 1000000"),
-        ("validation runs 10^9", tuned_paper("runs = 2, seed = 2", "runs = 1000000000, seed = 2"), &[], "`tune.validation.runs`: 1000000000 validation draws: give 1 to 1000000"),
-        ("budget 10^9", tuned_paper("budget = 2", "budget = 1000000000"), &[], "`tune.budget`: 1000000000 evaluations: give 1 to 100000"),
-        ("runs * budget", tuned_paper("runs = 2\nseed = 1\nbudget = 2", "runs = 1000000\nseed = 1\nbudget = 1000"), &[], "runs * budget = 1000000 * 1000"),
-        ("--budget 10^9", tuned_paper("budget = 2", "budget = 2"), &["--budget", "1000000000"], "--budget 1000000000: give 1 to 100000"),
-        ("--budget 0", tuned_paper("budget = 2", "budget = 2"), &["--budget", "0"], "--budget 0: give 1 to 100000"),
+        (
+            "tune runs 10^9",
+            tuned_paper("runs = 2\n", "runs = 1000000000\n"),
+            &[],
+            "`tune.runs`: 1000000000 training draws: give 1 to 1000000",
+        ),
+        (
+            "tune runs 2e6",
+            tuned_paper("runs = 2\n", "runs = 2000000\n"),
+            &[],
+            "`tune.runs`: 2000000 training draws: give 1 to 1000000",
+        ),
+        (
+            "validation runs 10^9",
+            tuned_paper("runs = 2, seed = 2", "runs = 1000000000, seed = 2"),
+            &[],
+            "`tune.validation.runs`: 1000000000 validation draws: give 1 to 1000000",
+        ),
+        (
+            "budget 10^9",
+            tuned_paper("budget = 2", "budget = 1000000000"),
+            &[],
+            "`tune.budget`: 1000000000 evaluations: give 1 to 100000",
+        ),
+        (
+            "runs * budget",
+            tuned_paper(
+                "runs = 2\nseed = 1\nbudget = 2",
+                "runs = 1000000\nseed = 1\nbudget = 1000",
+            ),
+            &[],
+            "runs * budget = 1000000 * 1000",
+        ),
+        (
+            "--budget 10^9",
+            tuned_paper("budget = 2", "budget = 2"),
+            &["--budget", "1000000000"],
+            "--budget 1000000000: give 1 to 100000",
+        ),
+        (
+            "--budget 0",
+            tuned_paper("budget = 2", "budget = 2"),
+            &["--budget", "0"],
+            "--budget 0: give 1 to 100000",
+        ),
     ];
     for (what, text, flags, says) in cases {
         let dir = tempfile::tempdir().unwrap();
@@ -629,7 +687,11 @@ fn class_19_counts_are_bounded_before_anything_is_allocated() {
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{what}: {e}");
         assert!(e.contains(says), "{what}: expected `{says}` in: {e}");
-        assert!(written(dir.path()).is_empty(), "{what}: wrote {:?}", written(dir.path()));
+        assert!(
+            written(dir.path()).is_empty(),
+            "{what}: wrote {:?}",
+            written(dir.path())
+        );
     }
 }
 
@@ -640,7 +702,9 @@ fn class_19_no_silent_wrong_results_from_bounds_angles_or_a_capped_solver() {
             "type = \"backstepping\"\nk1 = 10.0\nk2 = 25.0\nk3 = 10.0",
             &format!("type = \"ltv_mpc\"\nhorizon = 10\nstep = 0.1\nq = {q}\nr = [0.1, 0.1]\nv_range = [-1.0, 1.0]\nw_range = [-4.0, 4.0]\naccel_max = [5.0, 20.0]"),
         );
-        text.replace("t_end = 30.0", "t_end = 1.0").replace("start = 15.0\nend = 30.0", "start = 0.5\nend = 1.0").replace("start = 5.0\nend = 10.0", "start = 0.1\nend = 0.5")
+        text.replace("t_end = 30.0", "t_end = 1.0")
+            .replace("start = 15.0\nend = 30.0", "start = 0.5\nend = 1.0")
+            .replace("start = 5.0\nend = 10.0", "start = 0.1\nend = 0.5")
     };
     check(vec![
         ("bounds whose span overflows", tuned_paper("low = 1.0\nhigh = 30.0", "low = -1e308\nhigh = 1e308"), "tune", 2, "`tune.parameters[0].high`: [-1e308, 1e308] is wider than a number can hold (high - low overflows)"),
@@ -683,24 +747,39 @@ fn class_19_control_characters_typed_on_the_command_line_are_escaped_when_echoed
     let tmp = tempfile::tempdir().unwrap();
     for args in [
         vec!["run", "no-such\u{1b}]0;pwned\u{7}\u{1b}[2J"],
-        vec!["run", "paper-asmdc", "--no-trace", "--out", "a\u{1b}[2J/../.."],
+        vec![
+            "run",
+            "paper-asmdc",
+            "--no-trace",
+            "--out",
+            "a\u{1b}[2J/../..",
+        ],
         vec!["montecarlo", "x\u{9b}2J.toml"],
     ] {
         let o = run_in(tmp.path(), &args);
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
-        assert!(e.contains("\\u{1b}") || e.contains("\\u{9b}"), "{args:?}: not escaped: {e:?}");
+        assert!(
+            e.contains("\\u{1b}") || e.contains("\\u{9b}"),
+            "{args:?}: not escaped: {e:?}"
+        );
         assert!(
             !o.stderr.iter().any(|&b| b == 0x1b || b == 0x07) && !e.contains('\u{9b}'),
             "{args:?}: a raw control character reached the terminal: {e:?}"
         );
     }
     // A success line names the folder as typed: escaped too.
-    let o = run_in(tmp.path(), &["run", "paper-asmdc", "--no-trace", "--out", "x\u{1b}[2J"]);
+    let o = run_in(
+        tmp.path(),
+        &["run", "paper-asmdc", "--no-trace", "--out", "x\u{1b}[2J"],
+    );
     let out = String::from_utf8_lossy(&o.stdout);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(out.contains("x\\u{1b}[2J"), "{out:?}");
-    assert!(!o.stdout.contains(&0x1b), "a raw ESC reached the terminal: {out:?}");
+    assert!(
+        !o.stdout.contains(&0x1b),
+        "a raw ESC reached the terminal: {out:?}"
+    );
 }
 
 #[test]
@@ -710,7 +789,20 @@ fn class_19_merge_names_what_differs_and_refuses_a_nan_in_a_completed_run() {
     std::fs::write(p.join("mc.toml"), paper()).unwrap();
     for (i, dir) in [(1, "s1"), (2, "s2")] {
         let shard = format!("{i}/2");
-        let o = run_in(p, &["montecarlo", "mc.toml", "--runs", "4", "--shard", &shard, "--out", dir, "--quiet"]);
+        let o = run_in(
+            p,
+            &[
+                "montecarlo",
+                "mc.toml",
+                "--runs",
+                "4",
+                "--shard",
+                &shard,
+                "--out",
+                dir,
+                "--quiet",
+            ],
+        );
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     }
     let manifest = p.join("s1/shard.json");
@@ -735,7 +827,11 @@ fn class_19_merge_names_what_differs_and_refuses_a_nan_in_a_completed_run() {
     let o = tamper(&|m| m["part"]["runs"][1]["post"]["position"][1] = "7ff8000000000000".into());
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{e}");
-    assert!(e.contains("s1: shard.json is damaged") && e.contains("run 1 completed but its `post.position[1]` is not a finite number"), "{e}");
+    assert!(
+        e.contains("s1: shard.json is damaged")
+            && e.contains("run 1 completed but its `post.position[1]` is not a finite number"),
+        "{e}"
+    );
     // Untampered, the merge holds no null: every number is a number.
     std::fs::write(&manifest, &original).unwrap();
     let o = run_in(p, &["merge", "s1", "s2", "--out", "m"]);

@@ -54,7 +54,11 @@ fn a_flag_set_during_the_study_ends_it_after_whole_chunks_with_the_runs_done() {
         run_range_until(&s, &spec, 0..200_000, Some(threads), false, &stop).unwrap()
     });
     // 200 000 runs take minutes: the stop ended it within a chunk of the flag.
-    assert!(started.elapsed() < Duration::from_secs(20), "{:?}", started.elapsed());
+    assert!(
+        started.elapsed() < Duration::from_secs(20),
+        "{:?}",
+        started.elapsed()
+    );
     let k = study.range.end;
     let chunk = CHUNK_PER_THREAD * threads as u64;
     assert!(k > 0 && k < 200_000 && k % chunk == 0, "stopped at {k}");

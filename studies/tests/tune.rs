@@ -571,10 +571,16 @@ fn a_search_over_wide_but_valid_bounds_explores_them() {
         );
         let (lo, hi) = xs
             .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)));
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(*x), b.max(*x))
+            });
         // Unit-cube coordinates 0.25 apart at least: a factor of 1e10 on the log scale, 1e305
         // on the linear one, whatever the draw (lambda = 6 normal steps of 0.25).
-        let apart = if k == 0 { hi / lo > 1e10 } else { hi - lo > 1e305 };
+        let apart = if k == 0 {
+            hi / lo > 1e10
+        } else {
+            hi - lo > 1e305
+        };
         assert!(apart, "parameter {k} does not explore: {xs:?}");
     }
 }
@@ -611,7 +617,9 @@ fn a_population_outside_its_limits_is_refused_before_the_search() {
             .unwrap_err()
             .to_string();
         assert!(
-            e.contains(&format!("a population (lambda) of {lambda}: give 2 to 10000")),
+            e.contains(&format!(
+                "a population (lambda) of {lambda}: give 2 to 10000"
+            )),
             "{e}"
         );
     }
@@ -623,7 +631,14 @@ fn ctrl_c_stops_wmr_tune_after_a_generation_writes_the_best_and_exits_1() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("t");
     let mut child = Command::new(env!("CARGO_BIN_EXE_wmr"))
-        .args(["tune", "tune-smdc", "--budget", "100000", "--quiet", "--out"])
+        .args([
+            "tune",
+            "tune-smdc",
+            "--budget",
+            "100000",
+            "--quiet",
+            "--out",
+        ])
         .arg(&out)
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
@@ -652,9 +667,15 @@ fn ctrl_c_stops_wmr_tune_after_a_generation_writes_the_best_and_exits_1() {
         String::from_utf8_lossy(&o.stderr),
     );
     assert_eq!(status.code(), Some(1), "{stdout}\n{stderr}");
-    assert!(stdout.contains("stopped by Ctrl-C") && stdout.contains("(stopped early)"), "{stdout}");
+    assert!(
+        stdout.contains("stopped by Ctrl-C") && stdout.contains("(stopped early)"),
+        "{stdout}"
+    );
     let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
     let evaluations = history.lines().count() - 1;
-    assert!((1..100_000).contains(&evaluations), "{evaluations} evaluations");
+    assert!(
+        (1..100_000).contains(&evaluations),
+        "{evaluations} evaluations"
+    );
     assert!(out.join("tuned.toml").is_file() && out.join("report.json").is_file());
 }

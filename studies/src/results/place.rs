@@ -116,7 +116,11 @@ pub fn check(target: &Path, inputs: &[PathBuf]) -> Result<Place, StudyError> {
     // `$HOME` and the home folder the password database gives (which an unset or edited
     // `$HOME` does not hide).
     let homes = [std::env::var_os("HOME").map(PathBuf::from), account_home()];
-    for home in homes.into_iter().flatten().filter_map(|h| std::fs::canonicalize(h).ok()) {
+    for home in homes
+        .into_iter()
+        .flatten()
+        .filter_map(|h| std::fs::canonicalize(h).ok())
+    {
         if home.starts_with(&path) {
             return Err(refused(
                 target,
@@ -197,7 +201,10 @@ mod tests {
         let home = home.unwrap();
         if let Ok(canonical) = std::fs::canonicalize(&home) {
             let e = check(&canonical, &[]).unwrap_err().to_string();
-            assert!(e.contains("home folder") || e.contains("current folder"), "{e}");
+            assert!(
+                e.contains("home folder") || e.contains("current folder"),
+                "{e}"
+            );
         }
     }
 }
