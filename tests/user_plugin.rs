@@ -30,7 +30,7 @@ mod readme {
             Ok(Box::new(Running { kp, e0_inv }))
         }
     }
-    wmr::register_plugin!(DynamicLaw, "tau = E0^-1 (nu_c' + kp e_c)", "proportional" => Proportional { kp: 20.0 });
+    wmr::register_plugin!(DynamicLaw, "tau = E0^-1 (nu_c' + kp e_c)", "proportional" => Proportional { kp: 20.0 }; tune ["kp": log(1.0, 100.0)]);
 }
 
 #[test]
@@ -88,4 +88,41 @@ fn the_readme_shows_exactly_this_law() {
         include_str!("../core/src/dynamic.rs").contains(&doc),
         "core/src/dynamic.rs's doctest and README.md disagree"
     );
+}
+
+#[test]
+fn a_user_law_with_tunable_ranges_joins_the_tuned_comparison() {
+    use wmr::studies::compare::{self, tuned};
+    let laws = compare::dynamic_laws().unwrap();
+    let (tunable, skipped) = tuned::tunable(&laws);
+    let names: Vec<&str> = tunable.iter().map(|(n, _)| *n).collect();
+    assert!(names.contains(&"proportional"), "{names:?}");
+    // Every built-in torque law registers ranges; none is skipped.
+    assert!(skipped.is_empty(), "{skipped:?}");
+    let kp = tuned::parameters("proportional").unwrap();
+    assert_eq!(kp.len(), 1);
+    assert_eq!(
+        (kp[0].path.as_str(), kp[0].low, kp[0].high),
+        ("dynamic.kp", 1.0, 100.0)
+    );
+    // A tiny tuned comparison of the user's law alone: it is searched, validated and reported.
+    let settings = tuned::Settings {
+        budget: 3,
+        runs: 1,
+        validation_runs: 1,
+        seed: 5,
+        threads: Some(1),
+    };
+    let mine: Vec<_> = tunable
+        .into_iter()
+        .filter(|(n, _)| *n == "proportional")
+        .collect();
+    let entries = tuned::run(&compare::cases(), &mine, &settings, false).unwrap();
+    assert_eq!(entries.len(), tuned::SCENARIOS.len());
+    assert!(entries
+        .iter()
+        .all(|e| e.law == "proportional" && e.outcome.history.len() == 3));
+    // A law without ranges is skipped, not refused.
+    let (kept, skipped) = tuned::tunable(&[("no_ranges", 0u8)]);
+    assert!(kept.is_empty() && skipped == ["no_ranges"]);
 }

@@ -35,6 +35,9 @@ pub struct Example {
     pub name: &'static str,
     /// The configuration as a TOML table, `type` included.
     pub table: toml::Table,
+    /// The fields a search may tune, with their bounds (empty: not tunable; `compare --tuned`
+    /// skips it with a note).
+    pub tunable: Vec<crate::tunable::Range>,
 }
 
 /// One registered plug-in.
@@ -109,19 +112,41 @@ pub fn example_table<T: serde::Serialize + ?Sized>(value: &T) -> toml::Table {
 
 /// Lists a plug-in type in the catalog, at the foot of the file that implements it:
 ///
-/// ```ignore
-/// register_plugin!(DynamicLaw, "tau = E0^-1 (nu_c' + kp e_c)",
-///     "proportional" => Proportional { kp: 20.0 });
+/// ```
+/// # use serde::{Deserialize, Serialize};
+/// # use wmr_core::{ConfigError, DynamicController, DynamicLaw, Setup};
+/// # #[derive(Clone, Debug, Serialize, Deserialize)]
+/// # struct Proportional { kp: f64 }
+/// # #[typetag::serde(name = "proportional")]
+/// # impl DynamicLaw for Proportional {
+/// #     fn build(&self, _: &Setup) -> Result<Box<dyn DynamicController>, ConfigError> {
+/// #         unimplemented!()
+/// #     }
+/// # }
+/// wmr_core::register_plugin!(DynamicLaw, "tau = E0^-1 (nu_c' + kp e_c)",
+///     "proportional" => Proportional { kp: 20.0 }; tune ["kp": log(1.0, 100.0)],
+///     "proportional_soft" => Proportional { kp: 5.0 });
+/// let p = wmr_core::catalog::of_kind(wmr_core::catalog::Kind::DynamicLaw)
+///     .into_iter()
+///     .find(|p| p.tag() == "proportional")
+///     .unwrap();
+/// let examples = (p.examples)();
+/// assert_eq!(examples[0].tunable, [wmr_core::tunable::Range::log("kp", 1.0, 100.0)]);
+/// assert!(examples[1].tunable.is_empty());
 /// ```
 ///
 /// The kind is the trait the type implements (`Plant`, `Reference`, `KinematicLaw`,
 /// `DynamicLaw`, `Disturbance`); then a one-line summary; then one or more named examples,
 /// the first of which is what `wmr list` shows (and whose type the scenario-file reader
-/// names fields with, [`PluginInfo::locate`]).
+/// names fields with, [`PluginInfo::locate`]). An example may end with
+/// `; tune ["field": log(low, high), "other.field": linear(low, high)]`: the fields a search
+/// may vary and their bounds ([`crate::tunable::Range`]), paths inside the plug-in's table.
 #[macro_export]
 macro_rules! register_plugin {
     ($kind:ident, $summary:expr, $first_name:literal => $first:expr
-     $(, $name:literal => $example:expr)* $(,)?) => {
+     $(; tune [$($first_path:literal : $first_scale:ident ($first_low:expr, $first_high:expr)),* $(,)?])?
+     $(, $name:literal => $example:expr
+        $(; tune [$($path:literal : $scale:ident ($low:expr, $high:expr)),* $(,)?])?)* $(,)?) => {
         const _: () = {
             fn examples() -> ::std::vec::Vec<$crate::catalog::Example> {
                 ::std::vec![$crate::catalog::Example {
@@ -129,11 +154,14 @@ macro_rules! register_plugin {
                     table: $crate::catalog::example_table(
                         &(::std::boxed::Box::new($first) as ::std::boxed::Box<dyn $crate::$kind>),
                     ),
+                    tunable: ::std::vec![$($($crate::tunable::Range::$first_scale(
+                        $first_path, $first_low, $first_high)),*)?],
                 }$(, $crate::catalog::Example {
                     name: $name,
                     table: $crate::catalog::example_table(
                         &(::std::boxed::Box::new($example) as ::std::boxed::Box<dyn $crate::$kind>),
                     ),
+                    tunable: ::std::vec![$($($crate::tunable::Range::$scale($path, $low, $high)),*)?],
                 })*]
             }
             fn locate(

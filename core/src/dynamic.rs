@@ -42,7 +42,7 @@ pub use wmr_controllers::{DynamicController, DynamicInput, DynamicOutput, Setup}
 ///         Ok(Box::new(Running { kp, e0_inv }))
 ///     }
 /// }
-/// wmr::register_plugin!(DynamicLaw, "tau = E0^-1 (nu_c' + kp e_c)", "proportional" => Proportional { kp: 20.0 });
+/// wmr::register_plugin!(DynamicLaw, "tau = E0^-1 (nu_c' + kp e_c)", "proportional" => Proportional { kp: 20.0 }; tune ["kp": log(1.0, 100.0)]);
 ///
 /// // A refused value names its field; a torque law refuses a velocity plant.
 /// let torque = wmr::Setup {

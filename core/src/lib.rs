@@ -30,6 +30,7 @@ pub mod schedule;
 pub mod sensor;
 pub mod sim;
 pub mod trace;
+pub mod tunable;
 pub mod tune;
 pub mod unsigned;
 

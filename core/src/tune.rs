@@ -40,6 +40,7 @@
 use crate::error::{ConfigError, Shown};
 use crate::metrics::{WindowMetrics, ALL};
 use crate::scenario::Scenario;
+pub use crate::tunable::Scale;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use toml::Value;
@@ -86,17 +87,6 @@ pub fn metric(name: &str, w: &WindowMetrics) -> Option<f64> {
         "energy" => w.applied.energy,
         _ => return None,
     })
-}
-
-/// How a parameter is searched between its bounds.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Scale {
-    /// Uniformly in the value.
-    #[default]
-    Linear,
-    /// Uniformly in the logarithm of the value (needs `low > 0`).
-    Log,
 }
 
 /// One decision variable: a numeric field (or every element of an array field) of the

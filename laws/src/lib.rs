@@ -62,7 +62,7 @@ pub struct Law<P>(pub P);
 /// entry with its examples.
 macro_rules! law_plugin {
     ($kind:ident -> $controller:ident, $params:ty, $tag:literal, $summary:expr,
-     $($name:literal => $example:expr),+ $(,)?) => {
+     $($name:literal => $example:expr $(; tune [$($tune:tt)*])?),+ $(,)?) => {
         #[typetag::serde(name = $tag)]
         impl wmr_core::$kind for $crate::Law<$params> {
             fn build(
@@ -72,7 +72,8 @@ macro_rules! law_plugin {
                 Ok(Box::new(wmr_controllers::Build::build(&self.0, setup)?))
             }
         }
-        wmr_core::register_plugin!($kind, $summary, $($name => $crate::Law($example)),+);
+        wmr_core::register_plugin!($kind, $summary,
+            $($name => $crate::Law($example) $(; tune [$($tune)*])?),+);
     };
 }
 pub(crate) use law_plugin;

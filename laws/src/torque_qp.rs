@@ -18,4 +18,5 @@ impl DynamicLaw for Law<TorqueQp> {
 
 wmr_core::register_plugin!(DynamicLaw,
     "torque-limited law: min ||E0 tau - a_des||_W^2 + lambda ||tau||^2 s.t. |tau_i| <= limit, a_des of an inner SMDC or ASMDC; exact or clarabel solver, anti-windup by freezing; channels of the inner law + saturated",
-    "torque_qp" => Law(TorqueQp::default()));
+    "torque_qp" => Law(TorqueQp::default());
+        tune ["law.beta": log(0.5, 50.0), "law.eps": log(0.005, 1.0), "law.rho": log(1.0, 500.0)]);

@@ -4,7 +4,6 @@
 //! disturbance, sample rate and metrics. [`tuned`] compares the torque laws tuned rather than
 //! at their defaults.
 
-pub mod tunable;
 pub mod tuned;
 
 use crate::builtin;

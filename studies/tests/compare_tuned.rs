@@ -9,7 +9,7 @@ use std::path::Path;
 use std::process::{Command, Output};
 use wmr_core::tune::Scale;
 use wmr_core::Scenario;
-use wmr_studies::compare::{self, tunable, tuned};
+use wmr_studies::compare::{self, tuned};
 
 fn compare(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_compare"))
@@ -55,8 +55,8 @@ fn every_torque_law_has_bounds_its_law_accepts_at_every_corner() {
     let settings = tuned::Settings::default();
     for case in cases.iter().filter(|c| tuned::SCENARIOS.contains(&c.name)) {
         for (name, law) in &laws {
-            let params = tunable::parameters(name)
-                .unwrap_or_else(|| panic!("`{name}` has no entry in compare/tunable.rs"));
+            let params = tuned::parameters(name)
+                .unwrap_or_else(|| panic!("`{name}` registers no tunable ranges"));
             assert!(params.iter().all(|p| p.scale == Scale::Log && p.low > 0.0));
             // Builds the problem: paths exist, the default lies within the bounds.
             let problem = tuned::problem(case, name, law.clone(), &settings)
@@ -82,7 +82,7 @@ fn every_torque_law_has_bounds_its_law_accepts_at_every_corner() {
         .unwrap()
         .to_string();
     assert!(
-        err.contains("no_such_law") && err.contains("tunable.rs"),
+        err.contains("no_such_law") && err.contains("; tune ["),
         "{err}"
     );
 }

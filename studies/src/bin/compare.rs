@@ -117,7 +117,13 @@ fn run_tuned(args: &Args) -> Result<String, StudyError> {
     settings.check()?;
     let dir = begin(args, "compare --tuned", "out/compare-tuned")?;
     let cases = compare::cases();
-    let laws = compare::dynamic_laws()?;
+    let (laws, skipped) = tuned::tunable(&compare::dynamic_laws()?);
+    for name in skipped {
+        eprintln!(
+            "note: the torque law `{name}` registers no tunable ranges (`; tune [..]` in its \
+             register_plugin!), so the tuned comparison skips it"
+        );
+    }
     let entries = tuned::run(&cases, &laws, &settings, !args.quiet)?;
     let mut text = "# wmr comparison of tuned torque laws\n\n".to_string();
     text += &tuned::markdown(&cases, &entries, &settings);

@@ -10,7 +10,6 @@
 //! (~15 000 N m, 1.5 mm), so no law can buy micrometres with ever larger switching gains. A
 //! draw that diverges (2 m off the path) makes the candidate infeasible.
 
-use super::tunable;
 use super::Case;
 use crate::error::StudyError;
 use crate::results::ResultDir;
@@ -20,7 +19,8 @@ use indicatif::ProgressBar;
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use wmr_core::tune::{Objective, Tune, Validation};
+use wmr_core::catalog::{self, Kind};
+use wmr_core::tune::{Objective, Parameter, Tune, Validation};
 use wmr_core::{ConfigError, DynamicLaw};
 
 /// The scenarios of the tuned comparison (names of [`super::cases`]).
@@ -131,6 +131,40 @@ impl Entry {
     }
 }
 
+/// The parameters the catalog registers for the torque-law example `name` (its
+/// `register_plugin!`'s `tune [..]`), as paths into a scenario (`dynamic.beta`), or `None`
+/// when the example registers none.
+pub fn parameters(name: &str) -> Option<Vec<Parameter>> {
+    let ranges = catalog::of_kind(Kind::DynamicLaw)
+        .into_iter()
+        .flat_map(|p| (p.examples)())
+        .find(|e| e.name == name)?
+        .tunable;
+    (!ranges.is_empty()).then(|| {
+        ranges
+            .iter()
+            .map(|r| Parameter {
+                path: format!("{}.{}", Kind::DynamicLaw.section(), r.path),
+                low: r.low,
+                high: r.high,
+                scale: r.scale,
+            })
+            .collect()
+    })
+}
+
+/// The laws of `laws` that register tunable ranges, and the names of those that do not
+/// (which the tuned comparison skips, with a note).
+pub fn tunable<L: Clone>(
+    laws: &[(&'static str, L)],
+) -> (Vec<(&'static str, L)>, Vec<&'static str>) {
+    let (with, without): (Vec<_>, Vec<_>) = laws
+        .iter()
+        .cloned()
+        .partition(|(n, _)| parameters(n).is_some());
+    (with, without.into_iter().map(|(n, _)| n).collect())
+}
+
 /// The `[tune]` problem of `law` on `case`: the law's parameters of [`tunable`], the shared
 /// objective, the settings' budget and draws.
 pub fn problem(
@@ -139,10 +173,10 @@ pub fn problem(
     law: Box<dyn DynamicLaw>,
     settings: &Settings,
 ) -> Result<Problem, StudyError> {
-    let parameters = tunable::parameters(name).ok_or_else(|| {
+    let parameters = parameters(name).ok_or_else(|| {
         ConfigError::whole(format!(
-            "the torque law `{name}` has no tuning parameters; add its gains and bounds to \
-             studies/src/compare/tunable.rs"
+            "the torque law `{name}` registers no tunable ranges; end its example in \
+             register_plugin! with `; tune [\"gain\": log(low, high), ..]`"
         ))
     })?;
     let mut s = case.scenario.clone();
