@@ -22,6 +22,7 @@ pub type Fused = Result<Box<dyn CascadeController>, ConfigError>;
 /// otherwise exactly what building the two laws apart would give, in one value. Registered
 /// with `inventory::submit!`; `wmr-laws` registers the pairs of its built-in laws.
 pub struct Fusion {
+    /// The fused cascade of the pair, or `None` when this crate does not know it.
     pub fuse: fn(&dyn KinematicLaw, &dyn DynamicLaw, &Setup) -> Option<Fused>,
 }
 

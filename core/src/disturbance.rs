@@ -101,6 +101,7 @@ pub struct Variation {
 #[serde(deny_unknown_fields)]
 pub struct Harmonic {
     #[serde(default)]
+    /// Where the signal enters ([`Level`]): the torques or the velocities.
     pub level: Level,
     /// The signal is zero for `t <= onset` (s).
     #[serde(default)]

@@ -9,7 +9,9 @@ use crate::scenario::Scenario;
 /// One run's draw: the drawn scenario and the drawn values, in [`MonteCarlo::columns`] order.
 #[derive(Clone, Debug)]
 pub struct Draw {
+    /// The scenario with the drawn values in place.
     pub scenario: Scenario,
+    /// The drawn values, one per column of [`MonteCarlo::columns`].
     pub values: Vec<f64>,
 }
 

@@ -218,8 +218,11 @@ pub enum SimError {
     /// A state, command or output became NaN or infinite.
     #[error("diverged at t = {} s: {quantity} is not finite ({value})", Shown(*.t))]
     NonFinite {
+        /// Time of the sample (s).
         t: f64,
+        /// What became non-finite: a state component or an output (`x`, `vc`, `u[0]`...).
         quantity: &'static str,
+        /// Its value.
         value: f64,
     },
     /// The position error left the divergence bound (`sim.max_position_error`, or its
@@ -228,20 +231,36 @@ pub enum SimError {
         "diverged at t = {} s: position error {} m exceeds the divergence bound {} m (sim.max_position_error)",
         Shown(*.t), Shown(*.value), Shown(*.bound)
     )]
-    ErrorBound { t: f64, value: f64, bound: f64 },
+    ErrorBound {
+        /// Time of the sample (s).
+        t: f64,
+        /// The position error `sqrt(e1^2 + e2^2)` (m).
+        value: f64,
+        /// The divergence bound (m).
+        bound: f64,
+    },
     /// The heading left `+-`[`MAX_ANGLE`], beyond which its wrapped error means nothing.
     #[error(
         "diverged at t = {} s: heading phi = {} rad exceeds +-{MAX_ANGLE:e} rad, beyond which its wrapped error means nothing",
         Shown(*.t), Shown(*.value)
     )]
-    Angle { t: f64, value: f64 },
+    Angle {
+        /// Time of the sample (s).
+        t: f64,
+        /// The heading phi (rad).
+        value: f64,
+    },
     /// A controller reported a different number of diagnostic channels than at the first
     /// sample (a plug-in bug: a controller's channels are fixed for a run).
     #[error("at t = {} s the {side} controller reported {got} diagnostic channels, {expected} at t = 0; a controller's channels must not change during a run", Shown(*.t))]
     Channels {
+        /// Time of the sample (s).
         t: f64,
+        /// Which controller: `kinematic` or `dynamic`.
         side: &'static str,
+        /// Its channel count at `t = 0`.
         expected: usize,
+        /// Its channel count now.
         got: usize,
     },
 }

@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! # wmr-core
 //!
 //! The plug-in simulation core of `wmr`: the plug-in traits [`Plant`], [`Reference`],
@@ -25,12 +26,14 @@ pub mod plant;
 #[cfg(feature = "proptest")]
 pub mod proptest;
 pub mod reference;
+mod register;
 pub mod scenario;
 pub mod schedule;
 pub mod sensor;
 pub mod sim;
 pub mod trace;
 pub mod tunable;
+#[allow(missing_docs)] // the tuning schema, which moves to wmr-tuner (issue 20)
 pub mod tune;
 pub mod unsigned;
 

@@ -24,12 +24,16 @@ pub const MAX_WINDOWS: usize = 1000;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Window {
+    /// The name metrics.json reports it under.
     pub name: String,
+    /// Its first time (s).
     pub start: f64,
+    /// Its last time (s).
     pub end: f64,
 }
 
 impl Window {
+    /// A window `[start, end]` named `name` (checked by the scenario's validation, not here).
     pub fn new(name: &str, start: f64, end: f64) -> Self {
         Self {
             name: name.to_string(),
@@ -83,12 +87,16 @@ impl Window {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct ErrorStats {
     #[serde(serialize_with = "number")]
+    /// Root mean square over the samples, `sqrt(mean e_k^2)`.
     pub rms: f64,
     #[serde(serialize_with = "number")]
+    /// Largest absolute value, `max_k |e_k|`.
     pub max: f64,
     #[serde(serialize_with = "number")]
+    /// Integral of the absolute error, `sum_k |e_k| h`.
     pub iae: f64,
     #[serde(serialize_with = "number")]
+    /// Integral of the squared error, `sum_k e_k^2 h`.
     pub ise: f64,
 }
 
@@ -109,8 +117,11 @@ pub struct InputStats {
 /// All metrics of one window. With no samples every statistic is NaN.
 #[derive(Clone, Debug, PartialEq)]
 pub struct WindowMetrics {
+    /// The window's name (`all` for the whole run).
     pub name: String,
+    /// Its first time (s).
     pub start: f64,
+    /// Its last time (s).
     pub end: f64,
     /// Samples that fell in the window.
     pub samples: u64,

@@ -240,8 +240,10 @@ pub struct MonteCarlo {
     #[serde(default)]
     pub parameters: BTreeMap<String, Spread>,
     #[serde(default)]
+    /// Spreads of the initial state's fields.
     pub initial: InitialSpread,
     #[serde(default)]
+    /// Spreads of the disturbances' amplitudes.
     pub disturbance: DisturbanceSpread,
 }
 

@@ -12,7 +12,9 @@ use wmr_controllers::{Pose, Vec2};
 /// Also used for its time derivative `(x', y', phi', v', w')`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PlantState {
+    /// The pose `q = (x, y, phi)` (eq 2).
     pub pose: Pose,
+    /// The body velocity `nu = (v, w)` (eq 1).
     pub nu: Vec2,
 }
 
@@ -131,8 +133,11 @@ pub fn unknown_parameter(name: &str, known: &[&str]) -> ConfigError {
 /// The disturbances at the three distinct RK4 stage times of one step: `t`, `t + h/2`, `t + h`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StagePerturbations {
+    /// At `t`.
     pub start: Perturbation,
+    /// At `t + h/2` (both middle stages).
     pub mid: Perturbation,
+    /// At `t + h`.
     pub end: Perturbation,
 }
 
@@ -168,14 +173,20 @@ pub fn rk4_step<P: Plant + ?Sized>(
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Initial {
+    /// Position x (m).
     pub x: f64,
+    /// Position y (m).
     pub y: f64,
+    /// Heading phi (rad).
     pub phi: f64,
+    /// Linear velocity v (m/s).
     pub v: f64,
+    /// Angular velocity w (rad/s).
     pub w: f64,
 }
 
 impl Initial {
+    /// The plant state this sets: pose `(x, y, phi)`, body velocity `(v, w)`.
     pub fn state(&self) -> PlantState {
         PlantState {
             pose: Pose::new(self.x, self.y, self.phi),

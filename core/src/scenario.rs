@@ -25,19 +25,29 @@ use wmr_controllers::{CascadeController, Setup};
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
+    /// The scenario's name (its result folder's name).
     pub name: String,
     #[serde(default)]
+    /// What it shows, in a sentence (optional).
     pub description: String,
+    /// Time stepping: step, end time, control period, divergence bound.
     pub sim: SimSettings,
     #[serde(default)]
+    /// The robot's state at `t = 0` (0 by default, the paper's start).
     pub initial: Initial,
+    /// The robot's model (`[plant]`): nominal and actual parameters.
     pub plant: Box<dyn Plant>,
+    /// The trajectory to track (`[reference]`, eq 4).
     pub reference: Box<dyn Reference>,
+    /// The outer, kinematic law (`[kinematic]`, eq 7).
     pub kinematic: Box<dyn KinematicLaw>,
+    /// The inner, dynamic law (`[dynamic]`).
     pub dynamic: Box<dyn DynamicLaw>,
     #[serde(default)]
+    /// The input disturbances (`[[disturbances]]`), added together.
     pub disturbances: Vec<Box<dyn Disturbance>>,
     #[serde(default)]
+    /// Named time windows metrics are also reported over.
     pub windows: Vec<Window>,
     /// The uncertainty set of `wmr montecarlo`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -51,17 +61,22 @@ pub struct Scenario {
 #[derive(Debug, Error)]
 pub enum ScenarioError {
     #[error("cannot read {origin}: {source}")]
+    /// The file could not be read.
     Io {
+        /// The file's path, or what the text came from.
         origin: String,
         #[source]
+        /// The reading's error.
         source: std::io::Error,
     },
     /// Malformed TOML, or a missing or unknown field or a wrong type outside the plug-in
     /// sections; the message carries the line and column.
     #[error("{origin}: {}", shorten(.source.to_string().trim_end()))]
     Parse {
+        /// The file's path, or what the text came from.
         origin: String,
         #[source]
+        /// The TOML parser's error.
         source: toml::de::Error,
     },
     /// A value inside a plug-in section (`[plant]`, `[dynamic.law]`, `[[disturbances]]`...)
@@ -69,24 +84,35 @@ pub enum ScenarioError {
     /// of the field (`plant.actual.mass`) with the fix, and the line itself.
     #[error("{origin}: line {line}, column {column}: {error}\n{line:>5} | {}", shorten(.text))]
     Field {
+        /// The file's path, or what the text came from.
         origin: String,
+        /// The line of the refused value (from 1).
         line: usize,
+        /// Its column (from 1).
         column: usize,
         /// The line of the file, as written.
         text: String,
         #[source]
+        /// The refusal, naming the field.
         error: ConfigError,
     },
     /// Well-formed but refused by validation; names the field.
     #[error("{origin}: {error}")]
     Invalid {
+        /// The file's path, or what the text came from.
         origin: String,
         #[source]
+        /// The refusal, naming the field.
         error: ConfigError,
     },
     /// Larger than a scenario file may be.
     #[error("{origin}: larger than the {limit} bytes a scenario file may have")]
-    TooLarge { origin: String, limit: u64 },
+    TooLarge {
+        /// The file's path, or what the text came from.
+        origin: String,
+        /// The largest size a scenario file may have (bytes).
+        limit: u64,
+    },
 }
 
 /// A parse error's text with every line cut to 200 characters (the error quotes the line of

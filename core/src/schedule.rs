@@ -18,12 +18,23 @@ pub enum Schedule {
     /// The same value at every time.
     Constant(f64),
     /// `before` for `t < at`, `after` from `t >= at` on.
-    Step { before: f64, after: f64, at: f64 },
+    Step {
+        /// The value for `t < at`.
+        before: f64,
+        /// The value from `t >= at` on.
+        after: f64,
+        /// The time of the step (s).
+        at: f64,
+    },
     /// `from` until `start`, then linear to `to` at `end`, then `to`.
     Ramp {
+        /// The value until `start`.
         from: f64,
+        /// The value from `end` on.
         to: f64,
+        /// When the ramp starts (s).
         start: f64,
+        /// When it reaches `to` (s).
         end: f64,
     },
 }

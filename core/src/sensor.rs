@@ -52,6 +52,7 @@ impl Sensor {
             .any(|&s| s > 0.0)
     }
 
+    /// Checks every field; the error names it.
     pub fn validate(&self) -> Result<(), ConfigError> {
         non_negative_each("pose_std", &self.pose_std, "a noise standard deviation")?;
         non_negative_each(
@@ -83,6 +84,7 @@ pub struct SensorState {
 }
 
 impl SensorState {
+    /// A sensor configured by `config`, its noise seeded by `config`'s seed, nothing delayed yet.
     pub fn new(config: &Sensor) -> Self {
         Self {
             config: *config,

@@ -161,12 +161,17 @@ pub type SampleChannels = [f64; 2 * MAX_CHANNELS];
 /// Everything known at one sample `t_k`.
 #[derive(Clone, Copy, Debug)]
 pub struct Sample {
+    /// Index of the sample, from 0.
     pub k: u64,
+    /// Its time `t_k = k T_c` (s).
     pub t: f64,
     /// The (true) plant state at `t_k`.
     pub state: PlantState,
+    /// The reference robot at `t_k` (eq 4).
     pub reference: RefSample,
+    /// The tracking error `e = (e1, e2, e3)` (eq 5).
     pub error: PoseError,
+    /// The kinematic law's command `nu_c` and its derivative (eq 7).
     pub command: VelocityCommand,
     /// The input `u_k` the law commanded.
     pub u: Vec2,
@@ -174,6 +179,7 @@ pub struct Sample {
     pub applied: Vec2,
     /// Diagnostic channels, as named by [`RunInfo::channels`]; `n_channels` are meaningful.
     pub channels: SampleChannels,
+    /// How many of `channels` are meaningful.
     pub n_channels: usize,
 }
 
@@ -213,8 +219,10 @@ impl<O: Observer + ?Sized> Observer for &mut O {
 #[derive(Clone, Debug, thiserror::Error, PartialEq)]
 pub enum RunError {
     #[error("invalid configuration: {0}")]
+    /// The configuration was refused before the first step.
     Config(#[from] ConfigError),
     #[error("{0}")]
+    /// The run diverged.
     Diverged(#[from] SimError),
 }
 
@@ -261,9 +269,13 @@ pub fn check<P: Plant + ?Sized, R: Reference + ?Sized>(
 /// controller, and disturbances. Generic so that concrete types run without dynamic dispatch,
 /// and the cascades that scenario files build (one trait object) run through the same code.
 pub struct Simulator<'a, P: ?Sized, R: ?Sized, C: ?Sized> {
+    /// The robot.
     pub plant: &'a P,
+    /// The trajectory to track.
     pub reference: &'a R,
+    /// The running cascade of the two controllers.
     pub controller: &'a mut C,
+    /// The input disturbances, added together.
     pub disturbances: &'a [Box<dyn Disturbance>],
 }
 

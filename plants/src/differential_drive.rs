@@ -60,9 +60,13 @@ impl NominalParameters {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ActualParameters {
+    /// The mass m (kg, eqs 10, 11).
     pub mass: Schedule,
+    /// The moment of inertia I about the vertical axis (kg m^2, eqs 10, 11).
     pub inertia: Schedule,
+    /// The wheel radius r (m).
     pub wheel_radius: Schedule,
+    /// Half the distance between the wheels, b (m).
     pub half_track: Schedule,
 }
 
@@ -132,7 +136,9 @@ impl From<NominalParameters> for ActualParameters {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DifferentialDrive {
+    /// The parameters the laws are designed with (`E0` and `E0^-1`, eq 17).
     pub nominal: NominalParameters,
+    /// The robot's true parameters, which the simulation integrates.
     pub actual: ActualParameters,
     /// Actuator saturation per wheel (N m), none by default.
     #[serde(default, skip_serializing_if = "Option::is_none")]

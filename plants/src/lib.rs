@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! # wmr-plants
 //!
 //! Plants for `wmr`: [`DifferentialDrive`], the dynamic model of eqs 1, 10, 11 and 19 with

@@ -1,6 +1,7 @@
-use super::{positive_speed, CurvePoint, RefSample, Reference};
+use super::trajectory::{positive_speed, Reference};
 use crate::error::{finite, positive, ConfigError, Field};
 use serde::{Deserialize, Serialize};
+use wmr_controllers::{CurvePoint, RefSample};
 
 /// A circle at constant speed: `p(t) = c + R (cos theta, sin theta)`, `theta = omega t + phase`.
 /// `omega > 0` turns counter-clockwise (`w_r = omega`), `omega < 0` clockwise.
@@ -57,7 +58,7 @@ crate::register_plugin!(Reference, "circle at constant speed and turn rate", "ci
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::reference::test_support::check_derivatives;
+    use crate::reference::derivatives::check_derivatives;
 
     #[test]
     fn constant_speed_and_turn_rate() {

@@ -1,6 +1,7 @@
-use super::{positive_speed, CurvePoint, RefSample, Reference};
+use super::trajectory::{positive_speed, Reference};
 use crate::error::{finite, positive, ConfigError, Field};
 use serde::{Deserialize, Serialize};
+use wmr_controllers::{CurvePoint, RefSample};
 
 /// A figure-eight (lemniscate of Gerono): `x = c_x + a sin(omega t)`,
 /// `y = c_y + (a/2) sin(2 omega t)`. Its speed never vanishes (see
@@ -63,7 +64,7 @@ crate::register_plugin!(Reference, "figure-eight (lemniscate of Gerono)", "lemni
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::reference::test_support::check_derivatives;
+    use crate::reference::derivatives::check_derivatives;
 
     #[test]
     fn derivatives_match_finite_differences() {

@@ -1,6 +1,7 @@
-use super::{positive_speed, CurvePoint, RefSample, Reference};
+use super::trajectory::{positive_speed, Reference};
 use crate::error::{finite, positive, ConfigError, Field};
 use serde::{Deserialize, Serialize};
+use wmr_controllers::{CurvePoint, RefSample};
 
 /// A straight line at constant speed: `p(t) = p0 + speed t (cos heading, sin heading)`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -53,7 +54,7 @@ crate::register_plugin!(Reference, "straight line at constant speed", "line" => 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::reference::test_support::check_derivatives;
+    use crate::reference::derivatives::check_derivatives;
 
     #[test]
     fn derivatives_match_finite_differences() {

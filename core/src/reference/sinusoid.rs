@@ -1,6 +1,7 @@
-use super::{positive_speed, CurvePoint, RefSample, Reference};
+use super::trajectory::{positive_speed, Reference};
 use crate::error::{finite, positive, ConfigError, Field};
 use serde::{Deserialize, Serialize};
+use wmr_controllers::{CurvePoint, RefSample};
 
 /// The paper's reference (eq 4 and section 4): `x_r = x0 + speed t`,
 /// `y_r = y0 + amplitude sin(omega t + phase)`. The paper's values are the default:
@@ -65,7 +66,7 @@ crate::register_plugin!(Reference, "the paper's sinusoid x = x0 + speed t, y = y
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::reference::test_support::check_derivatives;
+    use crate::reference::derivatives::check_derivatives;
 
     #[test]
     fn derivatives_match_finite_differences() {

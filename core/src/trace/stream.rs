@@ -8,7 +8,8 @@
 //! their text) are used again for later blocks, so a run touches fresh memory only for the
 //! first few.
 
-use super::{csv, Trace};
+use super::csv;
+use super::record::Trace;
 use crate::sim::{Observer, RunInfo, Sample};
 use std::collections::BTreeMap;
 use std::io::{self, Write};

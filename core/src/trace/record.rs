@@ -1,10 +1,6 @@
-//! The trace: one row per control sample, preallocated at the start of the run.
+//! The [`Trace`] observer: one row per control sample, preallocated at the start of the run.
 
-mod csv;
-mod stream;
-
-pub use stream::{stream_csv, TraceStream};
-
+use super::csv;
 use crate::sim::{Observer, RunInfo, Sample};
 use std::io::{self, Write};
 
@@ -25,6 +21,7 @@ pub struct Trace {
 }
 
 impl Trace {
+    /// An empty trace; a run sets its columns.
     pub fn new() -> Self {
         Self::default()
     }
@@ -43,6 +40,7 @@ impl Trace {
         }
     }
 
+    /// Whether no row was recorded.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
@@ -103,14 +101,14 @@ impl Trace {
 
 impl Trace {
     /// The CSV header line (with its newline).
-    fn header(&self) -> Vec<u8> {
+    pub(super) fn header(&self) -> Vec<u8> {
         let mut h = self.columns.join(",").into_bytes();
         h.push(b'\n');
         h
     }
 
     /// Sets the columns for a run and reserves `rows` rows.
-    fn begin(&mut self, info: &RunInfo, rows: usize) {
+    pub(super) fn begin(&mut self, info: &RunInfo, rows: usize) {
         let applied: &[&str] = if info.actuators {
             &info.input.applied_columns()
         } else {
@@ -129,7 +127,7 @@ impl Trace {
     }
 
     /// The rows recorded so far; `next` (emptied, with room for `rows` rows) takes their place.
-    fn swap_rows(&mut self, mut next: Vec<f64>, rows: usize) -> Vec<f64> {
+    pub(super) fn swap_rows(&mut self, mut next: Vec<f64>, rows: usize) -> Vec<f64> {
         next.clear();
         next.reserve_exact(rows * self.columns.len());
         std::mem::replace(&mut self.data, next)
