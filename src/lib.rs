@@ -27,3 +27,14 @@ pub use wmr_core::*;
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 pub struct ReadmeDoctests;
+
+/// The guide's pages with Rust examples (`docs/`), compiled and run as doctests.
+#[cfg(doctest)]
+pub mod guide_doctests {
+    /// `docs/scenarios.md`.
+    #[doc = include_str!("../docs/scenarios.md")]
+    pub struct Scenarios;
+    /// `docs/deployment.md`.
+    #[doc = include_str!("../docs/deployment.md")]
+    pub struct Deployment;
+}

@@ -234,6 +234,50 @@ struct Acc {
 
 /// An observer that accumulates [`WindowMetrics`] for the whole run (window `all`) and for
 /// each named window, without storing the trace.
+///
+/// Beside a [`Trace`](crate::Trace) (a tuple of observers feeds both), its statistics of the
+/// position error `e_p = sqrt(e1^2 + e2^2)` are those of the trace's rows: here a unicycle
+/// starting 10 cm off a straight line, on which backstepping (eq 7) closes the gap.
+///
+/// ```
+/// use wmr_core::{Metrics, Scenario, Trace, Window};
+/// use wmr_laws as _; // links the `backstepping` and `passthrough` plug-ins
+/// use wmr_plants as _; // and `unicycle`
+///
+/// let scenario = Scenario::from_toml(
+///     r#"
+///     name = "line"
+///     sim = { t_end = 4.0, dt = 0.01 }
+///     initial = { y = 0.1 }
+///     plant = { type = "unicycle" }
+///     reference = { type = "line", start = [0.0, 0.0], heading = 0.0, speed = 0.2 }
+///     kinematic = { type = "backstepping", k1 = 10.0, k2 = 25.0, k3 = 10.0 }
+///     dynamic = { type = "passthrough" }
+///     "#,
+///     "line.toml",
+/// )?;
+/// let late = Window::new("late", 2.0, 4.0);
+/// let mut observers = (Trace::new(), Metrics::new(&[late]));
+/// scenario.run(&mut observers)?;
+/// let (trace, metrics) = observers;
+///
+/// let column = |name| trace.index(name).unwrap();
+/// let (t, e1, e2) = (column("t"), column("e1"), column("e2"));
+/// let e_p: Vec<f64> = (0..trace.len())
+///     .map(|i| trace.row(i))
+///     .filter(|row| row[t] >= 2.0 - 1e-9)
+///     .map(|row| row[e1].hypot(row[e2]))
+///     .collect();
+/// let rms = (e_p.iter().map(|e| e * e).sum::<f64>() / e_p.len() as f64).sqrt();
+/// let max = e_p.iter().cloned().fold(0.0, f64::max);
+///
+/// let w = metrics.window("late").unwrap();
+/// assert_eq!(w.samples, e_p.len() as u64); // t = 2.00, 2.01, ..., 4.00
+/// assert!((w.position.rms - rms).abs() <= 1e-12 * rms, "{} vs {rms}", w.position.rms);
+/// assert_eq!(w.position.max, max);
+/// assert!(max < 0.1 && metrics.window("all").unwrap().position.max >= 0.1);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone, Debug, Default)]
 pub struct Metrics {
     windows: Vec<Window>,

@@ -22,6 +22,60 @@ use wmr_controllers::{CascadeController, Setup};
 /// One experiment: plant (nominal and actual parameters), reference, the two laws,
 /// disturbances, initial state, time stepping and metric windows; and the uncertainty set
 /// of a Monte Carlo study on it (plain data, ignored by a single run).
+///
+/// A scenario file names each part by its `type` tag; every plug-in the program links can be
+/// named (here the plant of `wmr-plants` and the laws of `wmr-laws`). The paper's ASMDC
+/// scenario (docs/model.md, section 9), to 10 s, gives the README's 5-10 s RMS position error,
+/// 1.383 mm, and a refused value is reported with its line and field:
+///
+/// ```
+/// use wmr_core::{Metrics, Scenario};
+/// use wmr_laws as _; // links the `backstepping` and `asmdc` plug-ins
+/// use wmr_plants as _; // and `differential_drive`
+///
+/// let text = r#"
+/// name = "asmdc-10s"
+/// [sim]
+/// t_end = 10.0
+/// dt = 0.001
+/// [plant]
+/// type = "differential_drive"
+/// nominal = { mass = 4.0, inertia = 3.75, wheel_radius = 0.03, half_track = 0.15 }
+/// actual = { mass = 6.0, inertia = 5.0, wheel_radius = 0.03, half_track = 0.15 }
+/// [reference]
+/// type = "sinusoid"
+/// x0 = 0.3
+/// speed = 0.2
+/// y0 = 0.5
+/// amplitude = 0.25
+/// omega = 0.6283185307179586
+/// [kinematic]
+/// type = "backstepping"
+/// k1 = 10.0
+/// k2 = 25.0
+/// k3 = 10.0
+/// [dynamic]
+/// type = "asmdc"
+/// beta = 5.0
+/// eps = [0.05, 0.05]
+/// rho = [50.0, 50.0]
+/// gamma0 = [0.0, 0.0]
+/// [[windows]]
+/// name = "5-10s"
+/// start = 5.0
+/// end = 10.0
+/// "#;
+/// let scenario = Scenario::from_toml(text, "asmdc-10s.toml")?;
+/// let mut metrics = Metrics::new(&scenario.windows);
+/// scenario.run(&mut metrics)?;
+/// let rms = metrics.window("5-10s").unwrap().position.rms;
+/// assert!((rms * 1e3 - 1.383).abs() < 5e-4, "{rms}");
+///
+/// let refused = Scenario::from_toml(&text.replace("mass = 6.0", "mass = -6.0"), "bad.toml");
+/// let message = refused.unwrap_err().to_string();
+/// assert!(message.contains("`plant.actual.mass`"), "{message}");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {

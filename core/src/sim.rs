@@ -268,6 +268,45 @@ pub fn check<P: Plant + ?Sized, R: Reference + ?Sized>(
 /// One closed loop: a plant, a reference, a running cascade of a kinematic and a dynamic
 /// controller, and disturbances. Generic so that concrete types run without dynamic dispatch,
 /// and the cascades that scenario files build (one trait object) run through the same code.
+///
+/// The paper's ASMDC run (docs/model.md, section 9) from concrete types, to 10 s, gives the
+/// 5-10 s RMS position error of the README's table (1.383 mm):
+///
+/// ```
+/// use wmr_controllers::{Asmdc, Backstepping, Build, Cascade};
+/// use wmr_core::reference::Sinusoid;
+/// use wmr_core::{sim, Disturbance, Harmonic, Initial, Metrics, SimSettings, Simulator, Window};
+/// use wmr_plants::DifferentialDrive;
+///
+/// let plant = DifferentialDrive::default(); // nominal 4 kg, 3.75 kg m^2; actual 6 kg, 5 kg m^2
+/// let reference = Sinusoid::default(); // y_r = 0.5 + 0.25 sin(0.2 pi t), x_r = 0.3 + 0.2 t
+/// let disturbances: Vec<Box<dyn Disturbance>> = vec![Box::new(Harmonic::default())]; // eq 19
+/// let settings = SimSettings {
+///     t_end: 10.0,
+///     dt: 1e-3,
+///     control_every: 1,
+///     max_position_error: Some(2.0),
+///     sensor: Default::default(),
+/// };
+/// let setup = sim::setup(&plant, &settings);
+/// let mut controller = Cascade {
+///     kinematic: Backstepping::PAPER.build(&setup)?, // eq 7
+///     dynamic: Asmdc::PAPER.build(&setup)?,         // eqs 24, 25
+/// };
+/// let mut metrics = Metrics::new(&[Window::new("5-10s", 5.0, 10.0)]);
+/// let mut simulator = Simulator {
+///     plant: &plant,
+///     reference: &reference,
+///     controller: &mut controller,
+///     disturbances: &disturbances,
+/// };
+/// let info = simulator.run(&settings, &Initial::default().state(), &mut metrics)?;
+/// assert_eq!(info.samples, 10_001); // t_k = k ms, k = 0..=10 000
+/// let late = metrics.window("5-10s").unwrap();
+/// assert_eq!(late.samples, 5_001);
+/// assert!((late.position.rms * 1e3 - 1.383).abs() < 5e-4, "{}", late.position.rms);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub struct Simulator<'a, P: ?Sized, R: ?Sized, C: ?Sized> {
     /// The robot.
     pub plant: &'a P,
