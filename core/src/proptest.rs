@@ -2,12 +2,17 @@
 //! trajectories of every family with bounded speed and curvature, disturbances, and initial
 //! pose errors. Plant parameters are in `wmr_plants::proptest`.
 //!
-//! ```ignore
+//! A property over every reference family, here that each one's speed stays in [`SPEED`]
+//! (a test of yours would run a law on it; `tests/properties.rs` does):
+//!
+//! ```
 //! use proptest::prelude::*;
-//! proptest! {
-//!     #[test]
-//!     fn my_law_tracks(r in wmr::core::proptest::reference()) { /* ... */ }
-//! }
+//! use wmr_core::proptest::{reference, SPEED};
+//!
+//! proptest!(|(r in reference(), t in 0.0..30.0)| {
+//!     let v_r = r.sample(t).nu[0];
+//!     prop_assert!(SPEED.0 - 1e-9 <= v_r && v_r <= SPEED.1 + 1e-9, "v_r = {v_r} at t = {t}");
+//! });
 //! ```
 
 use crate::disturbance::{Disturbance, Harmonic, Level};
