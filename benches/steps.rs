@@ -22,6 +22,7 @@ use recorded::{hand_step, kinematic_input, pose, recording, reference};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 use wmr::controllers::{Asmdc, Backstepping, Build, Inner, QpSolver, TorqueQp};
+use wmr::batch;
 use wmr::core::cascade;
 use wmr::core::catalog::{self, Kind};
 use wmr::core::plant::{rk4_step, StagePerturbations};
@@ -29,7 +30,6 @@ use wmr::core::trace::stream_csv;
 use wmr::laws::Law;
 use wmr::plants::DifferentialDrive;
 use wmr::studies::builtin;
-use wmr::studies::montecarlo;
 use wmr::{
     Cascade, CascadeController, CascadeOutput, DynamicController, DynamicInput, DynamicLaw,
     KinematicController, KinematicLaw, Metrics, Perturbation, Sample, Setup, Trace, Vec2,
@@ -303,18 +303,18 @@ fn output(c: &mut Criterion) {
 /// Monte Carlo throughput (runs per second) of 32 paper-asmdc runs on 1 and 2 threads.
 fn monte_carlo(c: &mut Criterion) {
     let s = builtin::builtin("paper-asmdc").unwrap();
-    let flags = montecarlo::Flags {
+    let flags = batch::Flags {
         runs: Some(32),
         seed: Some(1),
         ..Default::default()
     };
-    let spec = montecarlo::spec_with(&s, &flags).unwrap();
+    let spec = batch::spec_with(&s, &flags).unwrap();
     let mut g = c.benchmark_group("montecarlo/paper_asmdc_30s");
     g.sample_size(10);
     g.throughput(Throughput::Elements(spec.runs));
     for threads in [1, 2] {
         g.bench_function(format!("threads_{threads}"), |b| {
-            b.iter(|| black_box(montecarlo::run(&s, &spec, Some(threads), false).unwrap()))
+            b.iter(|| black_box(batch::run(&s, &spec, Some(threads), &|| ()).unwrap()))
         });
     }
     g.finish();

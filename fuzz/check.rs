@@ -3,7 +3,7 @@
 //! shard manifests.
 
 use wmr::core::error::is_control;
-use wmr::studies::montecarlo::{folder, Study};
+use wmr::batch::{manifest, Study};
 use wmr::Scenario;
 
 /// Panics when `message` holds a control character other than a line feed or a tab: text
@@ -70,7 +70,7 @@ pub fn shard(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    match folder::parse(text, "fuzz-shard".into()) {
+    match manifest::parse(text, "fuzz-shard".into()) {
         Ok(f) => {
             let own = f.study.encode();
             let back =

@@ -10,11 +10,14 @@
 //! - [`plants`] (`wmr-plants`): the differential-drive robot and the kinematic unicycle;
 //! - [`laws`] (`wmr-laws`): the built-in laws as scenario-file plug-ins ([`laws::Law`]),
 //!   LTV-MPC and the clarabel options;
+//! - [`batch`] (`wmr-batch`): the Monte Carlo runner, shards, their encoding and merging,
+//!   statistics;
 //! - [`studies`] (`wmr-studies`): built-in scenarios, output writers, plots, the studies.
 //!
 //! Linking this crate links every plug-in of the workspace, so that scenario files can name
 //! any of them.
 
+pub use wmr_batch as batch;
 pub use wmr_controllers as controllers;
 pub use wmr_core as core;
 pub use wmr_laws as laws;

@@ -29,7 +29,7 @@ fn every_shard_corpus_input_passes_the_fuzz_check() {
     let inputs = corpus("shard");
     let reads = |p: &Path| {
         let text = std::fs::read_to_string(p).unwrap_or_default();
-        wmr::studies::montecarlo::folder::parse(&text, String::new()).is_ok()
+        wmr::batch::manifest::parse(&text, String::new()).is_ok()
     };
     assert!(
         inputs.iter().filter(|p| reads(p)).count() >= 2,

@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 use thiserror::Error;
+use wmr_batch::BatchError;
 use wmr_core::{ConfigError, RunError, ScenarioError};
 
 /// Why a study could not run or write its results.
@@ -49,6 +50,18 @@ pub enum StudyError {
     /// The worker threads could not start.
     #[error("cannot start worker threads: {0}")]
     Threads(#[from] rayon::ThreadPoolBuildError),
+}
+
+impl From<BatchError> for StudyError {
+    /// The batch study's error as the same kind of study error, with the same message.
+    fn from(e: BatchError) -> Self {
+        match e {
+            BatchError::Scenario(e) => StudyError::Scenario(e),
+            BatchError::Config(e) => StudyError::Config(e),
+            BatchError::Parts(m) => StudyError::Parts(m),
+            BatchError::Threads(e) => StudyError::Threads(e),
+        }
+    }
 }
 
 impl StudyError {

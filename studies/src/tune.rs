@@ -16,7 +16,6 @@ mod search;
 pub use search::Search;
 
 use crate::error::StudyError;
-use crate::montecarlo::POST;
 use crate::plot::{self, Panel, Series, PALETTE};
 use crate::results::ResultDir;
 use rayon::prelude::*;
@@ -26,6 +25,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
+use wmr_batch::POST;
 use wmr_core::tune::{metric, Parameter, Scale, MAX_BUDGET, METRICS, SUCCESS_PROBABILITY};
 use wmr_core::{ConfigError, Metrics, MonteCarlo, RunError, Scenario, Tune, Window, WindowMetrics};
 
@@ -893,7 +893,7 @@ pub fn command(
     progress: bool,
 ) -> Result<(String, bool), StudyError> {
     let started = std::time::Instant::now();
-    crate::montecarlo::check_threads(threads)?;
+    wmr_batch::check_threads(threads)?;
     let mut s = crate::cli::load(scenario)?;
     if let Some(b) = budget.filter(|b| !(1..=MAX_BUDGET).contains(b)) {
         return Err(ConfigError::whole(format!(

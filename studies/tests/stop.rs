@@ -4,9 +4,9 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
+use wmr_batch::{run_range, run_range_until, CHUNK_PER_THREAD};
 use wmr_core::{MonteCarlo, Scenario};
 use wmr_studies::builtin;
-use wmr_studies::montecarlo::{run_range, run_range_until, CHUNK_PER_THREAD};
 
 /// The paper's SMDC (atan) cut to 1 s: a run takes about a millisecond.
 fn short(runs: u64) -> (Scenario, MonteCarlo) {
@@ -26,7 +26,8 @@ fn short(runs: u64) -> (Scenario, MonteCarlo) {
 #[test]
 fn a_flag_set_before_the_start_runs_nothing() {
     let (s, spec) = short(100);
-    let study = run_range_until(&s, &spec, 10..90, Some(2), false, &AtomicBool::new(true)).unwrap();
+    let study =
+        run_range_until(&s, &spec, 10..90, Some(2), &|| (), &AtomicBool::new(true)).unwrap();
     assert_eq!(study.range, 10..10);
     assert!(study.runs.is_empty());
 }
@@ -34,8 +35,8 @@ fn a_flag_set_before_the_start_runs_nothing() {
 #[test]
 fn a_flag_never_set_runs_every_run_as_run_range() {
     let (s, spec) = short(150);
-    let whole = run_range(&s, &spec, 3..150, Some(2), false).unwrap();
-    let until = run_range_until(&s, &spec, 3..150, Some(2), false, &AtomicBool::new(false));
+    let whole = run_range(&s, &spec, 3..150, Some(2), &|| ()).unwrap();
+    let until = run_range_until(&s, &spec, 3..150, Some(2), &|| (), &AtomicBool::new(false));
     assert_eq!(until.unwrap(), whole);
     assert_eq!(whole.runs.len(), 147);
 }
@@ -51,7 +52,7 @@ fn a_flag_set_during_the_study_ends_it_after_whole_chunks_with_the_runs_done() {
             std::thread::sleep(Duration::from_millis(300));
             stop.store(true, Ordering::Relaxed);
         });
-        run_range_until(&s, &spec, 0..200_000, Some(threads), false, &stop).unwrap()
+        run_range_until(&s, &spec, 0..200_000, Some(threads), &|| (), &stop).unwrap()
     });
     // 200 000 runs take minutes: the stop ended it within a chunk of the flag.
     assert!(
@@ -66,5 +67,5 @@ fn a_flag_set_during_the_study_ends_it_after_whole_chunks_with_the_runs_done() {
     let runs: Vec<u64> = study.runs.iter().map(|r| r.run).collect();
     assert_eq!(runs, (0..k).collect::<Vec<_>>());
     // Run i depends only on (seed, i): the runs done are the part 0..k.
-    assert_eq!(study, run_range(&s, &spec, 0..k, Some(1), false).unwrap());
+    assert_eq!(study, run_range(&s, &spec, 0..k, Some(1), &|| ()).unwrap());
 }

@@ -8,8 +8,9 @@ use clap::Parser;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use wmr_batch::Flags;
 use wmr_studies::cli::{self, complain, say};
-use wmr_studies::montecarlo::{self, Flags};
+use wmr_studies::montecarlo;
 use wmr_studies::results::ResultDir;
 use wmr_studies::{builtin, report, StudyError};
 
@@ -49,7 +50,7 @@ fn main() -> ExitCode {
 
 fn run(a: &Args) -> Result<String, StudyError> {
     let started = std::time::Instant::now();
-    montecarlo::check_threads(a.threads)?;
+    wmr_batch::check_threads(a.threads)?;
     let dir = ResultDir::options("robustness")
         .force(a.force)
         .begin(&a.out)?;
@@ -63,8 +64,8 @@ fn run(a: &Args) -> Result<String, StudyError> {
             threshold: Some(a.threshold),
             transient: None,
         };
-        let spec = montecarlo::spec_with(&s, &flags)?;
-        let study = montecarlo::run(&s, &spec, a.threads, !a.quiet)?;
+        let spec = wmr_batch::spec_with(&s, &flags)?;
+        let study = montecarlo::run(&s, &spec, 0..spec.runs, a.threads, !a.quiet)?;
         montecarlo::write(&dir, name, &study)?;
         text += &study.summary().text();
         studies.push(study);

@@ -8,9 +8,11 @@
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use wmr_batch::manifest::MANIFEST;
+use wmr_batch::{Flags, Shard, Study};
 use wmr_core::{MonteCarlo, Scenario};
 use wmr_studies::cli::{self, complain, say};
-use wmr_studies::montecarlo::{self, Flags, Shard, Study};
+use wmr_studies::montecarlo;
 use wmr_studies::results::ResultDir;
 use wmr_studies::{builtin, output, report, StudyError};
 
@@ -160,7 +162,7 @@ fn main() -> ExitCode {
             match shard.map(|s| s.parse::<Shard>()).transpose() {
                 Ok(Some(shard)) => monte_carlo_shard(&scenario, &flags, shard, threads, out, quiet),
                 Ok(None) => monte_carlo(&scenario, &flags, threads, out, quiet),
-                Err(e) => fail(&e),
+                Err(e) => fail(&e.into()),
             }
         }
         Command::Merge { shards, out, force } => merge(&shards, Out { dir: out, force }),
@@ -265,7 +267,7 @@ fn monte_carlo(scenario: &str, flags: &Flags, threads: Option<usize>, out: Out, 
     let result = (|| {
         let (s, spec, dir) = begin(scenario, flags, threads, out, "")?;
         let started = std::time::Instant::now();
-        let study = montecarlo::run(&s, &spec, threads, !quiet)?;
+        let study = montecarlo::run(&s, &spec, 0..spec.runs, threads, !quiet)?;
         let target = write_study(dir, &s, &study, "wmr montecarlo", started)?;
         Ok::<_, StudyError>((study, target))
     })();
@@ -282,8 +284,8 @@ fn begin(
     suffix: &str,
 ) -> Result<(Scenario, MonteCarlo, ResultDir), StudyError> {
     let s = cli::load(scenario)?;
-    let spec = montecarlo::spec_with(&s, flags)?;
-    montecarlo::check_threads(threads)?;
+    let spec = wmr_batch::spec_with(&s, flags)?;
+    wmr_batch::check_threads(threads)?;
     let dir = out.begin(
         "wmr montecarlo",
         || PathBuf::from("out").join(format!("{}-montecarlo{suffix}", s.name)),
@@ -337,7 +339,7 @@ fn monte_carlo_shard(
     let result = (|| {
         let suffix = format!("-shard-{}-of-{}", shard.index, shard.count);
         let (s, spec, dir) = begin(scenario, flags, threads, out, &suffix)?;
-        let study = montecarlo::run_range(&s, &spec, shard.range(spec.runs), threads, !quiet)?;
+        let study = montecarlo::run(&s, &spec, shard.range(spec.runs), threads, !quiet)?;
         montecarlo::folder::write(&dir, shard, &study)?;
         Ok::<_, StudyError>((study, dir.commit()?))
     })();
@@ -350,7 +352,7 @@ fn monte_carlo_shard(
                 study.range.end,
                 study.spec.runs,
                 study.spec.seed,
-                montecarlo::folder::MANIFEST,
+                MANIFEST,
                 dir.display()
             );
             say(&text).err().unwrap_or(cli::DONE)

@@ -90,7 +90,7 @@ impl Settings {
             ))
             .into());
         }
-        crate::montecarlo::check_threads(self.threads)
+        Ok(wmr_batch::check_threads(self.threads)?)
     }
 
     /// The training draws.

@@ -3,9 +3,9 @@
 //! every `f64` in exact form ([`crate::exact`]), so a decoded study equals the encoded one bit
 //! for bit, NaN and infinities included.
 
-use super::{RunResult, Study};
-use crate::error::StudyError;
+use crate::error::BatchError;
 use crate::exact::{self, Exact};
+use crate::study::{RunResult, Study};
 use serde::{Deserialize, Serialize};
 use wmr_core::error::printable;
 use wmr_core::metrics::{ErrorStats, InputStats};
@@ -163,10 +163,10 @@ impl Study {
     /// the text is not such a part, is of another format version, or does not hold together:
     /// a scenario that does not load, runs that are not exactly its range, drawn values that
     /// do not match its columns.
-    pub fn decode(text: &str) -> Result<Study, StudyError> {
+    pub fn decode(text: &str) -> Result<Study, BatchError> {
         // `why` may quote the text (a parser's message): its control characters are escaped.
         let bad = |why: String| {
-            StudyError::Parts(format!(
+            BatchError::Parts(format!(
                 "not a Monte Carlo part written by this wmr: {}; write it again with the \
                  same wmr (`wmr montecarlo --shard`, or the engine that ran it)",
                 printable(&why)

@@ -1,17 +1,17 @@
-//! Merging the parts of a study ([`run_range`](super::run_range) results, shards) back into
+//! Merging the parts of a study ([`run_range`](crate::run_range) results, shards) back into
 //! the whole study: the same scenario and specification, and runs that cover `0..runs` once.
 
-use super::Study;
-use crate::error::StudyError;
+use crate::error::BatchError;
+use crate::study::Study;
 use wmr_core::MonteCarlo;
 
 impl Study {
     /// The whole study from its parts, in any order: equal (every field) to the study
-    /// [`run`](super::run) gives. Refused, naming the part (`part 2` for the second) and what
+    /// [`run`](crate::run) gives. Refused, naming the part (`part 2` for the second) and what
     /// to do, when parts come from different scenarios (the complete scenario is compared, not
     /// only its name) or specifications (seed, runs, threshold, transient, spreads), overlap,
     /// or leave runs out.
-    pub fn merge(parts: Vec<Study>) -> Result<Study, StudyError> {
+    pub fn merge(parts: Vec<Study>) -> Result<Study, BatchError> {
         Self::merge_named(
             parts
                 .into_iter()
@@ -22,8 +22,8 @@ impl Study {
     }
 
     /// [`Study::merge`] of parts named by `label` in the errors (a shard folder's path).
-    pub fn merge_named(parts: Vec<(String, Study)>) -> Result<Study, StudyError> {
-        let refuse = |m: String| Err(StudyError::Parts(m));
+    pub fn merge_named(parts: Vec<(String, Study)>) -> Result<Study, BatchError> {
+        let refuse = |m: String| Err(BatchError::Parts(m));
         Self::check_same(
             &parts
                 .iter()
@@ -90,15 +90,15 @@ impl Study {
 impl Study {
     /// Refuses, naming the part, parts that are not all of one study (scenario and
     /// specification); refuses an empty list.
-    pub(crate) fn check_same(parts: &[(String, &Study)]) -> Result<(), StudyError> {
+    pub(crate) fn check_same(parts: &[(String, &Study)]) -> Result<(), BatchError> {
         let Some((first_label, first)) = parts.first() else {
-            return Err(StudyError::Parts(
+            return Err(BatchError::Parts(
                 "no parts to merge; give the parts of one study".into(),
             ));
         };
         for (label, p) in &parts[1..] {
             if let Some(why) = difference(first, p) {
-                return Err(StudyError::Parts(format!(
+                return Err(BatchError::Parts(format!(
                     "{label} is not a part of the same study as {first_label}: {why}; merge only \
                      the parts of one run of one scenario (same file, seed and flags)"
                 )));

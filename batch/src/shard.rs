@@ -1,8 +1,8 @@
 //! A shard: one of `N` contiguous slices of a study's run indices, as a batch scheduler's
 //! array task runs it (`wmr montecarlo ... --shard I/N`).
 
-use super::MAX_RUNS;
-use crate::error::StudyError;
+use crate::error::BatchError;
+use crate::spec::MAX_RUNS;
 use std::fmt;
 use std::ops::Range;
 use std::str::FromStr;
@@ -19,9 +19,9 @@ pub struct Shard {
 impl Shard {
     /// Shard `index` of `count`; refused (naming `--shard`) unless `1 <= index <= count <=`
     /// [`MAX_RUNS`].
-    pub fn new(index: u64, count: u64) -> Result<Self, StudyError> {
+    pub fn new(index: u64, count: u64) -> Result<Self, BatchError> {
         let refuse =
-            |why: String| Err(StudyError::Parts(format!("--shard {index}/{count}: {why}")));
+            |why: String| Err(BatchError::Parts(format!("--shard {index}/{count}: {why}")));
         if !(1..=MAX_RUNS).contains(&count) {
             return refuse(format!("give 1 to {MAX_RUNS} shards (the N of I/N)"));
         }
@@ -43,16 +43,16 @@ impl Shard {
 }
 
 impl FromStr for Shard {
-    type Err = StudyError;
+    type Err = BatchError;
 
     /// Reads the flag text `I/N` (`3/8`).
-    fn from_str(text: &str) -> Result<Self, StudyError> {
+    fn from_str(text: &str) -> Result<Self, BatchError> {
         let parsed = text
             .split_once('/')
             .and_then(|(i, n)| Some((i.trim().parse().ok()?, n.trim().parse().ok()?)));
         match parsed {
             Some((index, count)) => Shard::new(index, count),
-            None => Err(StudyError::Parts(format!(
+            None => Err(BatchError::Parts(format!(
                 "--shard {text:?}: give I/N, shard I (from 1) of N, for example --shard 3/8"
             ))),
         }
