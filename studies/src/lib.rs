@@ -21,4 +21,5 @@ pub use wmr_plants;
 pub mod paper;
 pub mod plot;
 pub mod report;
+pub mod robustness;
 pub mod tune;

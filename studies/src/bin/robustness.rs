@@ -5,14 +5,12 @@
 //! writes `DIR/<law>/{runs.csv, summary.json, histogram.svg}` (default `out/robustness`).
 
 use clap::Parser;
-use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use wmr_batch::Flags;
 use wmr_studies::cli::{self, complain, say};
-use wmr_studies::montecarlo;
 use wmr_studies::results::ResultDir;
-use wmr_studies::{builtin, report, StudyError};
+use wmr_studies::{robustness, StudyError};
 
 #[derive(Parser)]
 #[command(about = "Monte Carlo robustness of the paper's SMDC and ASMDC")]
@@ -54,50 +52,15 @@ fn run(a: &Args) -> Result<String, StudyError> {
     let dir = ResultDir::options("robustness")
         .force(a.force)
         .begin(&a.out)?;
-    let mut text = String::new();
-    let (mut studies, mut scenarios) = (Vec::new(), Vec::new());
-    for name in ["paper-smdc", "paper-asmdc"] {
-        let s = builtin::builtin(name).ok_or_else(|| cli::unknown_builtin(name))?;
-        let flags = Flags {
-            runs: Some(a.runs),
-            seed: Some(a.seed),
-            threshold: Some(a.threshold),
-            transient: None,
-        };
-        let spec = wmr_batch::spec_with(&s, &flags)?;
-        let study = montecarlo::run(&s, &spec, 0..spec.runs, a.threads, !a.quiet)?;
-        montecarlo::write(&dir, name, &study)?;
-        text += &study.summary().text();
-        studies.push(study);
-        scenarios.push(s);
-    }
-    let (smdc, asmdc) = (&studies[0], &studies[1]);
-    let (s, t) = (smdc.summary(), asmdc.summary());
-    let better = smdc
-        .runs
-        .iter()
-        .zip(&asmdc.runs)
-        .filter(|(a, b)| b.diverged.is_none() && b.post.position.max < a.post.position.max)
-        .count();
-    let _ = writeln!(
-        text,
-        "paired: ASMDC has the smaller post-transient max error in {better} of {} identical draws",
-        a.runs
-    );
-    let verdict = if t.ci95.0 > s.ci95.1 {
-        "ASMDC is more robust: its success interval lies entirely above SMDC's"
-    } else if s.ci95.0 > t.ci95.1 {
-        "SMDC is more robust: its success interval lies entirely above ASMDC's"
-    } else {
-        "the success intervals overlap: neither law is more robust at 95% on this threshold"
+    let flags = Flags {
+        runs: Some(a.runs),
+        seed: Some(a.seed),
+        threshold: Some(a.threshold),
+        transient: None,
     };
-    let _ = writeln!(
-        text,
-        "verdict: {verdict} (SMDC {:.3} [{:.3}, {:.3}], ASMDC {:.3} [{:.3}, {:.3}])",
-        s.success_probability, s.ci95.0, s.ci95.1, t.success_probability, t.ci95.0, t.ci95.1
-    );
-    report::robustness(&dir, &scenarios, &studies, verdict, started)?;
+    let results = robustness::run(&flags, a.threads, !a.quiet)?;
+    robustness::write(&dir, &results)?;
+    robustness::page(&dir, &results, started)?;
     let out = dir.commit()?;
-    let _ = writeln!(text, "wrote to {}", out.display());
-    Ok(text)
+    Ok(format!("{}wrote to {}\n", results.text(), out.display()))
 }
