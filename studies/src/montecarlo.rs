@@ -1,6 +1,6 @@
 //! The Monte Carlo study: runs a scenario's `[montecarlo]` uncertainty set with the runner of
 //! `wmr-batch` behind a progress bar ([`run`]), and writes its folder: `runs.csv`,
-//! `histogram.svg` and `summary.json` ([`write`]), or a shard's folder ([`folder`]). Its page
+//! `histogram.svg` and `summary.json` ([`write()`]), or a shard's folder ([`folder`]). Its page
 //! is [`crate::report::montecarlo`].
 
 pub mod folder;

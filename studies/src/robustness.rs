@@ -1,7 +1,7 @@
 //! The robustness study: the paper's two torque laws (SMDC with sgn, ASMDC) over the same
 //! Monte Carlo uncertainty set (the same draws, run for run), and which is more robust: the
 //! one whose Clopper-Pearson 95% interval of the success probability lies entirely above the
-//! other's, if either. [`run`] gives the [`Results`], [`write`] stages each law's folder,
+//! other's, if either. [`run()`] gives the [`Results`], [`write()`] stages each law's folder,
 //! [`page`] the study's `index.html`.
 
 use crate::error::StudyError;
@@ -100,7 +100,7 @@ pub fn write(dir: &ResultDir, results: &Results) -> Result<(), StudyError> {
     Ok(())
 }
 
-/// Stages the study's `index.html` into `dir` (after [`write`]: it shows the histograms).
+/// Stages the study's `index.html` into `dir` (after [`write()`]: it shows the histograms).
 pub fn page(dir: &ResultDir, results: &Results, started: Instant) -> Result<PathBuf, StudyError> {
     crate::report::robustness(
         dir,
