@@ -4,6 +4,7 @@
 
 use wmr::core::error::is_control;
 use wmr::studies::montecarlo::{folder, Study};
+use wmr::tuner::Candidates;
 use wmr::Scenario;
 
 /// Panics when `message` holds a control character other than a line feed or a tab: text

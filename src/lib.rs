@@ -10,7 +10,9 @@
 //! - [`plants`] (`wmr-plants`): the differential-drive robot and the kinematic unicycle;
 //! - [`laws`] (`wmr-laws`): the built-in laws as scenario-file plug-ins ([`laws::Law`]),
 //!   LTV-MPC and the clarabel options;
-//! - [`studies`] (`wmr-studies`): built-in scenarios, output writers, plots, the studies.
+//! - [`studies`] (`wmr-studies`): built-in scenarios, output writers, plots, the studies;
+//! - [`tuner`] (`wmr-tuner`): gain tuning, the `[tune]` problem solved by CMA-ES over Monte
+//!   Carlo draws.
 //!
 //! Linking this crate links every plug-in of the workspace, so that scenario files can name
 //! any of them.
@@ -20,6 +22,7 @@ pub use wmr_core as core;
 pub use wmr_laws as laws;
 pub use wmr_plants as plants;
 pub use wmr_studies as studies;
+pub use wmr_tuner as tuner;
 
 pub use wmr_core::*;
 

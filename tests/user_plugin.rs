@@ -121,7 +121,7 @@ fn a_user_law_with_tunable_ranges_joins_the_tuned_comparison() {
     assert_eq!(entries.len(), tuned::SCENARIOS.len());
     assert!(entries
         .iter()
-        .all(|e| e.law == "proportional" && e.outcome.history.len() == 3));
+        .all(|e| e.law == "proportional" && e.tuning.history.len() == 3));
     // A law without ranges is skipped, not refused.
     let (kept, skipped) = tuned::tunable(&[("no_ranges", 0u8)]);
     assert!(kept.is_empty() && skipped == ["no_ranges"]);

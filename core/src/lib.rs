@@ -49,7 +49,7 @@ pub use schedule::Schedule;
 pub use sensor::Sensor;
 pub use sim::{Observer, RunError, RunInfo, Sample, SimSettings, Simulator};
 pub use trace::Trace;
-pub use tune::{Aggregate, Constraint, Objective, Parameter, Scale, Tune, Validation};
+pub use tune::{Aggregate, Constraint, Metric, Objective, Parameter, Scale, Tune, Validation};
 pub use wmr_controllers::{
     wrap_angle, Build, BuildError, Channels, CurvePoint, DynamicController, DynamicInput,
     DynamicOutput, InputKind, KinematicController, KinematicInput, KinematicOutput, Mat2,

@@ -282,9 +282,18 @@ impl Scenario {
                 .map_err(|e| e.within("montecarlo"))?;
         }
         if let Some(t) = &self.tune {
-            t.validate(self).map_err(|e| e.within("tune"))?;
+            t.validate(self.tree(), &self.windows)
+                .map_err(|e| e.within("tune"))?;
         }
         self.controller().map(|_| ())
+    }
+
+    /// The scenario's TOML value tree, in which [`crate::tune::path::locate`] finds a field
+    /// by its path. Every scenario serializes: its values are numbers, strings and tables,
+    /// and its `u64` fields (seeds, counts) go through [`crate::unsigned`], which writes any
+    /// `u64` TOML can hold.
+    pub fn tree(&self) -> toml::Value {
+        toml::Value::try_from(self).expect("a scenario always serializes to a TOML table")
     }
 
     /// Runs the scenario with a freshly built controller, feeding `observer`. The scenario

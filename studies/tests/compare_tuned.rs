@@ -7,9 +7,9 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::process::{Command, Output};
-use wmr_core::tune::Scale;
 use wmr_core::Scenario;
 use wmr_studies::compare::{self, tuned};
+use wmr_tuner::{Candidates, Scale};
 
 fn compare(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_compare"))

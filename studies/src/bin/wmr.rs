@@ -8,11 +8,14 @@
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use wmr_core::{MonteCarlo, Scenario};
 use wmr_studies::cli::{self, complain, say};
 use wmr_studies::montecarlo::{self, Flags, Shard, Study};
 use wmr_studies::results::ResultDir;
 use wmr_studies::{builtin, output, report, StudyError};
+use wmr_tuner::{Evaluation, TuneObserver};
 
 #[derive(Parser)]
 #[command(
@@ -174,16 +177,12 @@ fn main() -> ExitCode {
             quiet,
         } => {
             let progress = !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr());
-            let tuned =
-                wmr_studies::tune::command(&scenario, budget, seed, threads, out, force, progress);
-            match tuned {
-                Ok((text, interrupted)) => say(&text).err().unwrap_or(if interrupted {
-                    cli::NOT_COMPLETE
-                } else {
-                    cli::DONE
-                }),
-                Err(e) => fail(&e),
-            }
+            let flags = TuneFlags {
+                budget,
+                seed,
+                threads,
+            };
+            tune(&scenario, &flags, Out { dir: out, force }, progress)
         }
         Command::List => say(&cli::list()).err().unwrap_or(cli::DONE),
     };
@@ -373,4 +372,83 @@ fn merge(shards: &[PathBuf], out: Out) -> u8 {
         Ok::<_, StudyError>((study, target))
     })();
     written(result, &format!("merged {} shards; ", shards.len()))
+}
+
+/// The flags of `wmr tune` that change the search.
+struct TuneFlags {
+    budget: Option<u64>,
+    seed: Option<u64>,
+    threads: Option<usize>,
+}
+
+/// Shows the search on stderr, one line rewritten per evaluation.
+struct TuneProgress;
+
+impl TuneObserver for TuneProgress {
+    fn evaluated(&mut self, e: &Evaluation, best: &Evaluation) {
+        eprint!(
+            "\rgeneration {:>4}, evaluation {:>5}: best objective {:.6e}{}   ",
+            e.generation,
+            e.index + 1,
+            best.scores.objective,
+            if best.scores.feasible() {
+                ""
+            } else {
+                " (infeasible)"
+            }
+        );
+    }
+}
+
+/// `wmr tune`: tunes, writes the four files and the page, prints the initial-vs-tuned table
+/// on validation draws. `progress` shows the search on stderr. Ctrl-C stops after the
+/// generation under way and still writes the best so far; the program then says the tuning
+/// was interrupted and exits 1 (results written, not complete).
+fn tune(scenario: &str, flags: &TuneFlags, out: Out, progress: bool) -> u8 {
+    let started = std::time::Instant::now();
+    // The first Ctrl-C stops after the generation under way (the best so far is still
+    // written); a second one ends the program at once.
+    let stop = Arc::new(AtomicBool::new(false));
+    let result = (|| {
+        montecarlo::check_threads(flags.threads)?;
+        let s = cli::load(scenario)?;
+        let name = s.name.clone();
+        let problem = wmr_studies::tune::problem(s, flags.budget, flags.seed)?;
+        // The folder is checked and locked before the search, not after.
+        let dir = out.begin(
+            "wmr tune",
+            || PathBuf::from("out").join(format!("{name}-tune")),
+            cli::scenario_file(scenario),
+        )?;
+        let flag = Arc::clone(&stop);
+        let _ = ctrlc::set_handler(move || {
+            if flag.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+            eprintln!("\nstopping after this generation (Ctrl-C again to quit now)");
+        });
+        let mut bar = TuneProgress;
+        let observer = progress.then_some(&mut bar as &mut dyn TuneObserver);
+        let results = wmr_studies::tune::run(problem, flags.threads, &stop, observer)?;
+        if progress {
+            eprintln!();
+        }
+        wmr_studies::tune::write(&dir, &results)?;
+        wmr_studies::tune::page(&dir, &results, started)?;
+        let dir = dir.commit()?;
+        Ok::<_, StudyError>(results.text(&dir))
+    })();
+    let mut text = match result {
+        Ok(text) => text,
+        Err(e) => return fail(&e),
+    };
+    let interrupted = stop.load(Ordering::SeqCst);
+    if interrupted {
+        text.push_str("stopped by Ctrl-C: the best so far is written, the budget was not spent\n");
+    }
+    say(&text).err().unwrap_or(if interrupted {
+        cli::NOT_COMPLETE
+    } else {
+        cli::DONE
+    })
 }

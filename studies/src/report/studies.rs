@@ -456,11 +456,12 @@ pub fn compare_tuned(
                 continue;
             }
             for gains in ["default", "tuned"] {
-                let (train, val) = if gains == "default" {
-                    (&e.report.initial.1, &e.report.initial.2)
+                let side = if gains == "default" {
+                    &e.assessment.initial
                 } else {
-                    (&e.report.tuned.1, &e.report.tuned.2)
+                    &e.assessment.tuned
                 };
+                let (train, val) = (&side.training, &side.validation);
                 let at = |draws: &str, key: &str| format!("/entries/{i}/{gains}/{draws}/{key}");
                 let cell = |s: &tune::Scores, draws: &str, name: &str, d: usize, scale: f64| {
                     let k = tune::metric_names().iter().position(|n| n == name);

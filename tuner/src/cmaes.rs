@@ -86,14 +86,17 @@ impl Cmaes {
         }
     }
 
+    /// The population size (at least 2).
     pub fn lambda(&self) -> usize {
         self.lambda
     }
 
+    /// The step size `sigma`.
     pub fn sigma(&self) -> f64 {
         self.sigma
     }
 
+    /// The mean of the search distribution.
     pub fn mean(&self) -> &[f64] {
         self.mean.as_slice()
     }

@@ -1,9 +1,9 @@
 //! The lossless text of a candidate's [`Scores`], for scores computed in another process (a
-//! cluster worker) and told to a [`Search`](super::Search) here: JSON with every `f64` in
+//! cluster worker) and told to a [`Search`](crate::Search) here: JSON with every `f64` in
 //! exact form ([`crate::exact`]), so NaN and infinities read back bit for bit.
 
-use super::Scores;
-use crate::error::StudyError;
+use crate::error::TuneError;
+use crate::scores::Scores;
 use crate::exact::{self, Exact};
 use serde::{Deserialize, Serialize};
 
@@ -39,19 +39,14 @@ impl Scores {
 
     /// Reads scores back from [`Scores::encode`]'s text; refused, saying why, when the text is
     /// not such scores (or of another format version).
-    pub fn decode(text: &str) -> Result<Scores, StudyError> {
-        let t: ScoresText = serde_json::from_str(text).map_err(|e| {
-            StudyError::Parts(format!(
-                "not scores written by this wmr ({e}); score the candidate again with the same \
-                 wmr"
-            ))
-        })?;
+    pub fn decode(text: &str) -> Result<Scores, TuneError> {
+        let t: ScoresText =
+            serde_json::from_str(text).map_err(|e| TuneError::Unreadable(e.to_string()))?;
         if t.format != FORMAT {
-            return Err(StudyError::Parts(format!(
-                "scores of format `{}`, this wmr reads `{FORMAT}`; score the candidate again \
-                 with the same wmr",
-                t.format
-            )));
+            return Err(TuneError::Format {
+                found: t.format,
+                expected: FORMAT,
+            });
         }
         Ok(Scores {
             objective: t.objective.0,

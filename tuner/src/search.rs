@@ -1,19 +1,56 @@
 //! The tuning search as an ask/tell state machine: [`Search::ask`] gives the candidates of the
 //! next generation (the scenario's own values first), the caller scores them anywhere (this
-//! process's rayon pool in [`Tuner`](super::Tuner), a cluster of workers) and gives the
+//! process's rayon pool in [`Tuner`](crate::Tuner), a cluster of workers) and gives the
 //! scores back with [`Search::tell`]. The search is a function of the problem, the seed and
 //! the scores alone, so wherever the candidates are scored, the outcome is the same.
 
-use super::cmaes::Cmaes;
-use super::{from_search, to_unit, Evaluation, Outcome, Problem, Scores, TuneObserver};
-use super::{OPTIMIZER_STREAM, SIGMA0};
-use crate::error::StudyError;
-use wmr_core::tune::Parameter;
+use crate::bounds::{from_search, to_unit};
+use crate::cmaes::Cmaes;
+use crate::error::TuneError;
+use crate::evaluation::{Evaluation, TuneObserver, Tuning};
+use crate::problem::Problem;
+use crate::scores::Scores;
+use wmr_core::Parameter;
+
+/// The initial step size of the search in the unit cube of the bounds.
+pub const SIGMA0: f64 = 0.25;
+
+/// The stream of the optimizer's random numbers (the draws use streams `0..runs`).
+const OPTIMIZER_STREAM: u64 = u64::MAX;
 
 /// The search distribution has shrunk to nothing below this spread (unit-cube coordinates).
 const COLLAPSED: f64 = 1e-12;
 
 /// A CMA-ES search of a [`Problem`], driven from outside.
+///
+/// The loop on a closed-form objective, `(x - 3)^2 + (y + 1)^2` over `[-10, 10]^2`, whose
+/// minimum the search finds:
+///
+/// ```
+/// use wmr_tuner::{Parameter, Scale, Scores, Search};
+///
+/// let p = |path: &str| Parameter { path: path.into(), low: -10.0, high: 10.0, scale: Scale::Linear };
+/// let mut search = Search::over(&[p("x"), p("y")], &[0.0, 0.0], 400, 1, None);
+/// while let Some(candidates) = search.ask() {
+///     let scores = candidates
+///         .iter()
+///         .map(|c| Scores {
+///             objective: (c[0] - 3.0).powi(2) + (c[1] + 1.0).powi(2),
+///             metrics: Vec::new(),
+///             constraints: Vec::new(),
+///             diverged: 0,
+///             refused: None,
+///             violation: 0.0,
+///         })
+///         .collect();
+///     search.tell(scores)?;
+/// }
+/// let tuning = search.outcome().expect("the initial values were told");
+/// let best = &tuning.best().parameters;
+/// assert!((best[0] - 3.0).abs() < 1e-3 && (best[1] + 1.0).abs() < 1e-3, "{best:?}");
+/// assert_eq!(tuning.initial().scores.objective, 10.0);
+/// # Ok::<(), wmr_tuner::TuneError>(())
+/// ```
 #[derive(Debug)]
 pub struct Search {
     parameters: Vec<Parameter>,
@@ -41,25 +78,43 @@ struct Pending {
 
 impl Search {
     /// The search of `problem` with population `lambda` (at least 2) [default: `4 + floor(3
-    /// ln n)`]: the
-    /// scenario's own values, then CMA-ES generations from them (step [`SIGMA0`] in the unit
-    /// cube of the bounds, seeded by the `[tune]` seed) until the budget is spent.
+    /// ln n)`]: the scenario's own values, then CMA-ES generations from them (step
+    /// [`SIGMA0`] in the unit cube of the bounds, seeded by the `[tune]` seed) until the
+    /// budget is spent.
     pub fn new(problem: &Problem, lambda: Option<usize>) -> Self {
-        let parameters = problem.tune.parameters.clone();
+        Self::over(
+            &problem.tune.parameters,
+            &problem.initial,
+            problem.tune.budget,
+            problem.tune.seed,
+            lambda,
+        )
+    }
+
+    /// The search of `parameters` (bounds and scales) from `initial` (within the bounds, one
+    /// value per parameter), `budget` evaluations, `initial` first, the optimizer seeded by
+    /// `seed`; the population as in [`Search::new`].
+    pub fn over(
+        parameters: &[Parameter],
+        initial: &[f64],
+        budget: u64,
+        seed: u64,
+        lambda: Option<usize>,
+    ) -> Self {
         let start: Vec<f64> = parameters
             .iter()
-            .zip(&problem.initial)
+            .zip(initial)
             .map(|(p, x)| to_unit(p, *x))
             .collect();
         let lambda = lambda.unwrap_or_else(|| Cmaes::default_lambda(parameters.len()));
-        let es = Cmaes::new(&start, SIGMA0, lambda, problem.tune.seed, OPTIMIZER_STREAM);
+        let es = Cmaes::new(&start, SIGMA0, lambda, seed, OPTIMIZER_STREAM);
         Self {
             // The population as run (at least 2).
             lambda: es.lambda(),
             es,
-            parameters,
-            initial: problem.initial.clone(),
-            budget: problem.tune.budget as usize,
+            parameters: parameters.to_vec(),
+            initial: initial.to_vec(),
+            budget: budget as usize,
             history: Vec::new(),
             best: 0,
             stop: false,
@@ -116,7 +171,7 @@ impl Search {
     /// Takes the scores of the candidates of the last [`Search::ask`], in their order.
     /// Refused (the search unchanged) without candidates asked or with another number of
     /// scores.
-    pub fn tell(&mut self, scores: Vec<Scores>) -> Result<(), StudyError> {
+    pub fn tell(&mut self, scores: Vec<Scores>) -> Result<(), TuneError> {
         self.tell_observed(scores, &mut [])
     }
 
@@ -125,18 +180,15 @@ impl Search {
         &mut self,
         scores: Vec<Scores>,
         observers: &mut [&mut dyn TuneObserver],
-    ) -> Result<(), StudyError> {
+    ) -> Result<(), TuneError> {
         let Some(pending) = self.pending.take() else {
-            return Err(StudyError::Parts(
-                "tell without candidates: ask for them first".into(),
-            ));
+            return Err(TuneError::NotAsked);
         };
         if scores.len() != pending.candidates.len() {
-            let e = StudyError::Parts(format!(
-                "{} scores for the {} candidates asked; give one per candidate, in their order",
-                scores.len(),
-                pending.candidates.len()
-            ));
+            let e = TuneError::ScoreCount {
+                asked: pending.candidates.len(),
+                told: scores.len(),
+            };
             self.pending = Some(pending);
             return Err(e);
         }
@@ -206,12 +258,12 @@ impl Search {
 
     /// The search's result. Call it once `ask` gives `None` (or earlier, for the search so
     /// far); `None` until the scenario's own values (the first ask) have been told.
-    pub fn outcome(self) -> Option<Outcome> {
+    pub fn outcome(self) -> Option<Tuning> {
         if self.history.is_empty() {
             return None;
         }
         let stopped_early = self.stopped_early || (self.stop && self.history.len() < self.budget);
-        Some(Outcome {
+        Some(Tuning {
             history: self.history,
             best: self.best,
             stopped_early,
