@@ -107,7 +107,7 @@ impl Problem {
 
     /// Scores every candidate on `draws`, candidates x draws in parallel on the current rayon
     /// pool, reduced in order (the result does not depend on the thread count); at most
-    /// [`DRAWS_AT_ONCE`] draws (or one candidate's) are held at a time.
+    /// 2^16 draws (or one candidate's) are held at a time.
     pub fn evaluate(&self, candidates: &[Vec<f64>], draws: Draws) -> Vec<Scores> {
         let group = (DRAWS_AT_ONCE / draws.runs.max(1)).max(1) as usize;
         candidates

@@ -16,7 +16,7 @@ use std::process::ExitCode;
 use wmr_studies::cli::{self, complain, say};
 use wmr_studies::compare::tuned::{self, Settings};
 use wmr_studies::results::ResultDir;
-use wmr_studies::{compare, report, StudyError};
+use wmr_studies::{compare, progress, report, StudyError};
 
 #[derive(Parser)]
 #[command(
@@ -124,7 +124,19 @@ fn run_tuned(args: &Args) -> Result<String, StudyError> {
              register_plugin!), so the tuned comparison skips it"
         );
     }
-    let entries = tuned::run(&cases, &laws, &settings, !args.quiet)?;
+    let searches = cases
+        .iter()
+        .filter(|c| tuned::SCENARIOS.contains(&c.name))
+        .count()
+        * laws.len();
+    let bar = progress::bar(
+        searches as u64 * settings.budget,
+        "evaluations",
+        !args.quiet,
+    );
+    let entries = tuned::run(&cases, &laws, &settings, &mut |n| bar.inc(n));
+    bar.finish_and_clear();
+    let entries = entries?;
     let mut text = "# wmr comparison of tuned torque laws\n\n".to_string();
     text += &tuned::markdown(&cases, &entries, &settings);
     tuned::write(&dir, &cases, &entries, &settings)?;

@@ -4,7 +4,6 @@
 
 use crate::compare::Case;
 use crate::error::StudyError;
-use indicatif::ProgressBar;
 use wmr_core::catalog::{self, Kind};
 use wmr_core::{ConfigError, DynamicLaw};
 use wmr_tuner::{Assessment, Draws, Evaluation, Objective, Parameter, Problem, Tune};
@@ -197,22 +196,24 @@ pub fn problem(
     Problem::new(&s).map_err(|c| StudyError::Config(c.within(&format!("{}/{name}", case.name))))
 }
 
-/// Counts the evaluations on a progress bar.
-struct Tick<'a>(&'a ProgressBar);
+/// Tells a progress callback of each evaluation.
+struct Tick<'a>(&'a mut dyn FnMut(u64));
 
 impl TuneObserver for Tick<'_> {
     fn evaluated(&mut self, _: &Evaluation, _: &Evaluation) {
-        self.0.inc(1);
+        (self.0)(1);
     }
 }
 
 /// Tunes every law on every case of [`SCENARIOS`] in `cases`, one after the other (each
 /// search spreads its candidates x draws over the threads); entries in (case, law) order.
+/// `progress` is told the evaluations as they are done: the budget of every search in all
+/// (the remainder of one that stops early at its end).
 pub fn run(
     cases: &[Case],
     laws: &[(&'static str, Box<dyn DynamicLaw>)],
     settings: &Settings,
-    progress: bool,
+    progress: &mut dyn FnMut(u64),
 ) -> Result<Vec<Entry>, StudyError> {
     settings.check()?;
     let picked: Vec<&Case> = cases
@@ -224,20 +225,15 @@ pub fn run(
         .flat_map(|c| laws.iter().map(move |(n, l)| (*c, *n, l)))
         .map(|(c, n, l)| Ok((c.name, n, problem(c, n, l.clone(), settings)?)))
         .collect::<Result<Vec<_>, StudyError>>()?;
-    let bar = crate::progress::bar(
-        problems.len() as u64 * settings.budget,
-        "evaluations",
-        progress,
-    );
     let mut entries = Vec::new();
     for (case, law, problem) in problems {
-        let mut tick = Tick(&bar);
+        let mut tick = Tick(&mut *progress);
         let tuning = Tuner::new(&problem)
             .threads(settings.threads)
             .observe(&mut tick)
             .run()?;
         // A search that stops early leaves its budget's remainder unticked.
-        bar.inc(settings.budget.saturating_sub(tuning.history.len() as u64));
+        progress(settings.budget.saturating_sub(tuning.history.len() as u64));
         let assessment = Assessment::new(&problem, &tuning, settings.threads)?;
         entries.push(Entry {
             case,
@@ -247,6 +243,5 @@ pub fn run(
             assessment,
         });
     }
-    bar.finish_and_clear();
     Ok(entries)
 }
