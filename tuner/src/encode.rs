@@ -1,10 +1,10 @@
 //! The lossless text of a candidate's [`Scores`], for scores computed in another process (a
 //! cluster worker) and told to a [`Search`](crate::Search) here: JSON with every `f64` in
-//! exact form ([`crate::exact`]), so NaN and infinities read back bit for bit.
+//! exact form ([`wmr_batch::exact`]), so NaN and infinities read back bit for bit.
 
 use crate::error::TuneError;
 use crate::scores::Scores;
-use crate::exact::{self, Exact};
+use wmr_batch::exact::{self, Exact};
 use serde::{Deserialize, Serialize};
 
 /// The format tag of the text; a change of the layout changes it.

@@ -32,7 +32,6 @@ mod bounds;
 mod candidate;
 pub mod cmaes;
 mod encode;
-mod exact;
 mod error;
 mod evaluation;
 mod json;

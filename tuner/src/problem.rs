@@ -6,11 +6,9 @@ use crate::candidate::Candidates;
 use crate::scores::Scores;
 use rayon::prelude::*;
 use serde::Serialize;
+use wmr_batch::POST;
 use wmr_core::WindowMetrics;
 use wmr_core::{ConfigError, Metric, Metrics, MonteCarlo, RunError, Scenario, Tune, Window};
-
-/// The name of the post-transient window of the success test.
-const POST: &str = "post-transient";
 
 /// The most draws an evaluation holds at once: candidates are scored in groups of about
 /// this many draws (one candidate at a time past it), which bounds the memory of a
