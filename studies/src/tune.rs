@@ -11,5 +11,3 @@ mod write;
 pub use page::page;
 pub use run::{problem, run, Results};
 pub use write::write;
-// The compare --tuned page reads a candidate's scores through these paths.
-pub use wmr_tuner::{metric_names, Scores};

@@ -2,7 +2,7 @@
 //! validation draws ([`Assessment`]), and its text table.
 
 use crate::error::TuneError;
-use crate::evaluation::Tuning;
+use crate::evaluation::{Evaluation, Tuning};
 use crate::problem::{Draws, Problem};
 use crate::scores::{metric_names, Scores};
 use crate::tuner::pool;
@@ -49,7 +49,7 @@ impl Assessment {
             pool.install(|| problem.evaluate(&[i.parameters.clone(), b.parameters.clone()], v));
         let tuned_val = val.remove(1);
         let initial_val = val.remove(0);
-        let side = |e: &crate::Evaluation, validation| Side {
+        let side = |e: &Evaluation, validation| Side {
             parameters: e.parameters.clone(),
             training: e.scores.clone(),
             validation,

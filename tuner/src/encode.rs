@@ -4,8 +4,8 @@
 
 use crate::error::TuneError;
 use crate::scores::Scores;
-use wmr_batch::exact::{self, Exact};
 use serde::{Deserialize, Serialize};
+use wmr_batch::exact::{self, Exact};
 
 /// The format tag of the text; a change of the layout changes it.
 const FORMAT: &str = "wmr-scores/1";

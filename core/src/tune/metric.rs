@@ -27,17 +27,6 @@ pub enum Metric {
 }
 
 impl Metric {
-    /// The metrics of one window, which an objective may weigh, in column order.
-    pub const WINDOW: [Metric; 7] = [
-        Metric::RmsPosition,
-        Metric::MaxPosition,
-        Metric::RmsHeading,
-        Metric::MaxHeading,
-        Metric::TorqueTv,
-        Metric::PeakTorque,
-        Metric::Energy,
-    ];
-
     /// Every metric in column order: [`Metric::WINDOW`], then [`Metric::SuccessProbability`].
     pub const ALL: [Metric; 8] = [
         Metric::RmsPosition,
@@ -49,6 +38,18 @@ impl Metric {
         Metric::Energy,
         Metric::SuccessProbability,
     ];
+
+    /// The metrics of one window, which an objective may weigh, in column order: all but
+    /// [`Metric::SuccessProbability`].
+    pub const WINDOW: [Metric; 7] = {
+        let mut window = [Metric::RmsPosition; 7];
+        let mut i = 0;
+        while i < window.len() {
+            window[i] = Metric::ALL[i];
+            i += 1;
+        }
+        window
+    };
 
     /// The metric's name in a `[tune]` table and in result columns.
     pub fn name(self) -> &'static str {
@@ -106,6 +107,7 @@ mod tests {
         assert_eq!(Metric::named("succes_probability"), None);
         assert_eq!(Metric::named(""), None);
         assert_eq!(&Metric::ALL[..7], &Metric::WINDOW);
+        assert!(!Metric::WINDOW.contains(&Metric::SuccessProbability));
         assert_eq!(
             Metric::listed(&[Metric::RmsPosition, Metric::Energy]),
             "`rms_position`, `energy`"

@@ -8,11 +8,11 @@ use crate::montecarlo::Study;
 use crate::paper::{Claim, LawRun, DISTURBANCE_ONSET};
 use crate::plot::PALETTE;
 use crate::results::ResultDir;
-use crate::tune;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 use wmr_core::Scenario;
+use wmr_tuner as tune;
 
 /// The SVG files `prefix*.svg` staged in `dir` (not in subfolders), by name.
 fn svgs(dir: &ResultDir, prefix: &str) -> Result<Vec<(String, String)>, StudyError> {
