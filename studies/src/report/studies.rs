@@ -8,11 +8,11 @@ use crate::montecarlo::Study;
 use crate::paper::{Claim, LawRun, DISTURBANCE_ONSET};
 use crate::plot::PALETTE;
 use crate::results::ResultDir;
-use crate::tune;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 use wmr_core::Scenario;
+use wmr_tuner as tune;
 
 /// The SVG files `prefix*.svg` staged in `dir` (not in subfolders), by name.
 fn svgs(dir: &ResultDir, prefix: &str) -> Result<Vec<(String, String)>, StudyError> {
@@ -456,11 +456,12 @@ pub fn compare_tuned(
                 continue;
             }
             for gains in ["default", "tuned"] {
-                let (train, val) = if gains == "default" {
-                    (&e.report.initial.1, &e.report.initial.2)
+                let side = if gains == "default" {
+                    &e.assessment.initial
                 } else {
-                    (&e.report.tuned.1, &e.report.tuned.2)
+                    &e.assessment.tuned
                 };
+                let (train, val) = (&side.training, &side.validation);
                 let at = |draws: &str, key: &str| format!("/entries/{i}/{gains}/{draws}/{key}");
                 let cell = |s: &tune::Scores, draws: &str, name: &str, d: usize, scale: f64| {
                     let k = tune::metric_names().iter().position(|n| n == name);
