@@ -17,6 +17,7 @@ mod recorded;
 #[path = "../tests/support/straight_line.rs"]
 mod straight_line;
 
+use wmr::studies::progress::Silent;
 use criterion::{criterion_group, criterion_main, Bencher, Criterion, Throughput};
 use recorded::{hand_step, kinematic_input, pose, recording, reference};
 use std::hint::black_box;
@@ -314,7 +315,7 @@ fn monte_carlo(c: &mut Criterion) {
     g.throughput(Throughput::Elements(spec.runs));
     for threads in [1, 2] {
         g.bench_function(format!("threads_{threads}"), |b| {
-            b.iter(|| black_box(montecarlo::run(&s, &spec, Some(threads), false).unwrap()))
+            b.iter(|| black_box(montecarlo::run(&s, &spec, Some(threads), &Silent).unwrap()))
         });
     }
     g.finish();

@@ -10,7 +10,10 @@
 //! - [`plants`] (`wmr-plants`): the differential-drive robot and the kinematic unicycle;
 //! - [`laws`] (`wmr-laws`): the built-in laws as scenario-file plug-ins ([`laws::Law`]),
 //!   LTV-MPC and the clarabel options;
-//! - [`studies`] (`wmr-studies`): built-in scenarios, output writers, plots, the studies.
+//! - [`scenarios`] (`wmr-scenarios`): the built-in scenarios, a scenario by name or file;
+//! - [`report`] (`wmr-report`): result folders, a run's `trace.csv` and `metrics.json`, SVG
+//!   plots, the building blocks of HTML pages;
+//! - [`studies`] (`wmr-studies`): the studies, one module each, and the programs.
 //!
 //! Linking this crate links every plug-in of the workspace, so that scenario files can name
 //! any of them.
@@ -19,6 +22,8 @@ pub use wmr_controllers as controllers;
 pub use wmr_core as core;
 pub use wmr_laws as laws;
 pub use wmr_plants as plants;
+pub use wmr_report as report;
+pub use wmr_scenarios as scenarios;
 pub use wmr_studies as studies;
 
 pub use wmr_core::*;

@@ -32,13 +32,13 @@ fn the_boundary_layer_removes_chattering_but_not_the_bias() {
 
 #[test]
 fn trace_has_one_row_per_sample_and_the_pinned_columns() {
-    let out = wmr::studies::output::run(&builtin::builtin("paper-asmdc").unwrap(), true);
+    let out = wmr::report::output::run(&builtin::builtin("paper-asmdc").unwrap(), true);
     out.result.unwrap();
     let t = out.trace.as_ref().unwrap();
     assert_eq!(t.len(), 30_001);
     let expected = "t,x,y,phi,xr,yr,phir,e1,e2,e3,v,w,vc,wc,tau_r,tau_l,s1,s2,gamma1,gamma2,L1";
     assert_eq!(t.columns().join(","), expected);
-    let smdc = wmr::studies::output::run(&builtin::builtin("paper-smdc").unwrap(), true);
+    let smdc = wmr::report::output::run(&builtin::builtin("paper-smdc").unwrap(), true);
     assert_eq!(
         smdc.trace.unwrap().columns().join(","),
         "t,x,y,phi,xr,yr,phir,e1,e2,e3,v,w,vc,wc,tau_r,tau_l,s1,s2,L1"

@@ -1,39 +1,15 @@
-//! What the `wmr` program says: loading a scenario by name or file, the run summary, the
-//! plug-in list.
+//! What the programs say and how: exit statuses, standard output and error, the run summary,
+//! the plug-in list, the progress bar.
 
-use crate::builtin;
 use crate::error::StudyError;
-use crate::output::{Outcome, Status};
+use crate::progress::Progress;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::fmt::Write;
-use std::path::{Path, PathBuf};
+use std::io::IsTerminal;
+use std::path::Path;
 use wmr_core::catalog::{plugins, Kind};
 use wmr_core::Scenario;
-
-/// A built-in by name, or a scenario file by path; the error says which names exist.
-pub fn load(arg: &str) -> Result<Scenario, StudyError> {
-    if let Some(s) = builtin::builtin(arg) {
-        return Ok(s);
-    }
-    let path = Path::new(arg);
-    if path.exists() || arg.ends_with(".toml") {
-        return Ok(Scenario::from_file(path)?);
-    }
-    Err(unknown_builtin(arg))
-}
-
-/// The scenario file `arg` names, if it names a file rather than a built-in (an input that
-/// no output folder may replace).
-pub fn scenario_file(arg: &str) -> Option<PathBuf> {
-    builtin::builtin(arg).is_none().then(|| PathBuf::from(arg))
-}
-
-/// The error for a name that is neither a built-in nor a file.
-pub fn unknown_builtin(name: &str) -> StudyError {
-    StudyError::UnknownScenario {
-        name: name.to_string(),
-        known: builtin::NAMES.map(|n| format!("`{n}`")).join(", "),
-    }
-}
+use wmr_report::output::{RunOutput, Status};
 
 /// Exit status: the run completed and its results are written.
 pub const DONE: u8 = 0;
@@ -49,7 +25,8 @@ pub const UNWRITTEN: u8 = 3;
 /// The exit status for a study error: refused input, or results that could not be written.
 pub fn exit_code(e: &StudyError) -> u8 {
     match e {
-        StudyError::Io { .. } | StudyError::Plot { .. } | StudyError::Threads(_) => UNWRITTEN,
+        StudyError::Output(e) if e.is_unwritten() => UNWRITTEN,
+        StudyError::Threads(_) => UNWRITTEN,
         _ => REFUSED,
     }
 }
@@ -82,7 +59,7 @@ pub fn complain(message: &str) {
 }
 
 /// The short summary `wmr run` prints.
-pub fn summary(s: &Scenario, o: &Outcome, dir: &Path) -> String {
+pub fn summary(s: &Scenario, o: &RunOutput, dir: &Path) -> String {
     let mut out = String::new();
     let status = match o.status() {
         Ok(Status::Complete) => "complete".to_string(),
@@ -154,11 +131,51 @@ pub fn list() -> String {
         }
     }
     let _ = writeln!(out, "\nbuilt-in scenarios (wmr show NAME):");
-    for n in builtin::NAMES {
-        let d = builtin::builtin(n)
+    for n in wmr_scenarios::NAMES {
+        let d = wmr_scenarios::builtin(n)
             .map(|s| s.description)
             .unwrap_or_default();
         let _ = writeln!(out, "  {n}: {d}");
     }
     out
+}
+
+/// A progress bar on standard error, shown only if `show` and standard error is a terminal:
+/// `{bar} done/len what, elapsed, ETA`.
+pub fn bar(show: bool) -> Bar {
+    Bar {
+        bar: ProgressBar::hidden(),
+        show: show && std::io::stderr().is_terminal(),
+    }
+}
+
+/// The programs' [`Progress`]: an indicatif bar (see [`bar`]).
+pub struct Bar {
+    bar: ProgressBar,
+    show: bool,
+}
+
+impl Progress for Bar {
+    fn start(&self, len: u64, what: &str) {
+        if !self.show {
+            return;
+        }
+        self.bar.set_draw_target(ProgressDrawTarget::stderr());
+        self.bar.set_length(len);
+        self.bar.set_position(0);
+        let template =
+            format!("{{bar:40}} {{pos}}/{{len}} {what}, {{elapsed}} elapsed, {{eta}} left");
+        if let Ok(style) = ProgressStyle::with_template(&template) {
+            self.bar.set_style(style);
+        }
+        self.bar.reset();
+    }
+
+    fn advance(&self, n: u64) {
+        self.bar.inc(n);
+    }
+
+    fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
 }

@@ -4,12 +4,11 @@
 //! disturbance, sample rate and metrics. [`tuned`] compares the torque laws tuned rather than
 //! at their defaults.
 
+pub mod page;
 pub mod tuned;
 
-use crate::builtin;
 use crate::error::StudyError;
-use crate::plot::{self, Panel, Series, PALETTE};
-use crate::results::ResultDir;
+use crate::progress::Progress;
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::hint::black_box;
@@ -21,6 +20,8 @@ use wmr_core::{
     Sensor, Trace, Window,
 };
 use wmr_plants::{DifferentialDrive, NominalParameters};
+use wmr_report::plot::{self, Panel, Series, PALETTE};
+use wmr_report::{OutputError, ResultDir};
 
 /// The post-transient window of the table (s).
 pub const AFTER: f64 = 15.0;
@@ -42,7 +43,7 @@ pub const DIVERGED_BEYOND: f64 = 2.0;
 /// The five scenarios, each built from `paper-asmdc` (whose laws each pair replaces).
 pub fn cases() -> Vec<Case> {
     let paper = || {
-        let mut s = builtin::builtin("paper-asmdc").expect("a built-in");
+        let mut s = wmr_scenarios::builtin("paper-asmdc").expect("a built-in");
         s.windows = vec![Window::new("after", AFTER, s.sim.t_end)];
         s.sim.max_position_error = Some(DIVERGED_BEYOND);
         s
@@ -104,7 +105,7 @@ pub fn kinematic_laws() -> Result<NamedLaws<dyn KinematicLaw>, StudyError> {
 /// The torque laws of the study: every example of every dynamic law in the catalog that
 /// drives the paper's torque plant (paper gains where the paper gives them).
 pub fn dynamic_laws() -> Result<NamedLaws<dyn DynamicLaw>, StudyError> {
-    let setup = builtin::builtin("paper-asmdc").expect("a built-in").setup();
+    let setup = wmr_scenarios::builtin("paper-asmdc").expect("a built-in").setup();
     Ok(catalog::examples::<Box<dyn DynamicLaw>>(Kind::DynamicLaw)?
         .into_iter()
         .filter(|(_, law)| law.build(&setup).is_ok())
@@ -202,17 +203,13 @@ fn run_one(
     }
 }
 
-/// Runs every pair of the study on every case, spread over the cores; rows in (case,
-/// kinematic, dynamic) order.
-pub fn run(cases: &[Case], progress: bool) -> Result<Vec<Row>, StudyError> {
+/// Runs every pair of the study on every case, spread over the cores, telling `progress`
+/// of each run; rows in (case, kinematic, dynamic) order.
+pub fn run(cases: &[Case], progress: &dyn Progress) -> Result<Vec<Row>, StudyError> {
     let (kin, dynamic) = (kinematic_laws()?, dynamic_laws()?);
-    let bar = crate::progress::bar(
-        (cases.len() * kin.len() * dynamic.len()) as u64,
-        "runs",
-        progress,
-    );
-    let rows = run_pairs_with(cases, &kin, &dynamic, &|| bar.inc(1));
-    bar.finish_and_clear();
+    progress.start((cases.len() * kin.len() * dynamic.len()) as u64, "runs");
+    let rows = run_pairs_with(cases, &kin, &dynamic, &|| progress.advance(1));
+    progress.finish();
     Ok(rows)
 }
 
@@ -325,7 +322,7 @@ pub fn write_csv<W: Write>(rows: &[Row], out: W) -> std::io::Result<()> {
 
 /// One SVG per case and kinematic law: log10 of the position error from 5 s on, one curve
 /// per torque law. Returns the files written.
-pub fn plots(cases: &[Case], rows: &[Row], dir: &ResultDir) -> Result<Vec<String>, StudyError> {
+pub fn plots(cases: &[Case], rows: &[Row], dir: &ResultDir) -> Result<Vec<String>, OutputError> {
     let mut files = Vec::new();
     let mut kinematic: Vec<&str> = Vec::new();
     for r in rows {

@@ -1,9 +1,11 @@
-//! What can stop a study: a refused scenario or setting, a failed write, a plot that cannot
-//! be drawn. Causes keep their types (`#[from]`), so callers can tell them apart.
+//! What can stop a study: a refused scenario or setting, an unknown scenario name, results
+//! that cannot be written, parts that do not fit together. Causes keep their types
+//! (`#[from]`), so callers can tell them apart.
 
-use std::path::PathBuf;
 use thiserror::Error;
-use wmr_core::{ConfigError, RunError, ScenarioError};
+use wmr_core::{ConfigError, ScenarioError};
+use wmr_report::OutputError;
+use wmr_scenarios::{LoadError, UnknownScenario};
 
 /// Why a study could not run or write its results.
 #[derive(Debug, Error)]
@@ -15,33 +17,12 @@ pub enum StudyError {
     #[error("{0}")]
     Config(#[from] ConfigError),
     /// A name that is neither a built-in scenario nor a file.
-    #[error("no built-in scenario or file `{name}`; the built-ins are {known} (or give a path to a .toml file)")]
-    UnknownScenario { name: String, known: String },
-    /// A run that a study needs complete did not complete.
-    #[error("{what}: {error}")]
-    Run {
-        what: String,
-        #[source]
-        error: RunError,
-    },
-    /// A file or folder that cannot be written.
-    #[error("cannot write {}: {source}", path.display())]
-    Io {
-        path: PathBuf,
-        #[source]
-        source: std::io::Error,
-    },
-    /// An output folder the program may not write or replace: not a folder's name, the
-    /// current or home folder, a folder holding an input, one holding files wmr did not write,
-    /// a lock that is not a regular file. Says why and what to do.
-    #[error("refusing --out {}: {why}", path.display())]
-    Refused { path: PathBuf, why: String },
-    /// Another process is writing the same output folder.
-    #[error("{} is being written by another run; wait for it or choose another --out", path.display())]
-    Busy { path: PathBuf },
-    /// A figure that cannot be drawn.
-    #[error("cannot draw {}: {message}", path.display())]
-    Plot { path: PathBuf, message: String },
+    #[error(transparent)]
+    UnknownScenario(#[from] UnknownScenario),
+    /// Results that cannot be written, an output folder refused or busy, a run that did not
+    /// complete.
+    #[error(transparent)]
+    Output(#[from] OutputError),
     /// Parts of a study (shards, chunks) that do not fit together, or a part that does not
     /// read back; says which part and what to do.
     #[error("{0}")]
@@ -52,9 +33,18 @@ pub enum StudyError {
 }
 
 impl StudyError {
-    /// An I/O error about `path`.
-    pub fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> StudyError {
-        let path = path.into();
-        move |source| StudyError::Io { path, source }
+    /// An I/O error about `path` ([`OutputError::Io`]).
+    pub fn io(path: impl Into<std::path::PathBuf>) -> impl FnOnce(std::io::Error) -> StudyError {
+        let io = OutputError::io(path);
+        move |source| StudyError::Output(io(source))
+    }
+}
+
+impl From<LoadError> for StudyError {
+    fn from(e: LoadError) -> Self {
+        match e {
+            LoadError::File(e) => StudyError::Scenario(e),
+            LoadError::Unknown(e) => StudyError::UnknownScenario(e),
+        }
     }
 }

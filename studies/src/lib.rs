@@ -1,24 +1,26 @@
 //! # wmr-studies
 //!
-//! The study harness of `wmr`: built-in scenarios, running and writing results, SVG plots,
-//! and the paper study. The `wmr` program and one program per study live in `src/bin`.
+//! The studies of `wmr`, one module each: [`paper`] (Koubaa et al. 2015 reproduced),
+//! [`compare`] (every law pair on a matrix of scenarios; [`compare::tuned`] the torque laws
+//! tuned), [`montecarlo`] and [`robustness`] (Monte Carlo studies), [`tune`] (tuning a
+//! scenario's gains). Each runs, writes its files into a result folder
+//! ([`wmr_report::ResultDir`]) and builds its HTML page from [`wmr_report::html`]. The
+//! programs (`wmr`, `paper`, `compare`, `robustness`) live in `src/bin` and talk to the user
+//! through [`cli`], the only module that draws progress bars.
 
-pub mod builtin;
+#![warn(missing_docs)]
+
 pub mod cli;
 pub mod compare;
 pub mod error;
 pub mod exact;
 pub mod montecarlo;
-pub mod output;
-pub mod progress;
-pub mod results;
-
-pub use error::StudyError;
-// Link every plug-in crate, so that typetag and the catalog see their registrations.
-pub use wmr_laws;
-pub use wmr_plants;
 pub mod paper;
-pub mod plot;
-pub mod report;
+pub mod progress;
+pub mod robustness;
 pub mod stats;
 pub mod tune;
+
+pub use error::StudyError;
+/// The built-in scenarios (the crate `wmr-scenarios`) at the path programs and tests use.
+pub use wmr_scenarios as builtin;

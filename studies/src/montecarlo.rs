@@ -6,13 +6,15 @@
 
 mod encode;
 pub mod folder;
+pub mod page;
 mod merge;
 mod shard;
 
 pub use shard::Shard;
 
 use crate::error::StudyError;
-use crate::results::ResultDir;
+use crate::progress::Progress;
+use wmr_report::ResultDir;
 use crate::stats::{clopper_pearson, mean, quantile};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -103,13 +105,13 @@ fn pair<S: serde::Serializer>(v: &(f64, f64), s: S) -> Result<S::Ok, S::Error> {
 }
 
 /// Runs every draw of `spec` on `base` with `threads` workers (rayon's default: one per
-/// core). `progress` shows a bar on stderr when it is a terminal. A draw that fails
+/// core), telling `progress` of each run. A draw that fails
 /// validation stops the study with its error.
 pub fn run(
     base: &Scenario,
     spec: &MonteCarlo,
     threads: Option<usize>,
-    progress: bool,
+    progress: &dyn Progress,
 ) -> Result<Study, StudyError> {
     run_range(base, spec, 0..spec.runs, threads, progress)
 }
@@ -122,7 +124,7 @@ pub fn run_range(
     spec: &MonteCarlo,
     runs: Range<u64>,
     threads: Option<usize>,
-    progress: bool,
+    progress: &dyn Progress,
 ) -> Result<Study, StudyError> {
     run_range_until(base, spec, runs, threads, progress, &AtomicBool::new(false))
 }
@@ -141,7 +143,7 @@ pub fn run_range_until(
     spec: &MonteCarlo,
     runs: Range<u64>,
     threads: Option<usize>,
-    progress: bool,
+    progress: &dyn Progress,
     stop: &AtomicBool,
 ) -> Result<Study, StudyError> {
     spec.validate(base.sim.t_end, &*base.plant, &base.disturbances)
@@ -159,7 +161,7 @@ pub fn run_range_until(
     }
     let pool = pool.build()?;
     let chunk = CHUNK_PER_THREAD * pool.current_num_threads() as u64;
-    let bar = crate::progress::bar(runs.end - runs.start, "runs", progress);
+    progress.start(runs.end - runs.start, "runs");
     let windows = [Window::new(POST, spec.transient, base.sim.t_end)];
     let one = |i: u64| -> Result<RunResult, StudyError> {
         let draw = base.draw(spec, i).map_err(|e| e.within("montecarlo"))?;
@@ -169,7 +171,7 @@ pub fn run_range_until(
             Err(RunError::Diverged(e)) => Some(e.to_string()),
             Err(RunError::Config(e)) => return Err(e.into()),
         };
-        bar.inc(1);
+        progress.advance(1);
         Ok(RunResult {
             run: i,
             values: draw.values,
@@ -195,7 +197,7 @@ pub fn run_range_until(
         Ok(())
     };
     let ran = chunks();
-    bar.finish_and_clear();
+    progress.finish();
     ran?;
     let mut full = base.clone();
     full.montecarlo = Some(spec.clone());
@@ -457,8 +459,8 @@ pub fn write(dir: &ResultDir, prefix: &str, study: &Study) -> Result<(), StudyEr
         .filter(|r| r.diverged.is_none())
         .map(|r| r.post.position.max * 1e3)
         .collect();
-    crate::plot::render_histogram(
-        &crate::plot::Histogram {
+    wmr_report::plot::render_histogram(
+        &wmr_report::plot::Histogram {
             title: format!(
                 "{}: max position error after {} s ({} runs)",
                 study.scenario, study.spec.transient, study.spec.runs
@@ -477,5 +479,5 @@ pub fn write(dir: &ResultDir, prefix: &str, study: &Study) -> Result<(), StudyEr
     )?;
     let json = serde_json::to_string_pretty(&study.summary())
         .expect("a summary is plain numbers and strings");
-    dir.write(&name("summary.json"), (json + "\n").as_bytes())
+    Ok(dir.write(&name("summary.json"), (json + "\n").as_bytes())?)
 }

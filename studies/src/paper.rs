@@ -1,12 +1,14 @@
 //! The paper study: Koubaa et al. (2015), section 4, Figs 3 and 4, and the four claims of
 //! docs/model.md checked on the traces.
 
+pub mod page;
+
 use crate::error::StudyError;
-use crate::output::{self, Outcome};
-use crate::plot::{self, Panel, Series, PALETTE};
-use crate::results::ResultDir;
-use crate::{builtin, cli};
 use wmr_core::{Scenario, Trace, WindowMetrics};
+use wmr_report::output::{self, RunOutput};
+use wmr_report::plot::{self, Panel, Series, PALETTE};
+use wmr_report::{OutputError, ResultDir};
+use wmr_scenarios::UnknownScenario;
 
 /// Onset of the paper's disturbance (s).
 pub const DISTURBANCE_ONSET: f64 = 10.0;
@@ -15,22 +17,23 @@ pub const DISTURBANCE_ONSET: f64 = 10.0;
 /// (actual = nominal parameters), which claim 1 compares against.
 pub struct LawRun {
     pub scenario: Scenario,
-    pub varied: Outcome,
-    pub exact: Outcome,
+    pub varied: RunOutput,
+    pub exact: RunOutput,
 }
 
 impl LawRun {
     /// Runs the built-in `name` on the varied and on the exact plant.
     pub fn new(name: &str) -> Result<Self, StudyError> {
-        let scenario = builtin::builtin(name).ok_or_else(|| cli::unknown_builtin(name))?;
+        let scenario = wmr_scenarios::builtin(name).ok_or_else(|| UnknownScenario::new(name))?;
         let varied = output::run(&scenario, true);
-        let exact = output::run(&builtin::with_exact_plant(&scenario), false);
+        let exact = output::run(&wmr_scenarios::with_exact_plant(&scenario), false);
         for (o, what) in [(&varied, "varied"), (&exact, "exact")] {
             if let Err(e) = &o.result {
-                return Err(StudyError::Run {
+                return Err(OutputError::Run {
                     what: format!("{name} ({what} plant)"),
                     error: e.clone(),
-                });
+                }
+                .into());
             }
         }
         Ok(Self {
@@ -40,7 +43,7 @@ impl LawRun {
         })
     }
 
-    fn window(outcome: &Outcome, name: &str) -> WindowMetrics {
+    fn window(outcome: &RunOutput, name: &str) -> WindowMetrics {
         outcome
             .metrics
             .window(name)
@@ -183,9 +186,9 @@ pub fn figure(
     fig: &str,
     law: &str,
     dir: &ResultDir,
-) -> Result<Vec<String>, StudyError> {
+) -> Result<Vec<String>, OutputError> {
     let col = |n: &str| {
-        trace.column(n).ok_or_else(|| StudyError::Plot {
+        trace.column(n).ok_or_else(|| OutputError::Plot {
             path: dir.target().join(format!("{fig}*.svg")),
             message: format!("the trace has no column `{n}`"),
         })

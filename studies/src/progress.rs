@@ -1,19 +1,22 @@
-//! Progress bars of long jobs: on standard error when it is a terminal, with an ETA; hidden
-//! otherwise or when the user asks for quiet.
+//! The progress of a long study, told as it goes: the programs show it as a progress bar on
+//! a terminal, a library caller passes [`Silent`].
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::io::IsTerminal;
+/// What a long study says about its progress. Called from worker threads, once per run or
+/// evaluation (never per simulation step).
+pub trait Progress: Sync {
+    /// A job of `len` steps of `what` (`runs`, `evaluations`) begins.
+    fn start(&self, len: u64, what: &str);
+    /// `n` more steps are done.
+    fn advance(&self, n: u64);
+    /// The job is over.
+    fn finish(&self);
+}
 
-/// A bar of `len` steps of `what` (`runs`, `pairs`), shown only if `show` and standard error
-/// is a terminal.
-pub fn bar(len: u64, what: &str, show: bool) -> ProgressBar {
-    if !(show && std::io::stderr().is_terminal()) {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
-    let template = format!("{{bar:40}} {{pos}}/{{len}} {what}, {{elapsed}} elapsed, {{eta}} left");
-    if let Ok(style) = ProgressStyle::with_template(&template) {
-        bar.set_style(style);
-    }
-    bar
+/// No progress shown.
+pub struct Silent;
+
+impl Progress for Silent {
+    fn start(&self, _: u64, _: &str) {}
+    fn advance(&self, _: u64) {}
+    fn finish(&self) {}
 }

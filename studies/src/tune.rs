@@ -17,8 +17,6 @@ pub use search::Search;
 
 use crate::error::StudyError;
 use crate::montecarlo::POST;
-use crate::plot::{self, Panel, Series, PALETTE};
-use crate::results::ResultDir;
 use rayon::prelude::*;
 use serde::{Serialize, Serializer};
 use std::collections::BTreeMap;
@@ -28,6 +26,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use wmr_core::tune::{metric, Parameter, Scale, MAX_BUDGET, METRICS, SUCCESS_PROBABILITY};
 use wmr_core::{ConfigError, Metrics, MonteCarlo, RunError, Scenario, Tune, Window, WindowMetrics};
+use wmr_report::plot::{self, Panel, Series, PALETTE};
+use wmr_report::ResultDir;
 
 /// The initial step size of the search in the unit cube of the bounds.
 pub const SIGMA0: f64 = 0.25;
@@ -734,7 +734,7 @@ pub fn write(
         ],
         markers: Vec::new(),
     };
-    plot::render(&panel, dir, "convergence.svg", (900, 500))
+    Ok(plot::render(&panel, dir, "convergence.svg", (900, 500))?)
 }
 
 /// Stages `index.html`: the initial and tuned parameters and metrics on the training and
@@ -747,7 +747,7 @@ pub fn write_report(
     report: &Report,
     started: std::time::Instant,
 ) -> Result<(), StudyError> {
-    use crate::report::{self, Cell, Provenance};
+    use wmr_report::html::{Cell, Page, Provenance};
     let file = "report.json";
     let mut params = Vec::new();
     for (i, name) in report.names.iter().enumerate() {
@@ -819,7 +819,7 @@ pub fn write_report(
     }
     let svg = dir.read("convergence.svg")?;
     let best = outcome.best();
-    report::Report::new(format!("wmr tune: {}", problem.scenario.name))
+    Page::new(format!("wmr tune: {}", problem.scenario.name))
         .paragraph(format!(
             "CMA-ES over {} evaluations ({} budget{}); best: evaluation {} of generation {}. \
              Every candidate ran on the same {} training draws; the table also scores the \
@@ -854,8 +854,8 @@ pub fn write_report(
                 .scenario(&problem.scenario)
                 .seed(format!("training and optimizer seed {}", problem.tune.seed)),
         )
-        .write(dir)
-        .map(|_| ())
+        .write(dir)?;
+    Ok(())
 }
 
 /// Shows the search on stderr, one line rewritten per evaluation.
@@ -894,7 +894,7 @@ pub fn command(
 ) -> Result<(String, bool), StudyError> {
     let started = std::time::Instant::now();
     crate::montecarlo::check_threads(threads)?;
-    let mut s = crate::cli::load(scenario)?;
+    let mut s = wmr_scenarios::load(scenario)?;
     if let Some(b) = budget.filter(|b| !(1..=MAX_BUDGET).contains(b)) {
         return Err(ConfigError::whole(format!(
             "--budget {b}: give 1 to {MAX_BUDGET} evaluations"
@@ -912,7 +912,7 @@ pub fn command(
     let problem = Problem::new(&s)?;
     // The folder is checked and locked before the search, not after.
     let dir = ResultDir::options("wmr tune")
-        .inputs(crate::cli::scenario_file(scenario))
+        .inputs(wmr_scenarios::scenario_file(scenario))
         .force(force)
         .begin(&out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}-tune", s.name))))?;
     // The first Ctrl-C stops after the generation under way (the best so far is still

@@ -1,6 +1,7 @@
 //! Monte Carlo: determinism across thread counts, the `[montecarlo]` table of a scenario
 //! file and its refusals, the summary against the per-run results, and `wmr montecarlo`.
 
+use wmr_studies::progress::Silent;
 use std::process::Command;
 use wmr_core::{MonteCarlo, Scenario, Spread};
 use wmr_studies::builtin;
@@ -26,18 +27,18 @@ fn spec(runs: u64, seed: u64) -> MonteCarlo {
 #[test]
 fn the_same_seed_gives_the_same_results_on_any_thread_count() {
     let s = short();
-    let one = run(&s, &spec(24, 9), Some(1), false).unwrap();
+    let one = run(&s, &spec(24, 9), Some(1), &Silent).unwrap();
     for threads in [2, 3] {
-        let many = run(&s, &spec(24, 9), Some(threads), false).unwrap();
+        let many = run(&s, &spec(24, 9), Some(threads), &Silent).unwrap();
         assert_eq!(one.runs, many.runs, "{threads} threads");
     }
-    let other = run(&s, &spec(24, 10), Some(2), false).unwrap();
+    let other = run(&s, &spec(24, 10), Some(2), &Silent).unwrap();
     assert_ne!(
         one.runs[0].values, other.runs[0].values,
         "another seed, other draws"
     );
     // A run's draw does not depend on how many runs there are.
-    let fewer = run(&s, &spec(5, 9), Some(2), false).unwrap();
+    let fewer = run(&s, &spec(5, 9), Some(2), &Silent).unwrap();
     assert_eq!(fewer.runs[..], one.runs[..5]);
 }
 
@@ -76,7 +77,7 @@ fn draws_follow_their_spreads() {
 
 #[test]
 fn the_summary_agrees_with_the_runs() {
-    let study = run(&short(), &spec(30, 4), None, false).unwrap();
+    let study = run(&short(), &spec(30, 4), None, &Silent).unwrap();
     let sum = study.summary();
     let ok = study
         .runs

@@ -3,6 +3,7 @@
 //! whatever the number of shards and the threads of each; parts and folders of other studies,
 //! overlapping or missing ones are refused by name; the Slurm example runs step by step.
 
+use wmr_studies::progress::Silent;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use wmr_core::{MonteCarlo, Scenario, Spread};
@@ -140,7 +141,7 @@ fn merged_shards_write_the_same_bytes_as_the_unsharded_run_for_any_count_and_thr
 #[test]
 fn run_range_parts_merge_into_the_whole_study_and_read_back_bit_for_bit() {
     let (base, spec) = (short(), spec());
-    let whole = run(&base, &spec, Some(2), false).unwrap();
+    let whole = run(&base, &spec, Some(2), &Silent).unwrap();
     assert_eq!(whole.range, 0..RUNS);
     assert!(whole
         .runs
@@ -153,7 +154,7 @@ fn run_range_parts_merge_into_the_whole_study_and_read_back_bit_for_bit() {
     ] {
         let mut parts: Vec<Study> = cuts
             .windows(2)
-            .map(|w| run_range(&base, &spec, w[0]..w[1], Some(1), false).unwrap())
+            .map(|w| run_range(&base, &spec, w[0]..w[1], Some(1), &Silent).unwrap())
             .collect();
         parts.reverse();
         // Through text, as a distributed engine ships them.
@@ -180,7 +181,7 @@ fn run_range_parts_merge_into_the_whole_study_and_read_back_bit_for_bit() {
         );
     }
     // Each run independently of the others: run i of a part is run i of the whole.
-    let part = run_range(&base, &spec, 4..7, Some(3), false).unwrap();
+    let part = run_range(&base, &spec, 4..7, Some(3), &Silent).unwrap();
     for (r, w) in part.runs.iter().zip(&whole.runs[4..7]) {
         assert_eq!(r.run, w.run);
         assert_eq!(format!("{r:?}"), format!("{w:?}"));
@@ -190,7 +191,7 @@ fn run_range_parts_merge_into_the_whole_study_and_read_back_bit_for_bit() {
         RUNS + 1..RUNS + 2,
         std::ops::Range { start: 6, end: 5 },
     ] {
-        let e = run_range(&base, &spec, bad.clone(), None, false)
+        let e = run_range(&base, &spec, bad.clone(), None, &Silent)
             .unwrap_err()
             .to_string();
         assert!(e.contains(&format!("0..{RUNS}")), "{bad:?}: {e}");
@@ -201,7 +202,7 @@ fn run_range_parts_merge_into_the_whole_study_and_read_back_bit_for_bit() {
 fn merge_refuses_parts_of_other_studies_overlaps_and_gaps_naming_the_part() {
     let (base, spec) = (short(), spec());
     let part = |b: &Scenario, m: &MonteCarlo, r: std::ops::Range<u64>| {
-        run_range(b, m, r, Some(2), false).unwrap()
+        run_range(b, m, r, Some(2), &Silent).unwrap()
     };
     let first = part(&base, &spec, 0..5);
     let rest = || part(&base, &spec, 5..RUNS);
@@ -292,7 +293,7 @@ fn merge_refuses_parts_of_other_studies_overlaps_and_gaps_naming_the_part() {
 
 #[test]
 fn decode_refuses_text_that_is_not_a_part_saying_why() {
-    let p = run_range(&short(), &spec(), 2..4, Some(1), false).unwrap();
+    let p = run_range(&short(), &spec(), 2..4, Some(1), &Silent).unwrap();
     let text = p.encode();
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     let edit = |f: &dyn Fn(&mut serde_json::Value)| {

@@ -2,6 +2,7 @@
 //! `run_range_until` ends after the chunk under way with the runs done, a prefix of whole
 //! chunks that is exactly the part `run_range` gives for it; a flag never set changes nothing.
 
+use wmr_studies::progress::Silent;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 use wmr_core::{MonteCarlo, Scenario};
@@ -26,7 +27,7 @@ fn short(runs: u64) -> (Scenario, MonteCarlo) {
 #[test]
 fn a_flag_set_before_the_start_runs_nothing() {
     let (s, spec) = short(100);
-    let study = run_range_until(&s, &spec, 10..90, Some(2), false, &AtomicBool::new(true)).unwrap();
+    let study = run_range_until(&s, &spec, 10..90, Some(2), &Silent, &AtomicBool::new(true)).unwrap();
     assert_eq!(study.range, 10..10);
     assert!(study.runs.is_empty());
 }
@@ -34,8 +35,8 @@ fn a_flag_set_before_the_start_runs_nothing() {
 #[test]
 fn a_flag_never_set_runs_every_run_as_run_range() {
     let (s, spec) = short(150);
-    let whole = run_range(&s, &spec, 3..150, Some(2), false).unwrap();
-    let until = run_range_until(&s, &spec, 3..150, Some(2), false, &AtomicBool::new(false));
+    let whole = run_range(&s, &spec, 3..150, Some(2), &Silent).unwrap();
+    let until = run_range_until(&s, &spec, 3..150, Some(2), &Silent, &AtomicBool::new(false));
     assert_eq!(until.unwrap(), whole);
     assert_eq!(whole.runs.len(), 147);
 }
@@ -51,7 +52,7 @@ fn a_flag_set_during_the_study_ends_it_after_whole_chunks_with_the_runs_done() {
             std::thread::sleep(Duration::from_millis(300));
             stop.store(true, Ordering::Relaxed);
         });
-        run_range_until(&s, &spec, 0..200_000, Some(threads), false, &stop).unwrap()
+        run_range_until(&s, &spec, 0..200_000, Some(threads), &Silent, &stop).unwrap()
     });
     // 200 000 runs take minutes: the stop ended it within a chunk of the flag.
     assert!(
@@ -66,5 +67,5 @@ fn a_flag_set_during_the_study_ends_it_after_whole_chunks_with_the_runs_done() {
     let runs: Vec<u64> = study.runs.iter().map(|r| r.run).collect();
     assert_eq!(runs, (0..k).collect::<Vec<_>>());
     // Run i depends only on (seed, i): the runs done are the part 0..k.
-    assert_eq!(study, run_range(&s, &spec, 0..k, Some(1), false).unwrap());
+    assert_eq!(study, run_range(&s, &spec, 0..k, Some(1), &Silent).unwrap());
 }

@@ -13,10 +13,10 @@
 use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use wmr_report::ResultDir;
 use wmr_studies::cli::{self, complain, say};
 use wmr_studies::compare::tuned::{self, Settings};
-use wmr_studies::results::ResultDir;
-use wmr_studies::{compare, report, StudyError};
+use wmr_studies::{compare, StudyError};
 
 #[derive(Parser)]
 #[command(
@@ -72,9 +72,9 @@ fn main() -> ExitCode {
 
 /// Begins the output folder of `program`: `--out` [default: `default`], `--force`.
 fn begin(args: &Args, program: &str, default: &str) -> Result<ResultDir, StudyError> {
-    ResultDir::options(program)
+    Ok(ResultDir::options(program)
         .force(args.force)
-        .begin(args.out.as_deref().unwrap_or(default.as_ref()))
+        .begin(args.out.as_deref().unwrap_or(default.as_ref()))?)
 }
 
 fn run(args: &Args) -> Result<String, StudyError> {
@@ -82,7 +82,7 @@ fn run(args: &Args) -> Result<String, StudyError> {
     // The folder is checked and locked before two minutes of work, not after.
     let dir = begin(args, "compare", "out/compare")?;
     let cases = compare::cases();
-    let rows = compare::run(&cases, !args.quiet)?;
+    let rows = compare::run(&cases, &cli::bar(!args.quiet))?;
     let mut text = format!(
         "# wmr comparison: errors after {} s, applied torques over the whole 30 s run\n",
         compare::AFTER
@@ -92,7 +92,7 @@ fn run(args: &Args) -> Result<String, StudyError> {
     compare::write_csv(&rows, &mut f).map_err(StudyError::io(f.path().to_path_buf()))?;
     f.finish()?;
     let files = compare::plots(&cases, &rows, &dir)?;
-    report::compare(&dir, &cases, &rows, &files, started)?;
+    compare::page::page(&dir, &cases, &rows, &files, started)?;
     let out = dir.commit()?;
     text += &format!(
         "\nwrote {}/compare.csv, index.html and {} plots ({}, ...)\n",
@@ -124,11 +124,11 @@ fn run_tuned(args: &Args) -> Result<String, StudyError> {
              register_plugin!), so the tuned comparison skips it"
         );
     }
-    let entries = tuned::run(&cases, &laws, &settings, !args.quiet)?;
+    let entries = tuned::run(&cases, &laws, &settings, &cli::bar(!args.quiet))?;
     let mut text = "# wmr comparison of tuned torque laws\n\n".to_string();
     text += &tuned::markdown(&cases, &entries, &settings);
     tuned::write(&dir, &cases, &entries, &settings)?;
-    report::compare_tuned(&dir, &cases, &entries, &settings, started)?;
+    tuned::page::page(&dir, &cases, &entries, &settings, started)?;
     let out = dir.commit()?;
     text += &format!(
         "\nwrote {0}/tuned.csv, gains.csv, tuned.md, tuned.json, index.html, {1} scenario \

@@ -8,10 +8,10 @@ use clap::Parser;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use wmr_report::{output, ResultDir};
 use wmr_studies::cli::{self, complain, say};
-use wmr_studies::paper::{claims, figure, table, LawRun};
-use wmr_studies::results::ResultDir;
-use wmr_studies::{output, report, StudyError};
+use wmr_studies::paper::{self, claims, figure, table, LawRun};
+use wmr_studies::StudyError;
 
 #[derive(Parser)]
 #[command(about = "Reproduce Koubaa et al. (2015): Figs 3 and 4, window metrics, the four claims")]
@@ -66,7 +66,7 @@ fn run(args: &Args) -> Result<bool, StudyError> {
             c.detail
         );
     }
-    report::paper(&dir, &[&smdc, &atan, &asmdc], &checked, started)?;
+    paper::page::page(&dir, &[&smdc, &atan, &asmdc], &checked, started)?;
     files.push("index.html".into());
     let out = dir.commit()?;
     let _ = writeln!(text, "\nwrote to {}: {}", out.display(), files.join(", "));

@@ -8,10 +8,11 @@ use clap::Parser;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use wmr_report::ResultDir;
+use wmr_scenarios::UnknownScenario;
 use wmr_studies::cli::{self, complain, say};
 use wmr_studies::montecarlo::{self, Flags};
-use wmr_studies::results::ResultDir;
-use wmr_studies::{builtin, report, StudyError};
+use wmr_studies::{robustness, StudyError};
 
 #[derive(Parser)]
 #[command(about = "Monte Carlo robustness of the paper's SMDC and ASMDC")]
@@ -56,7 +57,7 @@ fn run(a: &Args) -> Result<String, StudyError> {
     let mut text = String::new();
     let (mut studies, mut scenarios) = (Vec::new(), Vec::new());
     for name in ["paper-smdc", "paper-asmdc"] {
-        let s = builtin::builtin(name).ok_or_else(|| cli::unknown_builtin(name))?;
+        let s = wmr_scenarios::builtin(name).ok_or_else(|| UnknownScenario::new(name))?;
         let flags = Flags {
             runs: Some(a.runs),
             seed: Some(a.seed),
@@ -64,7 +65,7 @@ fn run(a: &Args) -> Result<String, StudyError> {
             transient: None,
         };
         let spec = montecarlo::spec_with(&s, &flags)?;
-        let study = montecarlo::run(&s, &spec, a.threads, !a.quiet)?;
+        let study = montecarlo::run(&s, &spec, a.threads, &cli::bar(!a.quiet))?;
         montecarlo::write(&dir, name, &study)?;
         text += &study.summary().text();
         studies.push(study);
@@ -95,7 +96,7 @@ fn run(a: &Args) -> Result<String, StudyError> {
         "verdict: {verdict} (SMDC {:.3} [{:.3}, {:.3}], ASMDC {:.3} [{:.3}, {:.3}])",
         s.success_probability, s.ci95.0, s.ci95.1, t.success_probability, t.ci95.0, t.ci95.1
     );
-    report::robustness(&dir, &scenarios, &studies, verdict, started)?;
+    robustness::page(&dir, &scenarios, &studies, verdict, started)?;
     let out = dir.commit()?;
     let _ = writeln!(text, "wrote to {}", out.display());
     Ok(text)

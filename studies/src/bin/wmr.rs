@@ -9,10 +9,12 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use wmr_core::{MonteCarlo, Scenario};
+use wmr_report::{output, ResultDir};
+use wmr_scenarios::UnknownScenario;
 use wmr_studies::cli::{self, complain, say};
+use wmr_studies::montecarlo::page::McEntry;
 use wmr_studies::montecarlo::{self, Flags, Shard, Study};
-use wmr_studies::results::ResultDir;
-use wmr_studies::{builtin, output, report, StudyError};
+use wmr_studies::StudyError;
 
 #[derive(Parser)]
 #[command(
@@ -134,9 +136,9 @@ fn main() -> ExitCode {
             force,
             no_trace,
         } => run(&scenario, Out { dir: out, force }, no_trace),
-        Command::Show { name } => match builtin::builtin(&name) {
+        Command::Show { name } => match wmr_scenarios::builtin(&name) {
             Some(s) => say(&s.to_toml()).err().unwrap_or(cli::DONE),
-            None => fail(&cli::unknown_builtin(&name)),
+            None => fail(&UnknownScenario::new(&name).into()),
         },
         Command::Montecarlo {
             scenario,
@@ -204,10 +206,10 @@ impl Out {
         default: impl FnOnce() -> PathBuf,
         inputs: impl IntoIterator<Item = P>,
     ) -> Result<ResultDir, StudyError> {
-        ResultDir::options(program)
+        Ok(ResultDir::options(program)
             .inputs(inputs)
             .force(self.force)
-            .begin(&self.dir.unwrap_or_else(default))
+            .begin(&self.dir.unwrap_or_else(default))?)
     }
 }
 
@@ -218,11 +220,11 @@ fn fail(e: &StudyError) -> u8 {
 
 fn run(scenario: &str, out: Out, no_trace: bool) -> u8 {
     let result = (|| {
-        let s = cli::load(scenario)?;
+        let s = wmr_scenarios::load(scenario)?;
         let dir = out.begin(
             "wmr run",
             || PathBuf::from("out").join(&s.name),
-            cli::scenario_file(scenario),
+            wmr_scenarios::scenario_file(scenario),
         )?;
         let outcome = if no_trace {
             output::run(&s, false)
@@ -265,7 +267,7 @@ fn monte_carlo(scenario: &str, flags: &Flags, threads: Option<usize>, out: Out, 
     let result = (|| {
         let (s, spec, dir) = begin(scenario, flags, threads, out, "")?;
         let started = std::time::Instant::now();
-        let study = montecarlo::run(&s, &spec, threads, !quiet)?;
+        let study = montecarlo::run(&s, &spec, threads, &cli::bar(!quiet))?;
         let target = write_study(dir, &s, &study, "wmr montecarlo", started)?;
         Ok::<_, StudyError>((study, target))
     })();
@@ -281,13 +283,13 @@ fn begin(
     out: Out,
     suffix: &str,
 ) -> Result<(Scenario, MonteCarlo, ResultDir), StudyError> {
-    let s = cli::load(scenario)?;
+    let s = wmr_scenarios::load(scenario)?;
     let spec = montecarlo::spec_with(&s, flags)?;
     montecarlo::check_threads(threads)?;
     let dir = out.begin(
         "wmr montecarlo",
         || PathBuf::from("out").join(format!("{}-montecarlo{suffix}", s.name)),
-        cli::scenario_file(scenario),
+        wmr_scenarios::scenario_file(scenario),
     )?;
     Ok((s, spec, dir))
 }
@@ -302,13 +304,13 @@ fn write_study(
     started: std::time::Instant,
 ) -> Result<PathBuf, StudyError> {
     montecarlo::write(&dir, "", study)?;
-    let entry = report::McEntry {
+    let entry = McEntry {
         scenario: base,
         study,
         subdir: "",
     };
-    report::montecarlo(&dir, program, &[entry], None, started)?;
-    dir.commit()
+    montecarlo::page::page(&dir, program, &[entry], None, started)?;
+    Ok(dir.commit()?)
 }
 
 /// Prints the summary of a written study (after `what`) and gives the exit status.
@@ -337,7 +339,7 @@ fn monte_carlo_shard(
     let result = (|| {
         let suffix = format!("-shard-{}-of-{}", shard.index, shard.count);
         let (s, spec, dir) = begin(scenario, flags, threads, out, &suffix)?;
-        let study = montecarlo::run_range(&s, &spec, shard.range(spec.runs), threads, !quiet)?;
+        let study = montecarlo::run_range(&s, &spec, shard.range(spec.runs), threads, &cli::bar(!quiet))?;
         montecarlo::folder::write(&dir, shard, &study)?;
         Ok::<_, StudyError>((study, dir.commit()?))
     })();

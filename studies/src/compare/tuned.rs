@@ -10,18 +10,20 @@
 //! (~15 000 N m, 1.5 mm), so no law can buy micrometres with ever larger switching gains. A
 //! draw that diverges (2 m off the path) makes the candidate infeasible.
 
+pub mod page;
+
 use super::Case;
 use crate::error::StudyError;
-use crate::results::ResultDir;
+use crate::progress::Progress;
 use crate::tune::{self, metric_names, Draws, Evaluation, Outcome, Problem, Report, Scores};
 use crate::tune::{TuneObserver, Tuner};
-use indicatif::ProgressBar;
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use wmr_core::catalog::{self, Kind};
 use wmr_core::tune::{Objective, Parameter, Tune, Validation};
 use wmr_core::{ConfigError, DynamicLaw};
+use wmr_report::ResultDir;
 
 /// The scenarios of the tuned comparison (names of [`super::cases`]).
 pub const SCENARIOS: [&str; 2] = ["paper", "limited"];
@@ -214,11 +216,11 @@ pub fn problem(
 }
 
 /// Counts the evaluations on a progress bar.
-struct Tick<'a>(&'a ProgressBar);
+struct Tick<'a>(&'a dyn Progress);
 
 impl TuneObserver for Tick<'_> {
     fn evaluated(&mut self, _: &Evaluation, _: &Evaluation) {
-        self.0.inc(1);
+        self.0.advance(1);
     }
 }
 
@@ -228,7 +230,7 @@ pub fn run(
     cases: &[Case],
     laws: &[(&'static str, Box<dyn DynamicLaw>)],
     settings: &Settings,
-    progress: bool,
+    progress: &dyn Progress,
 ) -> Result<Vec<Entry>, StudyError> {
     settings.check()?;
     let picked: Vec<&Case> = cases
@@ -240,20 +242,16 @@ pub fn run(
         .flat_map(|c| laws.iter().map(move |(n, l)| (*c, *n, l)))
         .map(|(c, n, l)| Ok((c.name, n, problem(c, n, l.clone(), settings)?)))
         .collect::<Result<Vec<_>, StudyError>>()?;
-    let bar = crate::progress::bar(
-        problems.len() as u64 * settings.budget,
-        "evaluations",
-        progress,
-    );
+    progress.start(problems.len() as u64 * settings.budget, "evaluations");
     let mut entries = Vec::new();
     for (case, law, problem) in problems {
-        let mut tick = Tick(&bar);
+        let mut tick = Tick(progress);
         let outcome = Tuner::new(&problem)
             .threads(settings.threads)
             .observe(&mut tick)
             .run()?;
         // A search that stops early leaves its budget's remainder unticked.
-        bar.inc(settings.budget.saturating_sub(outcome.history.len() as u64));
+        progress.advance(settings.budget.saturating_sub(outcome.history.len() as u64));
         let report = Report::new(&problem, &outcome, settings.threads)?;
         entries.push(Entry {
             case,
@@ -263,7 +261,7 @@ pub fn run(
             report,
         });
     }
-    bar.finish_and_clear();
+    progress.finish();
     Ok(entries)
 }
 

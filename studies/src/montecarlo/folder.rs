@@ -5,7 +5,7 @@
 
 use super::{Shard, Study};
 use crate::error::StudyError;
-use crate::results::ResultDir;
+use wmr_report::ResultDir;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -56,7 +56,7 @@ pub fn write(dir: &ResultDir, shard: Shard, study: &Study) -> Result<(), StudyEr
         part: serde_json::from_str(&study.encode()).expect("a part is JSON"),
     };
     let json = serde_json::to_string(&manifest).expect("a manifest is plain data");
-    dir.write(MANIFEST, (json + "\n").as_bytes())
+    Ok(dir.write(MANIFEST, (json + "\n").as_bytes())?)
 }
 
 /// One shard folder, read.

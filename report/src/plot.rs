@@ -1,6 +1,6 @@
 //! Line plots as SVG (plotters' SVG backend: text stays SVG `<text>`, no font library).
 
-use crate::error::StudyError;
+use crate::error::OutputError;
 use crate::results::ResultDir;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -113,13 +113,13 @@ pub fn render(
     dir: &ResultDir,
     name: &str,
     size: (u32, u32),
-) -> Result<(), StudyError> {
+) -> Result<(), OutputError> {
     stage(dir, name, render_svg(panel, size))
 }
 
 /// Stages the SVG document `svg` as `name` in `dir`, or reports why it could not be drawn.
-fn stage(dir: &ResultDir, name: &str, svg: Result<String, String>) -> Result<(), StudyError> {
-    let svg = svg.map_err(|message| StudyError::Plot {
+fn stage(dir: &ResultDir, name: &str, svg: Result<String, String>) -> Result<(), OutputError> {
+    let svg = svg.map_err(|message| OutputError::Plot {
         path: dir.target().join(name),
         message,
     })?;
@@ -319,7 +319,7 @@ pub fn render_histogram(
     dir: &ResultDir,
     name: &str,
     size: (u32, u32),
-) -> Result<(), StudyError> {
+) -> Result<(), OutputError> {
     stage(dir, name, render_histogram_svg(h, size))
 }
 

@@ -3,8 +3,8 @@
 //! (system font stacks only); a Content-Security-Policy in the page refuses any fetch.
 //!
 //! ```
-//! use wmr_studies::report::{Cell, Report};
-//! let html = Report::new("A study")
+//! use wmr_report::html::{Cell, Page};
+//! let html = Page::new("A study")
 //!     .paragraph("What was run.")
 //!     .table(
 //!         Some("errors"),
@@ -22,38 +22,16 @@
 
 mod animate;
 mod provenance;
-mod studies;
+mod text;
 
 pub use animate::{animation, Mover};
-pub use provenance::{utc_date, Provenance};
-pub use studies::{compare, compare_tuned, montecarlo, paper, robustness, McEntry};
+pub use provenance::{sensor_seed, utc_date, Provenance};
+pub use text::{escape, inline_svg, shortest};
 
-use crate::error::StudyError;
+use crate::error::OutputError;
 use crate::results::ResultDir;
 use std::fmt::Write as _;
 use std::path::PathBuf;
-
-/// `s` with `& < > " '` escaped, safe in HTML text and in quoted attributes.
-pub fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
-}
-
-/// The exact value of `v` as text: Rust's shortest representation that parses back to the
-/// same `f64` (`NaN`, `inf`, `-inf` for non-finite values, as metrics.json writes them).
-pub fn exact(v: f64) -> String {
-    format!("{v:?}")
-}
 
 /// One table cell.
 #[derive(Clone, Debug)]
@@ -112,7 +90,7 @@ impl Cell {
                     .unwrap_or_default();
                 format!(
                     "<td class=\"num\"{src} data-value=\"{}\">{}</td>",
-                    escape(&exact(*value)),
+                    escape(&shortest(*value)),
                     escape(shown)
                 )
             }
@@ -145,12 +123,12 @@ enum Block {
 }
 
 /// An HTML report, block by block, in order.
-pub struct Report {
+pub struct Page {
     title: String,
     blocks: Vec<Block>,
 }
 
-impl Report {
+impl Page {
     pub fn new(title: impl Into<String>) -> Self {
         Self {
             title: title.into(),
@@ -294,37 +272,20 @@ impl Report {
     }
 
     /// Stages `index.html` in the result folder `dir`; returns the path it will have.
-    pub fn write(&self, dir: &ResultDir) -> Result<PathBuf, StudyError> {
+    pub fn write(&self, dir: &ResultDir) -> Result<PathBuf, OutputError> {
         dir.write("index.html", self.render().as_bytes())?;
         Ok(dir.target().join("index.html"))
     }
 }
 
-/// An SVG document as inline markup: without its XML prologue and doctype, scaled to the
-/// page width (the fixed size becomes a viewBox when it has none).
-pub fn inline_svg(svg: &str) -> String {
-    let mut s = svg.trim_start();
-    while s.starts_with("<?") || s.starts_with("<!") {
-        s = s.find('>').map(|i| s[i + 1..].trim_start()).unwrap_or("");
-    }
-    let Some(end) = s.find('>') else {
-        return String::new();
-    };
-    let (open, rest) = s.split_at(end);
-    if open.contains("viewBox") {
-        return s.to_string();
-    }
-    let attr = |name: &str| {
-        let key = format!("{name}=\"");
-        open.find(&key).and_then(|i| {
-            let v = &open[i + key.len()..];
-            v.find('"').map(|j| v[..j].to_string())
-        })
-    };
-    match (attr("width"), attr("height")) {
-        (Some(w), Some(h)) => format!("{open} viewBox=\"0 0 {w} {h}\"{rest}"),
-        _ => s.to_string(),
-    }
+/// The SVG files `prefix*.svg` staged in `dir` (not in subfolders), by name, with their text:
+/// the figures a page inlines.
+pub fn staged_svgs(dir: &ResultDir, prefix: &str) -> Result<Vec<(String, String)>, OutputError> {
+    dir.files()
+        .into_iter()
+        .filter(|n| n.starts_with(prefix) && n.ends_with(".svg") && !n.contains('/'))
+        .map(|n| Ok((n.clone(), dir.read(&n)?)))
+        .collect()
 }
 
 /// First in the page: errors and refused fetches go into `#report-errors` (created on
@@ -392,7 +353,7 @@ mod tests {
 
     #[test]
     fn user_text_is_escaped() {
-        let html = Report::new("<t>")
+        let html = Page::new("<t>")
             .paragraph("a & b <script>")
             .table(None, &["\"h\""], vec![vec![Cell::text("<x>")]])
             .render();
@@ -407,17 +368,5 @@ mod tests {
         let h = c.html();
         assert!(h.contains("data-value=\"0.30000000000000004\""), "{h}");
         assert!(h.contains(">300.00<"), "{h}");
-        assert_eq!(exact(f64::NAN), "NaN");
-    }
-
-    #[test]
-    fn inline_svg_drops_the_prologue_and_gains_a_view_box() {
-        let s = inline_svg(
-            "<?xml version=\"1.0\"?>\n<svg width=\"10\" height=\"5\" xmlns=\"x\"><g/></svg>",
-        );
-        assert_eq!(
-            s,
-            "<svg width=\"10\" height=\"5\" xmlns=\"x\" viewBox=\"0 0 10 5\"><g/></svg>"
-        );
     }
 }

@@ -4,7 +4,7 @@
 //! nor a folder holding one of the program's inputs or inside an input folder. Paths are
 //! compared canonicalized, so `../cwd`, `$PWD` or a symlink to the home folder are caught.
 
-use crate::error::StudyError;
+use crate::error::OutputError;
 use std::ffi::OsString;
 use std::io;
 use std::path::{Component, Path, PathBuf};
@@ -17,8 +17,8 @@ pub struct Place {
     pub name: OsString,
 }
 
-fn refused(target: &Path, why: impl Into<String>) -> StudyError {
-    StudyError::Refused {
+fn refused(target: &Path, why: impl Into<String>) -> OutputError {
+    OutputError::Refused {
         path: target.to_path_buf(),
         why: why.into(),
     }
@@ -27,7 +27,7 @@ fn refused(target: &Path, why: impl Into<String>) -> StudyError {
 /// The canonical form of `path`, which need not exist: its longest existing ancestor
 /// canonicalized (symlinks resolved), then the rest. Refused when an existing ancestor is
 /// not a folder, or the rest goes up (`..`) through a folder that does not exist.
-fn canonical(target: &Path, path: &Path) -> Result<PathBuf, StudyError> {
+fn canonical(target: &Path, path: &Path) -> Result<PathBuf, OutputError> {
     let mut rest = Vec::new();
     let mut base = path;
     let found = loop {
@@ -35,7 +35,7 @@ fn canonical(target: &Path, path: &Path) -> Result<PathBuf, StudyError> {
             Ok(c) => break c,
             Err(e) if e.kind() == io::ErrorKind::NotFound => {}
             Err(e) if e.raw_os_error() == Some(libc::ENOTDIR) => {}
-            Err(e) => return Err(StudyError::io(base)(e)),
+            Err(e) => return Err(OutputError::io(base)(e)),
         }
         match (base.file_name(), base.parent()) {
             (Some(name), Some(parent)) => {
@@ -69,14 +69,14 @@ fn canonical(target: &Path, path: &Path) -> Result<PathBuf, StudyError> {
 
 /// Checks `target` as an output folder of a program that reads `inputs` (files or folders);
 /// returns its place.
-pub fn check(target: &Path, inputs: &[PathBuf]) -> Result<Place, StudyError> {
+pub fn check(target: &Path, inputs: &[PathBuf]) -> Result<Place, OutputError> {
     if target.file_name().is_none() || target.as_os_str().is_empty() {
         return Err(refused(
             target,
             "an output folder needs a name (not `.`, `..` or `/`); choose another --out",
         ));
     }
-    let cwd = std::env::current_dir().map_err(StudyError::io("the current folder"))?;
+    let cwd = std::env::current_dir().map_err(OutputError::io("the current folder"))?;
     let absolute = cwd.join(target);
     // `a/../b` where `a` does not exist: the kernel would refuse it, so do we.
     let parent = absolute.parent().unwrap_or(&absolute);

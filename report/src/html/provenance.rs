@@ -1,7 +1,7 @@
 //! Where a report comes from: program, version, commit, command line, scenarios, seeds,
 //! machine, date and wall time.
 
-use super::escape;
+use super::text::escape;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::process::Command;
@@ -94,6 +94,15 @@ impl Provenance {
             );
         }
         h
+    }
+}
+
+/// The provenance line about the seeds of `s`: its sensor noise seed, or that it has none.
+pub fn sensor_seed(s: &Scenario) -> String {
+    if s.sim.sensor.is_ideal() {
+        format!("{}: none (no sensor noise: deterministic)", s.name)
+    } else {
+        format!("{}: sensor noise seed {}", s.name, s.sim.sensor.seed)
     }
 }
 

@@ -19,7 +19,7 @@ const MAX_BYTES: u64 = 64 << 20;
 const MAX_DEPTH: usize = 32;
 
 /// How many foreign entries a refusal names.
-pub const NAMED: usize = 5;
+const NAMED: usize = 5;
 
 /// `.wmr-result.json`.
 #[derive(Serialize, Deserialize)]
@@ -96,4 +96,17 @@ pub fn foreign(dir: &Dir) -> std::io::Result<Vec<String>> {
         }
     }
     Ok(found)
+}
+
+/// The refusal of a folder holding `found` (entries wmr did not write).
+pub fn foreign_message(found: &[String]) -> String {
+    let mut names: Vec<String> = found.iter().take(NAMED).map(|n| format!("`{n}`")).collect();
+    if found.len() > NAMED {
+        names.push("more".into());
+    }
+    format!(
+        "it holds files wmr did not write ({}), which would be deleted; choose a new --out, \
+         or remove them, or pass --force to replace the folder anyway",
+        names.join(", ")
+    )
 }

@@ -1,7 +1,7 @@
 //! One run's results: `trace.csv` (unless asked not to) and `metrics.json`, written into a
 //! [`ResultDir`] so that a result folder is either complete or untouched.
 
-use crate::error::StudyError;
+use crate::error::OutputError;
 use crate::results::ResultDir;
 use serde::Serialize;
 use wmr_core::trace::stream_csv;
@@ -42,14 +42,14 @@ impl Status {
 }
 
 /// The outcome of one run with its observers.
-pub struct Outcome {
+pub struct RunOutput {
     /// Every sample, unless the run was asked for metrics only.
     pub trace: Option<Trace>,
     pub metrics: Metrics,
     pub result: Result<RunInfo, RunError>,
 }
 
-impl Outcome {
+impl RunOutput {
     /// Samples seen.
     pub fn samples(&self) -> u64 {
         self.metrics
@@ -80,7 +80,7 @@ impl Outcome {
 
 /// What `metrics.json` holds.
 #[derive(Debug, Serialize)]
-pub struct Report<'a> {
+pub struct MetricsFile<'a> {
     pub scenario: &'a str,
     /// `complete`, `diverged` (the run stopped early; the trace ends there) or `degraded`.
     pub status: &'static str,
@@ -93,7 +93,7 @@ pub struct Report<'a> {
 }
 
 /// Runs a scenario with its metric windows and, if `trace`, a trace.
-pub fn run(scenario: &Scenario, trace: bool) -> Outcome {
+pub fn run(scenario: &Scenario, trace: bool) -> RunOutput {
     observe(scenario, trace, |o| scenario.run(o))
 }
 
@@ -104,7 +104,7 @@ pub fn run_with(
     scenario: &Scenario,
     controller: &mut dyn CascadeController,
     trace: bool,
-) -> Outcome {
+) -> RunOutput {
     observe(scenario, trace, |o| scenario.run_with(controller, o))
 }
 
@@ -113,7 +113,7 @@ fn observe(
     scenario: &Scenario,
     trace: bool,
     go: impl FnOnce(&mut dyn Observer) -> Result<RunInfo, RunError>,
-) -> Outcome {
+) -> RunOutput {
     let mut metrics = Metrics::new(&scenario.windows);
     let (trace, result) = if trace {
         let mut t = Trace::new();
@@ -122,7 +122,7 @@ fn observe(
     } else {
         (None, go(&mut metrics))
     };
-    Outcome {
+    RunOutput {
         trace,
         metrics,
         result,
@@ -136,14 +136,14 @@ pub fn run_streaming(
     dir: &ResultDir,
     prefix: &str,
     scenario: &Scenario,
-) -> Result<Outcome, StudyError> {
+) -> Result<RunOutput, OutputError> {
     let name = staged_name(prefix, "trace.csv");
     let file = dir.create(&name)?;
     let path = file.path().to_path_buf();
     let mut metrics = Metrics::new(&scenario.windows);
     let (result, file) = stream_csv(file, |trace| scenario.run(&mut (trace, &mut metrics)));
-    file.map_err(StudyError::io(path))?.finish()?;
-    Ok(Outcome {
+    file.map_err(OutputError::io(path))?.finish()?;
+    Ok(RunOutput {
         trace: None,
         metrics,
         result,
@@ -165,24 +165,24 @@ pub fn write(
     dir: &ResultDir,
     prefix: &str,
     scenario: &Scenario,
-    outcome: &Outcome,
-) -> Result<(), StudyError> {
+    outcome: &RunOutput,
+) -> Result<(), OutputError> {
     let name = |file: &str| staged_name(prefix, file);
     if let Some(trace) = &outcome.trace {
         let mut f = dir.create(&name("trace.csv"))?;
         trace
             .write_csv(&mut f)
-            .map_err(StudyError::io(f.path().to_path_buf()))?;
+            .map_err(OutputError::io(f.path().to_path_buf()))?;
         f.finish()?;
     }
-    let report = report(scenario, outcome)?;
-    let json = serde_json::to_string_pretty(&report).expect("a report is plain data");
+    let file = metrics_file(scenario, outcome)?;
+    let json = serde_json::to_string_pretty(&file).expect("a metrics file is plain data");
     dir.write(&name("metrics.json"), (json + "\n").as_bytes())
 }
 
 /// What `metrics.json` says about `outcome`; refused when the run never started.
-pub fn report<'a>(scenario: &'a Scenario, outcome: &Outcome) -> Result<Report<'a>, StudyError> {
-    let status = outcome.status().map_err(|e| StudyError::Run {
+pub fn metrics_file<'a>(scenario: &'a Scenario, outcome: &RunOutput) -> Result<MetricsFile<'a>, OutputError> {
+    let status = outcome.status().map_err(|e| OutputError::Run {
         what: scenario.name.clone(),
         error: e.clone(),
     })?;
@@ -195,7 +195,7 @@ pub fn report<'a>(scenario: &'a Scenario, outcome: &Outcome) -> Result<Report<'a
             MAX_FALLBACK_FRACTION * 100.0
         )),
     };
-    Ok(Report {
+    Ok(MetricsFile {
         scenario: &scenario.name,
         status: status.name(),
         error,

@@ -2,7 +2,7 @@
 //! animations (no script needed to play; a small inline script adds a clock and
 //! pause-on-click), drawn to scale.
 
-use super::escape;
+use super::text::escape;
 use plotters::style::RGBColor;
 use std::fmt::Write as _;
 
