@@ -22,7 +22,12 @@ pub enum Status {
     /// Stopped early: the trace ends at the divergence.
     Diverged(SimError),
     /// Reached `t_end`, but controllers fell back at `fallbacks` of `samples` samples.
-    Degraded { fallbacks: u64, samples: u64 },
+    Degraded {
+        /// Samples at which a controller fell back.
+        fallbacks: u64,
+        /// Samples in all.
+        samples: u64,
+    },
 }
 
 impl Status {
@@ -45,7 +50,9 @@ impl Status {
 pub struct RunOutput {
     /// Every sample, unless the run was asked for metrics only.
     pub trace: Option<Trace>,
+    /// The metrics of the scenario's windows.
     pub metrics: Metrics,
+    /// How the run ended: its info, or why it stopped or never started.
     pub result: Result<RunInfo, RunError>,
 }
 
@@ -81,6 +88,7 @@ impl RunOutput {
 /// What `metrics.json` holds.
 #[derive(Debug, Serialize)]
 pub struct MetricsFile<'a> {
+    /// The scenario's name.
     pub scenario: &'a str,
     /// `complete`, `diverged` (the run stopped early; the trace ends there) or `degraded`.
     pub status: &'static str,
@@ -88,7 +96,9 @@ pub struct MetricsFile<'a> {
     pub error: Option<String>,
     /// Samples at which a controller fell back to a degraded output.
     pub fallbacks: u64,
+    /// Samples seen.
     pub samples: u64,
+    /// The metrics of every window, `all` included.
     pub windows: Vec<WindowMetrics>,
 }
 
@@ -131,7 +141,7 @@ fn observe(
 
 /// Runs a scenario with its metric windows, writing `prefix/trace.csv` into `dir` while it
 /// runs (formatting overlaps the simulation; see [`wmr_core::trace::stream_csv`]). The
-/// outcome holds no trace: [`write`] then writes `metrics.json` only.
+/// outcome holds no trace: [`write`](fn@write) then writes `metrics.json` only.
 pub fn run_streaming(
     dir: &ResultDir,
     prefix: &str,

@@ -17,15 +17,20 @@ pub const PALETTE: [RGBColor; 6] = [
 
 /// One curve of a panel.
 pub struct Series<'a> {
+    /// Its name in the legend.
     pub label: String,
+    /// Abscissae.
     pub x: &'a [f64],
+    /// Ordinates.
     pub y: &'a [f64],
+    /// Its colour.
     pub color: RGBColor,
     /// Dashed (a reference or command) rather than solid (a measured signal).
     pub dashed: bool,
 }
 
 impl<'a> Series<'a> {
+    /// A solid curve (a measured signal).
     pub fn solid(label: &str, x: &'a [f64], y: &'a [f64], color: RGBColor) -> Self {
         Self {
             label: label.to_string(),
@@ -35,6 +40,7 @@ impl<'a> Series<'a> {
             dashed: false,
         }
     }
+    /// A dashed curve (a reference or a command).
     pub fn dashed(label: &str, x: &'a [f64], y: &'a [f64], color: RGBColor) -> Self {
         Self {
             label: label.to_string(),
@@ -48,9 +54,13 @@ impl<'a> Series<'a> {
 
 /// One panel: axes with units, a legend, optional vertical event markers.
 pub struct Panel<'a> {
+    /// The title above the axes.
     pub title: String,
+    /// The x axis label, with its unit.
     pub x_label: String,
+    /// The y axis label, with its unit.
     pub y_label: String,
+    /// The curves.
     pub series: Vec<Series<'a>>,
     /// Vertical lines at these x, with a label (e.g. the disturbance onset).
     pub markers: Vec<(f64, String)>,
@@ -281,10 +291,15 @@ fn finish<'a, 'b: 'a>(
 /// A histogram: `values` counted in `bins` equal bins, with labelled vertical markers
 /// (e.g. the success threshold).
 pub struct Histogram<'a> {
+    /// The title above the histogram.
     pub title: String,
+    /// The label of the value axis, with its unit.
     pub x_label: String,
+    /// The values counted (non-finite ones are left out).
     pub values: &'a [f64],
+    /// How many bins.
     pub bins: usize,
+    /// Vertical lines at these values, with a label (a threshold, say).
     pub markers: Vec<(f64, String)>,
 }
 

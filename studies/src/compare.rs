@@ -31,8 +31,11 @@ pub const TAU_LIMIT: f64 = 5.0;
 
 /// A scenario of the matrix: the paper's setup with one change.
 pub struct Case {
+    /// Its name (`nominal`, `paper`, ...), a prefix of its files.
     pub name: &'static str,
+    /// What changes from the paper's setup, in words.
     pub what: &'static str,
+    /// The scenario, whose laws each pair replaces.
     pub scenario: Scenario,
 }
 
@@ -115,15 +118,25 @@ pub fn dynamic_laws() -> Result<NamedLaws<dyn DynamicLaw>, StudyError> {
 /// One cell of the table.
 #[derive(Clone, Debug)]
 pub struct Row {
+    /// The scenario of the matrix ([`Case::name`]).
     pub case: &'static str,
+    /// The kinematic law's catalog name.
     pub kinematic: &'static str,
+    /// The torque law's catalog name.
     pub dynamic: &'static str,
+    /// Why the run stopped early, if it did.
     pub diverged: Option<RunError>,
+    /// RMS position error after [`AFTER`] s (m).
     pub rms_after: f64,
+    /// Max position error after [`AFTER`] s (m).
     pub max_after: f64,
+    /// Max absolute heading error after [`AFTER`] s (rad).
     pub max_e3_after: f64,
+    /// Total variation of the applied torques over the run (N m).
     pub torque_tv: f64,
+    /// Peak absolute applied torque over the run (N m).
     pub peak_torque: f64,
+    /// Energy of the applied torques over the run (N^2 m^2 s).
     pub energy: f64,
     /// Mean wall time of one controller step (kinematic + dynamic law), ns.
     pub step_ns: f64,

@@ -14,11 +14,15 @@ pub mod cli;
 pub mod compare;
 pub mod error;
 pub mod exact;
+// The Monte Carlo runner and the tuner move into wmr-batch and wmr-tuner (issue 20, their own
+// branches), documented there; until the merge their undocumented items are allowed here.
+#[allow(missing_docs)]
 pub mod montecarlo;
 pub mod paper;
 pub mod progress;
 pub mod robustness;
 pub mod stats;
+#[allow(missing_docs)]
 pub mod tune;
 
 pub use error::StudyError;

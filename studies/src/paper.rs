@@ -16,8 +16,11 @@ pub const DISTURBANCE_ONSET: f64 = 10.0;
 /// One law of the study: the scenario, its run, and the same law on the unvaried plant
 /// (actual = nominal parameters), which claim 1 compares against.
 pub struct LawRun {
+    /// The built-in scenario.
     pub scenario: Scenario,
+    /// Its run on the varied plant (traced).
     pub varied: RunOutput,
+    /// Its run on the exact plant (metrics only).
     pub exact: RunOutput,
 }
 
@@ -58,12 +61,15 @@ impl LawRun {
             .expect("LawRun::new traces the varied run")
     }
 
+    /// The metrics of the window before the disturbance, 5-10 s.
     pub fn pre(&self) -> WindowMetrics {
         Self::window(&self.varied, "5-10s")
     }
+    /// The metrics of the window after the disturbance's transient, 15-30 s.
     pub fn post(&self) -> WindowMetrics {
         Self::window(&self.varied, "15-30s")
     }
+    /// The metrics of the whole run.
     pub fn all(&self) -> WindowMetrics {
         Self::window(&self.varied, "all")
     }
@@ -72,8 +78,11 @@ impl LawRun {
 /// One claim of the paper, checked.
 #[derive(Clone, Debug)]
 pub struct Claim {
+    /// Its number in docs/model.md, 1 to 4.
     pub number: u8,
+    /// What the paper claims.
     pub statement: &'static str,
+    /// Whether the traces bear it out.
     pub pass: bool,
     /// The numbers behind the verdict and the thresholds applied.
     pub detail: String,

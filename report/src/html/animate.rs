@@ -8,11 +8,17 @@ use std::fmt::Write as _;
 
 /// One robot of the animation: its sampled pose over time.
 pub struct Mover<'a> {
+    /// Its name in the legend.
     pub label: String,
+    /// Its colour.
     pub color: RGBColor,
+    /// Sample times (s), ascending.
     pub t: &'a [f64],
+    /// x of the pose at each sample (m).
     pub x: &'a [f64],
+    /// y of the pose at each sample (m).
     pub y: &'a [f64],
+    /// Heading phi at each sample (rad).
     pub phi: &'a [f64],
 }
 

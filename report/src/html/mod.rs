@@ -40,13 +40,17 @@ pub enum Cell {
     Text(String),
     /// A number: shown as `shown`, exactly `value`, from `source` = (file, JSON pointer).
     Number {
+        /// The exact value (in `data-value`).
         value: f64,
+        /// The value as shown (scaled, rounded).
         shown: String,
+        /// The JSON file (relative to the page) and the pointer the value comes from.
         source: Option<(String, String)>,
     },
 }
 
 impl Cell {
+    /// A cell of plain text.
     pub fn text(s: impl Into<String>) -> Self {
         Cell::Text(s.into())
     }
@@ -101,9 +105,13 @@ impl Cell {
 /// One checked claim.
 #[derive(Clone, Debug)]
 pub struct ClaimLine {
+    /// `claim 1`, ...
     pub label: String,
+    /// What is claimed.
     pub statement: String,
+    /// Whether the check passed.
     pub pass: bool,
+    /// The numbers behind the verdict and the thresholds applied.
     pub detail: String,
 }
 
@@ -129,6 +137,7 @@ pub struct Page {
 }
 
 impl Page {
+    /// An empty page titled `title`.
     pub fn new(title: impl Into<String>) -> Self {
         Self {
             title: title.into(),

@@ -11,19 +11,27 @@ use wmr_core::Scenario;
 /// The provenance block of a report.
 #[derive(Clone, Debug)]
 pub struct Provenance {
+    /// The program (`paper`, `wmr montecarlo`, ...).
     pub program: String,
+    /// Its version.
     pub version: String,
     /// `git rev-parse HEAD` of the source tree (or of the working folder), or `unknown`.
     pub commit: String,
+    /// The command line, quoted for a POSIX shell.
     pub command_line: String,
     /// (name, TOML) of every scenario run.
     pub scenarios: Vec<(String, String)>,
+    /// What the seeds were, one line each.
     pub seeds: Vec<String>,
+    /// The machine's name.
     pub hostname: String,
+    /// Its CPUs.
     pub cpus: usize,
+    /// Its operating system.
     pub os: String,
     /// UTC, ISO 8601.
     pub date: String,
+    /// The program's wall time up to the page.
     pub wall_time: Duration,
 }
 

@@ -2,7 +2,7 @@
 //! only what wmr wrote.
 //!
 //! A program opens its output folder with [`ResultDir::options`]`(program)...begin(target)`
-//! BEFORE any work. That refuses (exit 2, [`OutputError::Refused`]) a target that is not a
+//! BEFORE any work. That refuses (exit 2, [`OutputError::Refused`](crate::OutputError::Refused)) a target that is not a
 //! folder's name, the current folder or one holding it, the home folder or one holding it,
 //! a folder holding one of the program's [inputs](Options::inputs) or inside an input folder
 //! (canonical paths compared), and, unless [forced](Options::force), an existing folder that

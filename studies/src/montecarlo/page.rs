@@ -14,8 +14,11 @@ use wmr_report::{OutputError, ResultDir};
 /// One Monte Carlo study of a report: its base scenario, its results, and the folder
 /// (relative to the report's) where `runs.csv`, `summary.json` and `histogram.svg` are.
 pub struct McEntry<'a> {
+    /// The study's base scenario.
     pub scenario: &'a Scenario,
+    /// Its results.
     pub study: &'a Study,
+    /// Its files' folder, relative to the page's (empty for the same folder).
     pub subdir: &'a str,
 }
 
