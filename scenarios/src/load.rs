@@ -53,3 +53,31 @@ pub fn load(arg: &str) -> Result<Scenario, LoadError> {
 pub fn scenario_file(arg: &str) -> Option<PathBuf> {
     builtin(arg).is_none().then(|| PathBuf::from(arg))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_built_in_a_file_and_neither_are_told_apart() {
+        assert_eq!(load("paper-smdc").unwrap().name, "paper-smdc");
+        assert!(scenario_file("paper-smdc").is_none());
+        assert_eq!(
+            scenario_file("mine.toml"),
+            Some(PathBuf::from("mine.toml"))
+        );
+        // A `.toml` name that is not there is a file that does not load, not an unknown name.
+        match load("/nonexistent/mine.toml") {
+            Err(LoadError::File(ScenarioError::Io { .. })) => {}
+            other => panic!("{other:?}"),
+        }
+        let e = load("paper-asdmc").unwrap_err();
+        assert!(matches!(e, LoadError::Unknown(_)), "{e:?}");
+        assert_eq!(
+            e.to_string(),
+            "no built-in scenario or file `paper-asdmc`; the built-ins are `paper-smdc`, \
+             `paper-smdc-atan`, `paper-asmdc`, `tune-smdc`, `tune-asmdc-100hz` (or give a \
+             path to a .toml file)"
+        );
+    }
+}
