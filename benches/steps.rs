@@ -17,7 +17,6 @@ mod recorded;
 #[path = "../tests/support/straight_line.rs"]
 mod straight_line;
 
-use wmr::studies::progress::Silent;
 use criterion::{criterion_group, criterion_main, Bencher, Criterion, Throughput};
 use recorded::{hand_step, kinematic_input, pose, recording, reference};
 use std::hint::black_box;
@@ -31,6 +30,7 @@ use wmr::laws::Law;
 use wmr::plants::DifferentialDrive;
 use wmr::studies::builtin;
 use wmr::studies::montecarlo;
+use wmr::studies::progress::Silent;
 use wmr::{
     Cascade, CascadeController, CascadeOutput, DynamicController, DynamicInput, DynamicLaw,
     KinematicController, KinematicLaw, Metrics, Perturbation, Sample, Setup, Trace, Vec2,

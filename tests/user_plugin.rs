@@ -117,7 +117,13 @@ fn a_user_law_with_tunable_ranges_joins_the_tuned_comparison() {
         .into_iter()
         .filter(|(n, _)| *n == "proportional")
         .collect();
-    let entries = tuned::run(&compare::cases(), &mine, &settings, &wmr::studies::progress::Silent).unwrap();
+    let entries = tuned::run(
+        &compare::cases(),
+        &mine,
+        &settings,
+        &wmr::studies::progress::Silent,
+    )
+    .unwrap();
     assert_eq!(entries.len(), tuned::SCENARIOS.len());
     assert!(entries
         .iter()

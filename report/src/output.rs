@@ -191,7 +191,10 @@ pub fn write(
 }
 
 /// What `metrics.json` says about `outcome`; refused when the run never started.
-pub fn metrics_file<'a>(scenario: &'a Scenario, outcome: &RunOutput) -> Result<MetricsFile<'a>, OutputError> {
+pub fn metrics_file<'a>(
+    scenario: &'a Scenario,
+    outcome: &RunOutput,
+) -> Result<MetricsFile<'a>, OutputError> {
     let status = outcome.status().map_err(|e| OutputError::Run {
         what: scenario.name.clone(),
         error: e.clone(),

@@ -62,10 +62,7 @@ mod tests {
     fn a_built_in_a_file_and_neither_are_told_apart() {
         assert_eq!(load("paper-smdc").unwrap().name, "paper-smdc");
         assert!(scenario_file("paper-smdc").is_none());
-        assert_eq!(
-            scenario_file("mine.toml"),
-            Some(PathBuf::from("mine.toml"))
-        );
+        assert_eq!(scenario_file("mine.toml"), Some(PathBuf::from("mine.toml")));
         // A `.toml` name that is not there is a file that does not load, not an unknown name.
         match load("/nonexistent/mine.toml") {
             Err(LoadError::File(ScenarioError::Io { .. })) => {}

@@ -108,7 +108,9 @@ pub fn kinematic_laws() -> Result<NamedLaws<dyn KinematicLaw>, StudyError> {
 /// The torque laws of the study: every example of every dynamic law in the catalog that
 /// drives the paper's torque plant (paper gains where the paper gives them).
 pub fn dynamic_laws() -> Result<NamedLaws<dyn DynamicLaw>, StudyError> {
-    let setup = wmr_scenarios::builtin("paper-asmdc").expect("a built-in").setup();
+    let setup = wmr_scenarios::builtin("paper-asmdc")
+        .expect("a built-in")
+        .setup();
     Ok(catalog::examples::<Box<dyn DynamicLaw>>(Kind::DynamicLaw)?
         .into_iter()
         .filter(|(_, law)| law.build(&setup).is_ok())

@@ -6,15 +6,14 @@
 
 mod encode;
 pub mod folder;
-pub mod page;
 mod merge;
+pub mod page;
 mod shard;
 
 pub use shard::Shard;
 
 use crate::error::StudyError;
 use crate::progress::Progress;
-use wmr_report::ResultDir;
 use crate::stats::{clopper_pearson, mean, quantile};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -24,6 +23,7 @@ use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 use wmr_core::metrics::{number, Number};
 use wmr_core::{ConfigError, Metrics, MonteCarlo, RunError, Scenario, Window, WindowMetrics};
+use wmr_report::ResultDir;
 
 /// The window name of the post-transient metrics.
 pub const POST: &str = "post-transient";

@@ -1,11 +1,11 @@
 //! Monte Carlo: determinism across thread counts, the `[montecarlo]` table of a scenario
 //! file and its refusals, the summary against the per-run results, and `wmr montecarlo`.
 
-use wmr_studies::progress::Silent;
 use std::process::Command;
 use wmr_core::{MonteCarlo, Scenario, Spread};
 use wmr_studies::builtin;
 use wmr_studies::montecarlo::{run, spec_with, Flags};
+use wmr_studies::progress::Silent;
 
 /// The paper's ASMDC scenario cut to 6 s, so a study of many runs stays quick.
 fn short() -> Scenario {

@@ -3,12 +3,12 @@
 //! whatever the number of shards and the threads of each; parts and folders of other studies,
 //! overlapping or missing ones are refused by name; the Slurm example runs step by step.
 
-use wmr_studies::progress::Silent;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use wmr_core::{MonteCarlo, Scenario, Spread};
 use wmr_studies::builtin;
 use wmr_studies::montecarlo::{run, run_range, Shard, Study};
+use wmr_studies::progress::Silent;
 
 const RUNS: u64 = 10;
 const SEED: u64 = 3;

@@ -2,12 +2,12 @@
 //! `run_range_until` ends after the chunk under way with the runs done, a prefix of whole
 //! chunks that is exactly the part `run_range` gives for it; a flag never set changes nothing.
 
-use wmr_studies::progress::Silent;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 use wmr_core::{MonteCarlo, Scenario};
 use wmr_studies::builtin;
 use wmr_studies::montecarlo::{run_range, run_range_until, CHUNK_PER_THREAD};
+use wmr_studies::progress::Silent;
 
 /// The paper's SMDC (atan) cut to 1 s: a run takes about a millisecond.
 fn short(runs: u64) -> (Scenario, MonteCarlo) {
@@ -27,7 +27,8 @@ fn short(runs: u64) -> (Scenario, MonteCarlo) {
 #[test]
 fn a_flag_set_before_the_start_runs_nothing() {
     let (s, spec) = short(100);
-    let study = run_range_until(&s, &spec, 10..90, Some(2), &Silent, &AtomicBool::new(true)).unwrap();
+    let study =
+        run_range_until(&s, &spec, 10..90, Some(2), &Silent, &AtomicBool::new(true)).unwrap();
     assert_eq!(study.range, 10..10);
     assert!(study.runs.is_empty());
 }

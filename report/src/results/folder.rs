@@ -47,10 +47,12 @@ impl ResultDir {
             .any(|p| p.is_empty() || *p == "." || *p == "..")
             || name == MARKER
         {
-            return Err(OutputError::io(self.target.join(name))(std::io::Error::new(
-                std::io::ErrorKind::InvalidInput,
-                "not a plain relative file name",
-            )));
+            return Err(OutputError::io(self.target.join(name))(
+                std::io::Error::new(
+                    std::io::ErrorKind::InvalidInput,
+                    "not a plain relative file name",
+                ),
+            ));
         }
         Ok(parts)
     }

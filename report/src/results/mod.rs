@@ -32,7 +32,6 @@
 //! are flushed, not fsynced: a crash of the program leaves no partial result, a power
 //! failure may.
 
-
 mod dir;
 mod folder;
 mod marker;

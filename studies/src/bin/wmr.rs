@@ -339,7 +339,13 @@ fn monte_carlo_shard(
     let result = (|| {
         let suffix = format!("-shard-{}-of-{}", shard.index, shard.count);
         let (s, spec, dir) = begin(scenario, flags, threads, out, &suffix)?;
-        let study = montecarlo::run_range(&s, &spec, shard.range(spec.runs), threads, &cli::bar(!quiet))?;
+        let study = montecarlo::run_range(
+            &s,
+            &spec,
+            shard.range(spec.runs),
+            threads,
+            &cli::bar(!quiet),
+        )?;
         montecarlo::folder::write(&dir, shard, &study)?;
         Ok::<_, StudyError>((study, dir.commit()?))
     })();

@@ -72,8 +72,9 @@ pub fn page(
             .heading(format!("{} ({})", case.name, case.what))
             .table(None, &headers, table)
             .figures(figures);
-        prov = prov.scenario(&case.scenario).seed(sensor_seed(&case.scenario));
+        prov = prov
+            .scenario(&case.scenario)
+            .seed(sensor_seed(&case.scenario));
     }
     report.provenance(prov).write(dir)
 }
-

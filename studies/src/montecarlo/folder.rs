@@ -5,11 +5,11 @@
 
 use super::{Shard, Study};
 use crate::error::StudyError;
-use wmr_report::ResultDir;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use wmr_core::error::printable;
+use wmr_report::ResultDir;
 
 /// The manifest's file name in a shard folder.
 pub const MANIFEST: &str = "shard.json";

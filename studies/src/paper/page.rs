@@ -4,7 +4,9 @@
 use super::{Claim, LawRun, DISTURBANCE_ONSET};
 use std::path::PathBuf;
 use std::time::Instant;
-use wmr_report::html::{animation, sensor_seed, staged_svgs, Cell, ClaimLine, Mover, Page, Provenance};
+use wmr_report::html::{
+    animation, sensor_seed, staged_svgs, Cell, ClaimLine, Mover, Page, Provenance,
+};
 use wmr_report::plot::PALETTE;
 use wmr_report::{OutputError, ResultDir};
 
@@ -144,4 +146,3 @@ pub fn page(
         .provenance(prov);
     report.write(dir)
 }
-
