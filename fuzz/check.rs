@@ -2,8 +2,8 @@
 //! committed corpora (`tests/fuzz_corpus.rs`): scenario files (their `[tune]` tables too) and
 //! shard manifests.
 
-use wmr::core::error::is_control;
 use wmr::batch::{manifest, Study};
+use wmr::core::error::is_control;
 use wmr::tuner::Candidates;
 use wmr::Scenario;
 

@@ -12,9 +12,12 @@
 //!   LTV-MPC and the clarabel options;
 //! - [`batch`] (`wmr-batch`): the Monte Carlo runner, shards, their encoding and merging,
 //!   statistics;
-//! - [`studies`] (`wmr-studies`): built-in scenarios, output writers, plots, the studies;
 //! - [`tuner`] (`wmr-tuner`): gain tuning, the `[tune]` problem solved by CMA-ES over Monte
-//!   Carlo draws.
+//!   Carlo draws;
+//! - [`scenarios`] (`wmr-scenarios`): the built-in scenarios, a scenario by name or file;
+//! - [`report`] (`wmr-report`): result folders, a run's `trace.csv` and `metrics.json`, SVG
+//!   plots, the building blocks of HTML pages;
+//! - [`studies`] (`wmr-studies`): the studies, one module each, and the programs.
 //!
 //! Linking this crate links every plug-in of the workspace, so that scenario files can name
 //! any of them.
@@ -24,6 +27,8 @@ pub use wmr_controllers as controllers;
 pub use wmr_core as core;
 pub use wmr_laws as laws;
 pub use wmr_plants as plants;
+pub use wmr_report as report;
+pub use wmr_scenarios as scenarios;
 pub use wmr_studies as studies;
 pub use wmr_tuner as tuner;
 

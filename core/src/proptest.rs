@@ -151,8 +151,11 @@ pub fn disturbances() -> impl Strategy<Value = Vec<Box<dyn Disturbance>>> {
 /// point in direction `bearing`, with heading `phi_r(0) + heading` and at rest.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PoseOffset {
+    /// How far from the reference's start point (m).
     pub distance: f64,
+    /// In which direction from it, in the world frame (rad).
     pub bearing: f64,
+    /// The heading offset from `phi_r(0)` (rad).
     pub heading: f64,
 }
 

@@ -4,12 +4,11 @@
 //! disturbance, sample rate and metrics. [`tuned`] compares the torque laws tuned rather than
 //! at their defaults.
 
+pub mod page;
 pub mod tuned;
 
-use crate::builtin;
 use crate::error::StudyError;
-use crate::plot::{self, Panel, Series, PALETTE};
-use crate::results::ResultDir;
+use crate::progress::Progress;
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::hint::black_box;
@@ -21,6 +20,8 @@ use wmr_core::{
     Sensor, Trace, Window,
 };
 use wmr_plants::{DifferentialDrive, NominalParameters};
+use wmr_report::plot::{self, Panel, Series, PALETTE};
+use wmr_report::{OutputError, ResultDir};
 
 /// The post-transient window of the table (s).
 pub const AFTER: f64 = 15.0;
@@ -30,8 +31,11 @@ pub const TAU_LIMIT: f64 = 5.0;
 
 /// A scenario of the matrix: the paper's setup with one change.
 pub struct Case {
+    /// Its name (`nominal`, `paper`, ...), a prefix of its files.
     pub name: &'static str,
+    /// What changes from the paper's setup, in words.
     pub what: &'static str,
+    /// The scenario, whose laws each pair replaces.
     pub scenario: Scenario,
 }
 
@@ -42,7 +46,7 @@ pub const DIVERGED_BEYOND: f64 = 2.0;
 /// The five scenarios, each built from `paper-asmdc` (whose laws each pair replaces).
 pub fn cases() -> Vec<Case> {
     let paper = || {
-        let mut s = builtin::builtin("paper-asmdc").expect("a built-in");
+        let mut s = wmr_scenarios::builtin("paper-asmdc").expect("a built-in");
         s.windows = vec![Window::new("after", AFTER, s.sim.t_end)];
         s.sim.max_position_error = Some(DIVERGED_BEYOND);
         s
@@ -104,7 +108,9 @@ pub fn kinematic_laws() -> Result<NamedLaws<dyn KinematicLaw>, StudyError> {
 /// The torque laws of the study: every example of every dynamic law in the catalog that
 /// drives the paper's torque plant (paper gains where the paper gives them).
 pub fn dynamic_laws() -> Result<NamedLaws<dyn DynamicLaw>, StudyError> {
-    let setup = builtin::builtin("paper-asmdc").expect("a built-in").setup();
+    let setup = wmr_scenarios::builtin("paper-asmdc")
+        .expect("a built-in")
+        .setup();
     Ok(catalog::examples::<Box<dyn DynamicLaw>>(Kind::DynamicLaw)?
         .into_iter()
         .filter(|(_, law)| law.build(&setup).is_ok())
@@ -114,15 +120,25 @@ pub fn dynamic_laws() -> Result<NamedLaws<dyn DynamicLaw>, StudyError> {
 /// One cell of the table.
 #[derive(Clone, Debug)]
 pub struct Row {
+    /// The scenario of the matrix ([`Case::name`]).
     pub case: &'static str,
+    /// The kinematic law's catalog name.
     pub kinematic: &'static str,
+    /// The torque law's catalog name.
     pub dynamic: &'static str,
+    /// Why the run stopped early, if it did.
     pub diverged: Option<RunError>,
+    /// RMS position error after [`AFTER`] s (m).
     pub rms_after: f64,
+    /// Max position error after [`AFTER`] s (m).
     pub max_after: f64,
+    /// Max absolute heading error after [`AFTER`] s (rad).
     pub max_e3_after: f64,
+    /// Total variation of the applied torques over the run (N m).
     pub torque_tv: f64,
+    /// Peak absolute applied torque over the run (N m).
     pub peak_torque: f64,
+    /// Energy of the applied torques over the run (N^2 m^2 s).
     pub energy: f64,
     /// Mean wall time of one controller step (kinematic + dynamic law), ns.
     pub step_ns: f64,
@@ -202,17 +218,13 @@ fn run_one(
     }
 }
 
-/// Runs every pair of the study on every case, spread over the cores; rows in (case,
-/// kinematic, dynamic) order.
-pub fn run(cases: &[Case], progress: bool) -> Result<Vec<Row>, StudyError> {
+/// Runs every pair of the study on every case, spread over the cores, telling `progress`
+/// of each run; rows in (case, kinematic, dynamic) order.
+pub fn run(cases: &[Case], progress: &dyn Progress) -> Result<Vec<Row>, StudyError> {
     let (kin, dynamic) = (kinematic_laws()?, dynamic_laws()?);
-    let bar = crate::progress::bar(
-        (cases.len() * kin.len() * dynamic.len()) as u64,
-        "runs",
-        progress,
-    );
-    let rows = run_pairs_with(cases, &kin, &dynamic, &|| bar.inc(1));
-    bar.finish_and_clear();
+    progress.start((cases.len() * kin.len() * dynamic.len()) as u64, "runs");
+    let rows = run_pairs_with(cases, &kin, &dynamic, &|| progress.advance(1));
+    progress.finish();
     Ok(rows)
 }
 
@@ -325,7 +337,7 @@ pub fn write_csv<W: Write>(rows: &[Row], out: W) -> std::io::Result<()> {
 
 /// One SVG per case and kinematic law: log10 of the position error from 5 s on, one curve
 /// per torque law. Returns the files written.
-pub fn plots(cases: &[Case], rows: &[Row], dir: &ResultDir) -> Result<Vec<String>, StudyError> {
+pub fn plots(cases: &[Case], rows: &[Row], dir: &ResultDir) -> Result<Vec<String>, OutputError> {
     let mut files = Vec::new();
     let mut kinematic: Vec<&str> = Vec::new();
     for r in rows {

@@ -1,30 +1,31 @@
 //! The Monte Carlo study: runs a scenario's `[montecarlo]` uncertainty set with the runner of
 //! `wmr-batch` behind a progress bar ([`run`]), and writes its folder: `runs.csv`,
 //! `histogram.svg` and `summary.json` ([`write()`]), or a shard's folder ([`folder`]). Its page
-//! is [`crate::report::montecarlo`].
+//! is [`page::page`].
 
 pub mod folder;
+pub mod page;
 
 use crate::error::StudyError;
-use crate::results::ResultDir;
+use crate::progress::Progress;
 use std::ops::Range;
-// The report pages name the results by this path.
-pub use wmr_batch::Study;
+use wmr_batch::Study;
 use wmr_core::{MonteCarlo, Scenario};
+use wmr_report::ResultDir;
 
 /// Runs the draws `runs` (a part of `0..spec.runs`, all of them for a whole study) of `spec`
-/// on `base` with `threads` workers ([`wmr_batch::run_range`]); `progress` shows a bar on
-/// stderr when it is a terminal.
+/// on `base` with `threads` workers ([`wmr_batch::run_range`]), telling `progress` of each
+/// run.
 pub fn run(
     base: &Scenario,
     spec: &MonteCarlo,
     runs: Range<u64>,
     threads: Option<usize>,
-    progress: bool,
+    progress: &dyn Progress,
 ) -> Result<Study, StudyError> {
-    let bar = crate::progress::bar(runs.end.saturating_sub(runs.start), "runs", progress);
-    let study = wmr_batch::run_range(base, spec, runs, threads, &|| bar.inc(1));
-    bar.finish_and_clear();
+    progress.start(runs.end.saturating_sub(runs.start), "runs");
+    let study = wmr_batch::run_range(base, spec, runs, threads, &|| progress.advance(1));
+    progress.finish();
     Ok(study?)
 }
 
@@ -49,8 +50,8 @@ pub fn write(dir: &ResultDir, prefix: &str, study: &Study) -> Result<(), StudyEr
         .filter(|r| r.diverged.is_none())
         .map(|r| r.post.position.max * 1e3)
         .collect();
-    crate::plot::render_histogram(
-        &crate::plot::Histogram {
+    wmr_report::plot::render_histogram(
+        &wmr_report::plot::Histogram {
             title: format!(
                 "{}: max position error after {} s ({} runs)",
                 study.scenario, study.spec.transient, study.spec.runs
@@ -67,5 +68,5 @@ pub fn write(dir: &ResultDir, prefix: &str, study: &Study) -> Result<(), StudyEr
         &name("histogram.svg"),
         (900, 500),
     )?;
-    dir.write(&name("summary.json"), study.summary().json().as_bytes())
+    Ok(dir.write(&name("summary.json"), study.summary().json().as_bytes())?)
 }

@@ -1,12 +1,14 @@
 //! The paper study: Koubaa et al. (2015), section 4, Figs 3 and 4, and the four claims of
 //! docs/model.md checked on the traces.
 
+pub mod page;
+
 use crate::error::StudyError;
-use crate::output::{self, Outcome};
-use crate::plot::{self, Panel, Series, PALETTE};
-use crate::results::ResultDir;
-use crate::{builtin, cli};
 use wmr_core::{Scenario, Trace, WindowMetrics};
+use wmr_report::output::{self, RunOutput};
+use wmr_report::plot::{self, Panel, Series, PALETTE};
+use wmr_report::{OutputError, ResultDir};
+use wmr_scenarios::UnknownScenario;
 
 /// Onset of the paper's disturbance (s).
 pub const DISTURBANCE_ONSET: f64 = 10.0;
@@ -14,23 +16,27 @@ pub const DISTURBANCE_ONSET: f64 = 10.0;
 /// One law of the study: the scenario, its run, and the same law on the unvaried plant
 /// (actual = nominal parameters), which claim 1 compares against.
 pub struct LawRun {
+    /// The built-in scenario.
     pub scenario: Scenario,
-    pub varied: Outcome,
-    pub exact: Outcome,
+    /// Its run on the varied plant (traced).
+    pub varied: RunOutput,
+    /// Its run on the exact plant (metrics only).
+    pub exact: RunOutput,
 }
 
 impl LawRun {
     /// Runs the built-in `name` on the varied and on the exact plant.
     pub fn new(name: &str) -> Result<Self, StudyError> {
-        let scenario = builtin::builtin(name).ok_or_else(|| cli::unknown_builtin(name))?;
+        let scenario = wmr_scenarios::builtin(name).ok_or_else(|| UnknownScenario::new(name))?;
         let varied = output::run(&scenario, true);
-        let exact = output::run(&builtin::with_exact_plant(&scenario), false);
+        let exact = output::run(&wmr_scenarios::with_exact_plant(&scenario), false);
         for (o, what) in [(&varied, "varied"), (&exact, "exact")] {
             if let Err(e) = &o.result {
-                return Err(StudyError::Run {
+                return Err(OutputError::Run {
                     what: format!("{name} ({what} plant)"),
                     error: e.clone(),
-                });
+                }
+                .into());
             }
         }
         Ok(Self {
@@ -40,7 +46,7 @@ impl LawRun {
         })
     }
 
-    fn window(outcome: &Outcome, name: &str) -> WindowMetrics {
+    fn window(outcome: &RunOutput, name: &str) -> WindowMetrics {
         outcome
             .metrics
             .window(name)
@@ -55,12 +61,15 @@ impl LawRun {
             .expect("LawRun::new traces the varied run")
     }
 
+    /// The metrics of the window before the disturbance, 5-10 s.
     pub fn pre(&self) -> WindowMetrics {
         Self::window(&self.varied, "5-10s")
     }
+    /// The metrics of the window after the disturbance's transient, 15-30 s.
     pub fn post(&self) -> WindowMetrics {
         Self::window(&self.varied, "15-30s")
     }
+    /// The metrics of the whole run.
     pub fn all(&self) -> WindowMetrics {
         Self::window(&self.varied, "all")
     }
@@ -69,8 +78,11 @@ impl LawRun {
 /// One claim of the paper, checked.
 #[derive(Clone, Debug)]
 pub struct Claim {
+    /// Its number in docs/model.md, 1 to 4.
     pub number: u8,
+    /// What the paper claims.
     pub statement: &'static str,
+    /// Whether the traces bear it out.
     pub pass: bool,
     /// The numbers behind the verdict and the thresholds applied.
     pub detail: String,
@@ -183,9 +195,9 @@ pub fn figure(
     fig: &str,
     law: &str,
     dir: &ResultDir,
-) -> Result<Vec<String>, StudyError> {
+) -> Result<Vec<String>, OutputError> {
     let col = |n: &str| {
-        trace.column(n).ok_or_else(|| StudyError::Plot {
+        trace.column(n).ok_or_else(|| OutputError::Plot {
             path: dir.target().join(format!("{fig}*.svg")),
             message: format!("the trace has no column `{n}`"),
         })

@@ -4,14 +4,17 @@
 //! other's, if either. [`run()`] gives the [`Results`], [`write()`] stages each law's folder,
 //! [`page`] the study's `index.html`.
 
+mod page;
+
 use crate::error::StudyError;
-use crate::results::ResultDir;
+use crate::progress::Progress;
 use crate::{builtin, montecarlo};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 use wmr_batch::{Flags, Study};
 use wmr_core::Scenario;
+use wmr_report::ResultDir;
 
 /// The built-in scenarios compared, SMDC first: the paper's two laws on its robot.
 pub const LAWS: [&str; 2] = ["paper-smdc", "paper-asmdc"];
@@ -25,8 +28,12 @@ pub struct Results {
 }
 
 /// Runs both laws' studies with `flags` (the same runs and seed, so the same draws) on
-/// `threads` workers; `progress` shows a bar on stderr when it is a terminal.
-pub fn run(flags: &Flags, threads: Option<usize>, progress: bool) -> Result<Results, StudyError> {
+/// `threads` workers, telling `progress` of each run.
+pub fn run(
+    flags: &Flags,
+    threads: Option<usize>,
+    progress: &dyn Progress,
+) -> Result<Results, StudyError> {
     wmr_batch::check_threads(threads)?;
     let one = |name: &str| -> Result<(Scenario, Study), StudyError> {
         let s = builtin::builtin(name).expect("the paper's scenarios are built in");
@@ -102,11 +109,11 @@ pub fn write(dir: &ResultDir, results: &Results) -> Result<(), StudyError> {
 
 /// Stages the study's `index.html` into `dir` (after [`write()`]: it shows the histograms).
 pub fn page(dir: &ResultDir, results: &Results, started: Instant) -> Result<PathBuf, StudyError> {
-    crate::report::robustness(
+    Ok(page::page(
         dir,
         &results.scenarios,
         &results.studies,
         results.verdict(),
         started,
-    )
+    )?)
 }

@@ -3,7 +3,8 @@
 
 use wmr_batch::stats::clopper_pearson;
 use wmr_batch::Flags;
-use wmr_studies::results::ResultDir;
+use wmr_report::ResultDir;
+use wmr_studies::progress::Silent;
 use wmr_studies::robustness::{self, LAWS};
 
 fn flags(runs: u64, threshold: f64) -> Flags {
@@ -17,7 +18,7 @@ fn flags(runs: u64, threshold: f64) -> Flags {
 
 #[test]
 fn both_laws_run_the_same_draws_and_the_verdict_follows_their_intervals() {
-    let r = robustness::run(&flags(6, 0.01), Some(2), false).unwrap();
+    let r = robustness::run(&flags(6, 0.01), Some(2), &Silent).unwrap();
     let [smdc, asmdc] = &r.studies;
     assert_eq!(r.scenarios.each_ref().map(|s| s.name.as_str()), LAWS);
     assert_eq!(smdc.runs.len(), 6);
@@ -69,7 +70,7 @@ fn both_laws_run_the_same_draws_and_the_verdict_follows_their_intervals() {
 #[test]
 fn a_threshold_no_run_meets_overlaps_and_the_folders_hold_each_law() {
     // A 1 nm threshold: no run of either law succeeds, both intervals start at 0.
-    let r = robustness::run(&flags(3, 1e-9), Some(1), false).unwrap();
+    let r = robustness::run(&flags(3, 1e-9), Some(1), &Silent).unwrap();
     assert!(r.verdict().starts_with("the success intervals overlap"));
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("rob");
@@ -87,9 +88,11 @@ fn a_threshold_no_run_meets_overlaps_and_the_folders_hold_each_law() {
 
 #[test]
 fn a_refused_flag_names_itself() {
-    let e = robustness::run(&flags(0, 0.01), None, false).err().unwrap();
+    let e = robustness::run(&flags(0, 0.01), None, &Silent)
+        .err()
+        .unwrap();
     assert!(e.to_string().contains("--runs 0"), "{e}");
-    let e = robustness::run(&flags(3, 0.01), Some(0), false)
+    let e = robustness::run(&flags(3, 0.01), Some(0), &Silent)
         .err()
         .unwrap();
     assert!(e.to_string().contains("--threads 0"), "{e}");

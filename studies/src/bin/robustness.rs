@@ -8,8 +8,9 @@ use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use wmr_batch::Flags;
+use wmr_report::ResultDir;
 use wmr_studies::cli::{self, complain, say};
-use wmr_studies::results::ResultDir;
+
 use wmr_studies::{robustness, StudyError};
 
 #[derive(Parser)]
@@ -58,7 +59,7 @@ fn run(a: &Args) -> Result<String, StudyError> {
         threshold: Some(a.threshold),
         transient: None,
     };
-    let results = robustness::run(&flags, a.threads, !a.quiet)?;
+    let results = robustness::run(&flags, a.threads, &cli::bar(!a.quiet))?;
     robustness::write(&dir, &results)?;
     robustness::page(&dir, &results, started)?;
     let out = dir.commit()?;

@@ -13,10 +13,12 @@ use std::sync::Arc;
 use wmr_batch::manifest::MANIFEST;
 use wmr_batch::{Flags, Shard, Study};
 use wmr_core::{MonteCarlo, Scenario};
+use wmr_report::{output, ResultDir};
+use wmr_scenarios::UnknownScenario;
 use wmr_studies::cli::{self, complain, say};
 use wmr_studies::montecarlo;
-use wmr_studies::results::ResultDir;
-use wmr_studies::{builtin, output, report, StudyError};
+use wmr_studies::montecarlo::page::McEntry;
+use wmr_studies::StudyError;
 use wmr_tuner::{Evaluation, TuneObserver};
 
 #[derive(Parser)]
@@ -139,9 +141,9 @@ fn main() -> ExitCode {
             force,
             no_trace,
         } => run(&scenario, Out { dir: out, force }, no_trace),
-        Command::Show { name } => match builtin::builtin(&name) {
+        Command::Show { name } => match wmr_scenarios::builtin(&name) {
             Some(s) => say(&s.to_toml()).err().unwrap_or(cli::DONE),
-            None => fail(&cli::unknown_builtin(&name)),
+            None => fail(&UnknownScenario::new(&name).into()),
         },
         Command::Montecarlo {
             scenario,
@@ -205,10 +207,10 @@ impl Out {
         default: impl FnOnce() -> PathBuf,
         inputs: impl IntoIterator<Item = P>,
     ) -> Result<ResultDir, StudyError> {
-        ResultDir::options(program)
+        Ok(ResultDir::options(program)
             .inputs(inputs)
             .force(self.force)
-            .begin(&self.dir.unwrap_or_else(default))
+            .begin(&self.dir.unwrap_or_else(default))?)
     }
 }
 
@@ -219,11 +221,11 @@ fn fail(e: &StudyError) -> u8 {
 
 fn run(scenario: &str, out: Out, no_trace: bool) -> u8 {
     let result = (|| {
-        let s = cli::load(scenario)?;
+        let s = wmr_scenarios::load(scenario)?;
         let dir = out.begin(
             "wmr run",
             || PathBuf::from("out").join(&s.name),
-            cli::scenario_file(scenario),
+            wmr_scenarios::scenario_file(scenario),
         )?;
         let outcome = if no_trace {
             output::run(&s, false)
@@ -266,7 +268,7 @@ fn monte_carlo(scenario: &str, flags: &Flags, threads: Option<usize>, out: Out, 
     let result = (|| {
         let (s, spec, dir) = begin(scenario, flags, threads, out, "")?;
         let started = std::time::Instant::now();
-        let study = montecarlo::run(&s, &spec, 0..spec.runs, threads, !quiet)?;
+        let study = montecarlo::run(&s, &spec, 0..spec.runs, threads, &cli::bar(!quiet))?;
         let target = write_study(dir, &s, &study, "wmr montecarlo", started)?;
         Ok::<_, StudyError>((study, target))
     })();
@@ -282,13 +284,13 @@ fn begin(
     out: Out,
     suffix: &str,
 ) -> Result<(Scenario, MonteCarlo, ResultDir), StudyError> {
-    let s = cli::load(scenario)?;
+    let s = wmr_scenarios::load(scenario)?;
     let spec = wmr_batch::spec_with(&s, flags)?;
     wmr_batch::check_threads(threads)?;
     let dir = out.begin(
         "wmr montecarlo",
         || PathBuf::from("out").join(format!("{}-montecarlo{suffix}", s.name)),
-        cli::scenario_file(scenario),
+        wmr_scenarios::scenario_file(scenario),
     )?;
     Ok((s, spec, dir))
 }
@@ -303,13 +305,13 @@ fn write_study(
     started: std::time::Instant,
 ) -> Result<PathBuf, StudyError> {
     montecarlo::write(&dir, "", study)?;
-    let entry = report::McEntry {
+    let entry = McEntry {
         scenario: base,
         study,
         subdir: "",
     };
-    report::montecarlo(&dir, program, &[entry], None, started)?;
-    dir.commit()
+    montecarlo::page::page(&dir, program, &[entry], None, started)?;
+    Ok(dir.commit()?)
 }
 
 /// Prints the summary of a written study (after `what`) and gives the exit status.
@@ -338,7 +340,13 @@ fn monte_carlo_shard(
     let result = (|| {
         let suffix = format!("-shard-{}-of-{}", shard.index, shard.count);
         let (s, spec, dir) = begin(scenario, flags, threads, out, &suffix)?;
-        let study = montecarlo::run(&s, &spec, shard.range(spec.runs), threads, !quiet)?;
+        let study = montecarlo::run(
+            &s,
+            &spec,
+            shard.range(spec.runs),
+            threads,
+            &cli::bar(!quiet),
+        )?;
         montecarlo::folder::write(&dir, shard, &study)?;
         Ok::<_, StudyError>((study, dir.commit()?))
     })();
@@ -413,14 +421,14 @@ fn tune(scenario: &str, flags: &TuneFlags, out: Out, progress: bool) -> u8 {
     let stop = Arc::new(AtomicBool::new(false));
     let result = (|| {
         wmr_batch::check_threads(flags.threads)?;
-        let s = cli::load(scenario)?;
+        let s = wmr_scenarios::load(scenario)?;
         let name = s.name.clone();
         let problem = wmr_studies::tune::problem(s, flags.budget, flags.seed)?;
         // The folder is checked and locked before the search, not after.
         let dir = out.begin(
             "wmr tune",
             || PathBuf::from("out").join(format!("{name}-tune")),
-            cli::scenario_file(scenario),
+            wmr_scenarios::scenario_file(scenario),
         )?;
         let flag = Arc::clone(&stop);
         let _ = ctrlc::set_handler(move || {

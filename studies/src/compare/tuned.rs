@@ -10,6 +10,7 @@
 //! (~15 000 N m, 1.5 mm), so no law can buy micrometres with ever larger switching gains. A
 //! draw that diverges (2 m off the path) makes the candidate infeasible.
 
+pub mod page;
 mod run;
 mod write;
 

@@ -3,10 +3,10 @@
 //! the whole study for `wmr merge`.
 
 use crate::error::StudyError;
-use crate::results::ResultDir;
 use std::path::{Path, PathBuf};
 use wmr_batch::manifest::{self, ShardPart, MANIFEST};
 use wmr_batch::{Shard, Study};
+use wmr_report::ResultDir;
 
 /// Stages the shard folder of `shard` into `dir`: `runs.csv` of its runs and `shard.json`.
 /// `study` must be the shard's part (`run_range` over `shard.range(spec.runs)`).
@@ -17,7 +17,7 @@ pub fn write(dir: &ResultDir, shard: Shard, study: &Study) -> Result<(), StudyEr
         .write_csv(&mut f)
         .map_err(StudyError::io(f.path().to_path_buf()))?;
     f.finish()?;
-    dir.write(MANIFEST, text.as_bytes())
+    Ok(dir.write(MANIFEST, text.as_bytes())?)
 }
 
 /// Reads the shard folder `dir`; refused, naming it, unless it holds a complete manifest of

@@ -2,8 +2,8 @@
 
 use super::run::Results;
 use crate::error::StudyError;
-use crate::report::{self, Cell, Provenance};
-use crate::results::ResultDir;
+use wmr_report::html::{Cell, Page, Provenance};
+use wmr_report::ResultDir;
 use wmr_tuner::{metric_names, Scores, Side};
 
 /// Stages `index.html`: the initial and tuned parameters and metrics on the training and
@@ -86,7 +86,7 @@ pub fn page(
     }
     let svg = dir.read("convergence.svg")?;
     let best = outcome.best();
-    report::Report::new(format!("wmr tune: {}", problem.scenario.name))
+    Page::new(format!("wmr tune: {}", problem.scenario.name))
         .paragraph(format!(
             "CMA-ES over {} evaluations ({} budget{}); best: evaluation {} of generation {}. \
              Every candidate ran on the same {} training draws; the table also scores the \
@@ -121,6 +121,6 @@ pub fn page(
                 .scenario(&problem.scenario)
                 .seed(format!("training and optimizer seed {}", problem.tune.seed)),
         )
-        .write(dir)
-        .map(|_| ())
+        .write(dir)?;
+    Ok(())
 }

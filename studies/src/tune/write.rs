@@ -2,8 +2,8 @@
 
 use super::run::Results;
 use crate::error::StudyError;
-use crate::plot::{self, Panel, Series, PALETTE};
-use crate::results::ResultDir;
+use wmr_report::plot::{self, Panel, Series, PALETTE};
+use wmr_report::ResultDir;
 
 /// Stages `tuned.toml` (the scenario at the best values, with its `[tune]` table),
 /// `history.csv`, `report.json` and `convergence.svg` into `dir`.
@@ -45,5 +45,5 @@ pub fn write(dir: &ResultDir, results: &Results) -> Result<(), StudyError> {
         ],
         markers: Vec::new(),
     };
-    plot::render(&panel, dir, "convergence.svg", (900, 500))
+    Ok(plot::render(&panel, dir, "convergence.svg", (900, 500))?)
 }

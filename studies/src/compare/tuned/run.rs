@@ -4,6 +4,7 @@
 
 use crate::compare::Case;
 use crate::error::StudyError;
+use crate::progress::Progress;
 use wmr_core::catalog::{self, Kind};
 use wmr_core::{ConfigError, DynamicLaw};
 use wmr_tuner::{Assessment, Draws, Evaluation, Objective, Parameter, Problem, Tune};
@@ -196,12 +197,12 @@ pub fn problem(
     Problem::new(&s).map_err(|c| StudyError::Config(c.within(&format!("{}/{name}", case.name))))
 }
 
-/// Tells a progress callback of each evaluation.
-struct Tick<'a>(&'a mut dyn FnMut(u64));
+/// Tells the study's [`Progress`] of each evaluation.
+struct Tick<'a>(&'a dyn Progress);
 
 impl TuneObserver for Tick<'_> {
     fn evaluated(&mut self, _: &Evaluation, _: &Evaluation) {
-        (self.0)(1);
+        self.0.advance(1);
     }
 }
 
@@ -213,7 +214,7 @@ pub fn run(
     cases: &[Case],
     laws: &[(&'static str, Box<dyn DynamicLaw>)],
     settings: &Settings,
-    progress: &mut dyn FnMut(u64),
+    progress: &dyn Progress,
 ) -> Result<Vec<Entry>, StudyError> {
     settings.check()?;
     let picked: Vec<&Case> = cases
@@ -225,15 +226,16 @@ pub fn run(
         .flat_map(|c| laws.iter().map(move |(n, l)| (*c, *n, l)))
         .map(|(c, n, l)| Ok((c.name, n, problem(c, n, l.clone(), settings)?)))
         .collect::<Result<Vec<_>, StudyError>>()?;
+    progress.start(problems.len() as u64 * settings.budget, "evaluations");
     let mut entries = Vec::new();
     for (case, law, problem) in problems {
-        let mut tick = Tick(&mut *progress);
+        let mut tick = Tick(progress);
         let tuning = Tuner::new(&problem)
             .threads(settings.threads)
             .observe(&mut tick)
             .run()?;
         // A search that stops early leaves its budget's remainder unticked.
-        progress(settings.budget.saturating_sub(tuning.history.len() as u64));
+        progress.advance(settings.budget.saturating_sub(tuning.history.len() as u64));
         let assessment = Assessment::new(&problem, &tuning, settings.threads)?;
         entries.push(Entry {
             case,
@@ -243,5 +245,6 @@ pub fn run(
             assessment,
         });
     }
+    progress.finish();
     Ok(entries)
 }

@@ -4,10 +4,10 @@
 use super::run::{Entry, Settings, SCENARIOS, WEIGHTS};
 use crate::compare::Case;
 use crate::error::StudyError;
-use crate::results::ResultDir;
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
+use wmr_report::ResultDir;
 use wmr_tuner::{metric_names, Scores};
 
 /// The four score sets of an entry: (gains, draws, scores).

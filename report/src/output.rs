@@ -1,7 +1,7 @@
 //! One run's results: `trace.csv` (unless asked not to) and `metrics.json`, written into a
 //! [`ResultDir`] so that a result folder is either complete or untouched.
 
-use crate::error::StudyError;
+use crate::error::OutputError;
 use crate::results::ResultDir;
 use serde::Serialize;
 use wmr_core::trace::stream_csv;
@@ -22,7 +22,12 @@ pub enum Status {
     /// Stopped early: the trace ends at the divergence.
     Diverged(SimError),
     /// Reached `t_end`, but controllers fell back at `fallbacks` of `samples` samples.
-    Degraded { fallbacks: u64, samples: u64 },
+    Degraded {
+        /// Samples at which a controller fell back.
+        fallbacks: u64,
+        /// Samples in all.
+        samples: u64,
+    },
 }
 
 impl Status {
@@ -42,14 +47,16 @@ impl Status {
 }
 
 /// The outcome of one run with its observers.
-pub struct Outcome {
+pub struct RunOutput {
     /// Every sample, unless the run was asked for metrics only.
     pub trace: Option<Trace>,
+    /// The metrics of the scenario's windows.
     pub metrics: Metrics,
+    /// How the run ended: its info, or why it stopped or never started.
     pub result: Result<RunInfo, RunError>,
 }
 
-impl Outcome {
+impl RunOutput {
     /// Samples seen.
     pub fn samples(&self) -> u64 {
         self.metrics
@@ -80,7 +87,8 @@ impl Outcome {
 
 /// What `metrics.json` holds.
 #[derive(Debug, Serialize)]
-pub struct Report<'a> {
+pub struct MetricsFile<'a> {
+    /// The scenario's name.
     pub scenario: &'a str,
     /// `complete`, `diverged` (the run stopped early; the trace ends there) or `degraded`.
     pub status: &'static str,
@@ -88,12 +96,14 @@ pub struct Report<'a> {
     pub error: Option<String>,
     /// Samples at which a controller fell back to a degraded output.
     pub fallbacks: u64,
+    /// Samples seen.
     pub samples: u64,
+    /// The metrics of every window, `all` included.
     pub windows: Vec<WindowMetrics>,
 }
 
 /// Runs a scenario with its metric windows and, if `trace`, a trace.
-pub fn run(scenario: &Scenario, trace: bool) -> Outcome {
+pub fn run(scenario: &Scenario, trace: bool) -> RunOutput {
     observe(scenario, trace, |o| scenario.run(o))
 }
 
@@ -104,7 +114,7 @@ pub fn run_with(
     scenario: &Scenario,
     controller: &mut dyn CascadeController,
     trace: bool,
-) -> Outcome {
+) -> RunOutput {
     observe(scenario, trace, |o| scenario.run_with(controller, o))
 }
 
@@ -113,7 +123,7 @@ fn observe(
     scenario: &Scenario,
     trace: bool,
     go: impl FnOnce(&mut dyn Observer) -> Result<RunInfo, RunError>,
-) -> Outcome {
+) -> RunOutput {
     let mut metrics = Metrics::new(&scenario.windows);
     let (trace, result) = if trace {
         let mut t = Trace::new();
@@ -122,7 +132,7 @@ fn observe(
     } else {
         (None, go(&mut metrics))
     };
-    Outcome {
+    RunOutput {
         trace,
         metrics,
         result,
@@ -131,19 +141,19 @@ fn observe(
 
 /// Runs a scenario with its metric windows, writing `prefix/trace.csv` into `dir` while it
 /// runs (formatting overlaps the simulation; see [`wmr_core::trace::stream_csv`]). The
-/// outcome holds no trace: [`write`] then writes `metrics.json` only.
+/// outcome holds no trace: [`write`](fn@write) then writes `metrics.json` only.
 pub fn run_streaming(
     dir: &ResultDir,
     prefix: &str,
     scenario: &Scenario,
-) -> Result<Outcome, StudyError> {
+) -> Result<RunOutput, OutputError> {
     let name = staged_name(prefix, "trace.csv");
     let file = dir.create(&name)?;
     let path = file.path().to_path_buf();
     let mut metrics = Metrics::new(&scenario.windows);
     let (result, file) = stream_csv(file, |trace| scenario.run(&mut (trace, &mut metrics)));
-    file.map_err(StudyError::io(path))?.finish()?;
-    Ok(Outcome {
+    file.map_err(OutputError::io(path))?.finish()?;
+    Ok(RunOutput {
         trace: None,
         metrics,
         result,
@@ -165,24 +175,27 @@ pub fn write(
     dir: &ResultDir,
     prefix: &str,
     scenario: &Scenario,
-    outcome: &Outcome,
-) -> Result<(), StudyError> {
+    outcome: &RunOutput,
+) -> Result<(), OutputError> {
     let name = |file: &str| staged_name(prefix, file);
     if let Some(trace) = &outcome.trace {
         let mut f = dir.create(&name("trace.csv"))?;
         trace
             .write_csv(&mut f)
-            .map_err(StudyError::io(f.path().to_path_buf()))?;
+            .map_err(OutputError::io(f.path().to_path_buf()))?;
         f.finish()?;
     }
-    let report = report(scenario, outcome)?;
-    let json = serde_json::to_string_pretty(&report).expect("a report is plain data");
+    let file = metrics_file(scenario, outcome)?;
+    let json = serde_json::to_string_pretty(&file).expect("a metrics file is plain data");
     dir.write(&name("metrics.json"), (json + "\n").as_bytes())
 }
 
 /// What `metrics.json` says about `outcome`; refused when the run never started.
-pub fn report<'a>(scenario: &'a Scenario, outcome: &Outcome) -> Result<Report<'a>, StudyError> {
-    let status = outcome.status().map_err(|e| StudyError::Run {
+pub fn metrics_file<'a>(
+    scenario: &'a Scenario,
+    outcome: &RunOutput,
+) -> Result<MetricsFile<'a>, OutputError> {
+    let status = outcome.status().map_err(|e| OutputError::Run {
         what: scenario.name.clone(),
         error: e.clone(),
     })?;
@@ -195,7 +208,7 @@ pub fn report<'a>(scenario: &'a Scenario, outcome: &Outcome) -> Result<Report<'a
             MAX_FALLBACK_FRACTION * 100.0
         )),
     };
-    Ok(Report {
+    Ok(MetricsFile {
         scenario: &scenario.name,
         status: status.name(),
         error,
