@@ -21,7 +21,8 @@ use criterion::{criterion_group, criterion_main, Bencher, Criterion, Throughput}
 use recorded::{hand_step, kinematic_input, pose, recording, reference};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use wmr::controllers::{Asmdc, Backstepping, Build, Inner, QpSolver, TorqueQp};
+use wmr::controllers::{Asmdc, Backstepping, Build};
+use wmr::laws::{Inner, QpSolver, TorqueQp};
 use wmr::core::cascade;
 use wmr::core::catalog::{self, Kind};
 use wmr::core::plant::{rk4_step, StagePerturbations};

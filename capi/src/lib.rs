@@ -34,6 +34,7 @@
 //! `wmr-controllers` directly, with `default-features = false` (it then uses `libm`).
 
 #![deny(unsafe_op_in_unsafe_fn)]
+#![warn(missing_docs)]
 
 mod step;
 

@@ -1,7 +1,7 @@
 //! Adaptive sliding-mode dynamic control, eqs 24-25: the paper's proposal.
 
 use crate::controller::{
-    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
+    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState, Stateful,
 };
 use crate::error::{non_negative_each, positive_each, BuildError};
 use crate::setup::Setup;
@@ -125,18 +125,6 @@ impl AsmdcController {
         self.gamma_hat
     }
 
-    /// The running state: everything a step changes (see [`DynamicState`]).
-    #[inline]
-    pub fn state(&self) -> DynamicState {
-        [self.surface.z(), self.gamma_hat]
-    }
-
-    /// Puts back a state [`Self::state`] gave: the controller then steps as it did then.
-    #[inline]
-    pub fn set_state(&mut self, s: &DynamicState) {
-        self.surface.set_z(s[0]);
-        self.gamma_hat = s[1];
-    }
 }
 
 const CHANNELS: [&str; 4] = ["s1", "s2", "gamma1", "gamma2"];
@@ -171,6 +159,15 @@ impl SlidingLaw for AsmdcController {
     fn e0_inv(&self) -> &Mat2 {
         self.surface.e0_inv()
     }
+
+    #[inline]
+    fn limited_channels(&self, d: &Desired, saturated: f64) -> Channels {
+        let g = self.gamma_hat;
+        Channels::new(
+            &["s1", "s2", "gamma1", "gamma2", "saturated"],
+            [d.s[0], d.s[1], g[0], g[1], saturated],
+        )
+    }
 }
 
 impl DynamicController for AsmdcController {
@@ -185,5 +182,18 @@ impl DynamicController for AsmdcController {
             u,
             channels: Channels::new(&CHANNELS, [d.s[0], d.s[1], g[0], g[1]]),
         }
+    }
+}
+
+impl Stateful for AsmdcController {
+    #[inline]
+    fn state(&self) -> DynamicState {
+        [self.surface.z(), self.gamma_hat]
+    }
+
+    #[inline]
+    fn set_state(&mut self, s: &DynamicState) {
+        self.surface.set_z(s[0]);
+        self.gamma_hat = s[1];
     }
 }

@@ -106,7 +106,7 @@ impl KinematicController for BacksteppingController {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::setup::InputKind;
+    use crate::input_kind::InputKind;
     use crate::signal::{Pose, RefSample};
 
     const SETUP: Setup = Setup {

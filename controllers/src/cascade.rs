@@ -11,7 +11,9 @@ use crate::controller::{
 /// Both controllers' answers at one sample: the velocity command (eq 7) and the plant input.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CascadeOutput {
+    /// The kinematic law's command and channels.
     pub kinematic: KinematicOutput,
+    /// The dynamic law's plant input and channels.
     pub dynamic: DynamicOutput,
 }
 
@@ -62,7 +64,9 @@ pub trait CascadeController {
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Cascade<K, D> {
+    /// The kinematic (outer-loop) part.
     pub kinematic: K,
+    /// The dynamic (inner-loop) part, fed the kinematic part's command.
     pub dynamic: D,
 }
 

@@ -1,7 +1,7 @@
 //! Computed-torque control with PI velocity feedback, the classic baseline.
 
 use crate::controller::{
-    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
+    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState, Stateful,
 };
 use crate::error::{non_negative_each, positive_each, BuildError};
 use crate::setup::Setup;
@@ -72,20 +72,6 @@ pub struct ComputedTorqueController {
     surface: Surface,
 }
 
-impl ComputedTorqueController {
-    /// The running state: everything a step changes (see [`DynamicState`]).
-    #[inline]
-    pub fn state(&self) -> DynamicState {
-        [self.surface.z(), Vec2::zeros()]
-    }
-
-    /// Puts back a state [`Self::state`] gave: the controller then steps as it did then.
-    #[inline]
-    pub fn set_state(&mut self, s: &DynamicState) {
-        self.surface.set_z(s[0]);
-    }
-}
-
 const CHANNELS: [&str; 2] = ["ec1", "ec2"];
 
 impl DynamicController for ComputedTorqueController {
@@ -106,5 +92,17 @@ impl DynamicController for ComputedTorqueController {
             u,
             channels: Channels::new(&CHANNELS, [e_c[0], e_c[1]]),
         }
+    }
+}
+
+impl Stateful for ComputedTorqueController {
+    #[inline]
+    fn state(&self) -> DynamicState {
+        [self.surface.z(), Vec2::zeros()]
+    }
+
+    #[inline]
+    fn set_state(&mut self, s: &DynamicState) {
+        self.surface.set_z(s[0]);
     }
 }

@@ -78,7 +78,9 @@ pub struct KinematicInput<'a> {
 /// A kinematic controller's answer at one sample.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct KinematicOutput {
+    /// The velocity command `nu_c` and its derivative.
     pub command: VelocityCommand,
+    /// The law's diagnostic channels at the sample.
     pub channels: Channels,
 }
 
@@ -97,7 +99,9 @@ pub struct DynamicInput {
 /// torque plant, N m) and its diagnostic channels.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct DynamicOutput {
+    /// The plant input (wheel torques, N m, or a body velocity).
     pub u: Vec2,
+    /// The law's diagnostic channels at the sample.
     pub channels: Channels,
 }
 
@@ -106,6 +110,15 @@ pub struct DynamicOutput {
 /// law without). Everything a step changes, so that a caller can save it before a step and put
 /// it back to undo the step (the C ABI does, for a step whose result it refuses).
 pub type DynamicState = [Vec2; 2];
+
+/// A dynamic controller whose running state is a [`DynamicState`]: saved before a step and
+/// put back to undo it (the C ABI does, for a step whose result it refuses).
+pub trait Stateful {
+    /// The running state: everything a step changes.
+    fn state(&self) -> DynamicState;
+    /// Puts back a state [`Stateful::state`] gave: the controller then steps as it did then.
+    fn set_state(&mut self, s: &DynamicState);
+}
 
 /// A running kinematic (outer-loop) controller.
 ///

@@ -2,7 +2,7 @@
 //! with the field's path and the fix (`law.rho[1]`: the adaptation gain rho of eq 24 must be
 //! > 0, got -50; give a positive value).
 
-use crate::setup::InputKind;
+use crate::input_kind::InputKind;
 use core::fmt;
 
 /// The path of a parameter within a law's parameters: up to three keys and an optional index
@@ -78,37 +78,65 @@ impl fmt::Display for Field {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Rule {
     /// Must be a finite number.
-    Finite { value: f64 },
+    Finite {
+        /// The value given.
+        value: f64,
+    },
     /// Must be > 0; `what` says what the value is.
-    Positive { what: &'static str, value: f64 },
+    Positive {
+        /// What the value is ("the adaptation gain rho of eq 24").
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// Must be >= 0.
-    NonNegative { what: &'static str, value: f64 },
+    NonNegative {
+        /// What the value is.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// Must lie in the closed range `[min, max]`.
     Range {
+        /// What the value is.
         what: &'static str,
+        /// The value given.
         value: f64,
+        /// The smallest value accepted.
         min: f64,
+        /// The largest value accepted.
         max: f64,
     },
     /// A stability or well-posedness condition `value > bound`: `condition` states it
     /// (`k1 > sqrt(k2)`), `fix` says what to change.
     Exceeds {
+        /// The condition, as a formula (`k1 > sqrt(k2)`).
         condition: &'static str,
+        /// The left-hand side given.
         value: f64,
+        /// The bound it must exceed.
         bound: f64,
+        /// What to change.
         fix: &'static str,
     },
     /// An interval `[low, high]` that needs `low < high`.
     Interval {
+        /// What the interval is.
         what: &'static str,
+        /// Its lower end, as given.
         low: f64,
+        /// Its upper end, as given.
         high: f64,
     },
     /// A whole number outside `min..=max`.
     Count {
+        /// What the number counts or selects.
         what: &'static str,
+        /// The value given.
         value: u64,
+        /// The smallest value accepted.
         min: u64,
+        /// The largest value accepted.
         max: u64,
     },
 }
@@ -174,15 +202,28 @@ pub enum PlantOffer {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum BuildError {
     /// A parameter breaks its rule.
-    Parameter { field: Field, rule: Rule },
+    Parameter {
+        /// The parameter's path (`rho[1]`, `law.beta`).
+        field: Field,
+        /// The rule it breaks, with its value.
+        rule: Rule,
+    },
     /// The law cannot drive this plant: it `needs` one input kind, the plant offers another.
     Plant {
+        /// The law's name (`asmdc`).
         law: &'static str,
+        /// The input kind the law drives.
         needs: InputKind,
+        /// What the plant offers instead.
         offers: PlantOffer,
     },
     /// An option this build does not provide (`reason` says why and what to do).
-    Unsupported { field: Field, reason: &'static str },
+    Unsupported {
+        /// The option's path (`solver`).
+        field: Field,
+        /// Why, and what to do instead.
+        reason: &'static str,
+    },
 }
 
 impl BuildError {

@@ -24,8 +24,8 @@
 //!   dead zone against gain drift);
 //! - [`SuperTwisting`]: a continuous second-order sliding mode on the same surface;
 //! - [`ComputedTorque`]: feedback linearization with PI velocity feedback;
-//! - [`TorqueQp`]: an SMDC or ASMDC whose torque a box QP keeps within motor limits, with
-//!   anti-windup;
+//! - [`TorqueQp`]: any [`SlidingLaw`] (SMDC, ASMDC) whose torque a box QP keeps within motor
+//!   limits, with anti-windup;
 //! - [`Passthrough`]: `u = nu_c`, for a velocity-input plant (kinematic studies).
 //!
 //! A [`Cascade`] of one of each is one [`CascadeController`]: the command feeds the torque law
@@ -55,6 +55,7 @@
 
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 mod asmdc;
 mod backstepping;
@@ -62,6 +63,7 @@ pub mod box_qp;
 mod cascade;
 mod computed_torque;
 mod controller;
+mod input_kind;
 pub mod error;
 pub mod math;
 mod passthrough;
@@ -79,16 +81,17 @@ pub use cascade::{Cascade, CascadeController, CascadeOutput};
 pub use computed_torque::{ComputedTorque, ComputedTorqueController};
 pub use controller::{
     Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
-    KinematicController, KinematicInput, KinematicOutput, MAX_CHANNELS,
+    KinematicController, KinematicInput, KinematicOutput, Stateful, MAX_CHANNELS,
 };
 pub use error::{BuildError, Field, PlantOffer, Rule};
 pub use passthrough::{Passthrough, PassthroughController};
 pub use pure_pursuit::{PurePursuit, PurePursuitController};
-pub use setup::{InputKind, NominalModel, Setup};
+pub use input_kind::InputKind;
+pub use setup::{NominalModel, Setup};
 pub use signal::{wrap_angle, CurvePoint, Mat2, Pose, PoseError, RefSample, Vec2, VelocityCommand};
 pub use sliding::{
     atan_switch, atan_switch_each, reciprocals, sgn, Desired, SlidingLaw, Switching,
 };
 pub use smdc::{Smdc, SmdcController};
 pub use super_twisting::{SuperTwisting, SuperTwistingController};
-pub use torque_qp::{Inner, Motor, QpSolver, TorqueQp, TorqueQpController};
+pub use torque_qp::{Exact, InnerLaw, Motor, TorqueQp, TorqueQpController};

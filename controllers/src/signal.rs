@@ -17,12 +17,16 @@ pub type Mat2 = Matrix2<f64>;
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C)]
 pub struct Pose {
+    /// Position x (m).
     pub x: f64,
+    /// Position y (m).
     pub y: f64,
+    /// Heading `phi` (rad).
     pub phi: f64,
 }
 
 impl Pose {
+    /// The pose at `(x, y)` with heading `phi`.
     pub const fn new(x: f64, y: f64, phi: f64) -> Self {
         Self { x, y, phi }
     }
@@ -33,8 +37,11 @@ impl Pose {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C)]
 pub struct PoseError {
+    /// Along the robot's heading (m).
     pub e1: f64,
+    /// Lateral, to the robot's left (m).
     pub e2: f64,
+    /// Heading error `wrap(phi_r - phi)` (rad).
     pub e3: f64,
 }
 
@@ -89,9 +96,13 @@ pub struct RefSample {
 /// A plane curve `p(t) = (x_r(t), y_r(t))` and its first three time derivatives at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CurvePoint {
+    /// `p(t)` (m).
     pub p: [f64; 2],
+    /// `p'(t)` (m/s).
     pub d1: [f64; 2],
+    /// `p''(t)` (m/s^2).
     pub d2: [f64; 2],
+    /// `p'''(t)` (m/s^3).
     pub d3: [f64; 2],
 }
 

@@ -1,7 +1,7 @@
 //! The PI sliding surface of eq 14 and the torque structure shared by SMDC and ASMDC
 //! (eqs 17-25): `s = e_c + beta z`, `z = int e_c`, `tau = E0^-1 [nu_c' + beta e_c + G o(s)]`.
 
-use crate::controller::DynamicInput;
+use crate::controller::{Channels, DynamicInput};
 use crate::error::{positive, positive_each, BuildError, Field};
 use crate::math;
 use crate::setup::Setup;
@@ -62,7 +62,10 @@ pub enum Switching {
     /// `sgn(s)` (eq 22): exact sliding, chattering under sampling.
     Sgn,
     /// `(2/pi) atan(s / eps)` (eq 23), with a boundary-layer width per channel (m/s, rad/s).
-    Atan { eps: [f64; 2] },
+    Atan {
+        /// Boundary-layer width `eps_i` per channel, > 0.
+        eps: [f64; 2],
+    },
 }
 
 /// The table a scenario file gives for [`Switching`], before it is checked: a boundary layer
@@ -182,6 +185,9 @@ pub trait SlidingLaw {
     fn advance(&mut self, d: &Desired, adapt: bool);
     /// `E0^-1`.
     fn e0_inv(&self) -> &Mat2;
+    /// The law's channels at the sample `d` (read before [`SlidingLaw::advance`]), followed by
+    /// `saturated` (1 when a limit shaped the torque): what a torque-limited law reports.
+    fn limited_channels(&self, d: &Desired, saturated: f64) -> Channels;
 }
 
 impl Surface {

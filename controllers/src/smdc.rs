@@ -1,7 +1,7 @@
 //! Sliding-mode dynamic control, eqs 22 and 23.
 
 use crate::controller::{
-    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
+    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState, Stateful,
 };
 use crate::error::{positive_each, BuildError};
 use crate::setup::Setup;
@@ -86,20 +86,6 @@ pub struct SmdcController {
     surface: Surface,
 }
 
-impl SmdcController {
-    /// The running state: everything a step changes (see [`DynamicState`]).
-    #[inline]
-    pub fn state(&self) -> DynamicState {
-        [self.surface.z(), Vec2::zeros()]
-    }
-
-    /// Puts back a state [`Self::state`] gave: the controller then steps as it did then.
-    #[inline]
-    pub fn set_state(&mut self, s: &DynamicState) {
-        self.surface.set_z(s[0]);
-    }
-}
-
 const CHANNELS: [&str; 2] = ["s1", "s2"];
 
 impl SlidingLaw for SmdcController {
@@ -122,6 +108,11 @@ impl SlidingLaw for SmdcController {
     fn e0_inv(&self) -> &Mat2 {
         self.surface.e0_inv()
     }
+
+    #[inline]
+    fn limited_channels(&self, d: &Desired, saturated: f64) -> Channels {
+        Channels::new(&["s1", "s2", "saturated"], [d.s[0], d.s[1], saturated])
+    }
 }
 
 impl DynamicController for SmdcController {
@@ -135,5 +126,17 @@ impl DynamicController for SmdcController {
             u,
             channels: Channels::new(&CHANNELS, [d.s[0], d.s[1]]),
         }
+    }
+}
+
+impl Stateful for SmdcController {
+    #[inline]
+    fn state(&self) -> DynamicState {
+        [self.surface.z(), Vec2::zeros()]
+    }
+
+    #[inline]
+    fn set_state(&mut self, s: &DynamicState) {
+        self.surface.set_z(s[0]);
     }
 }

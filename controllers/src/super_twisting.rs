@@ -1,7 +1,7 @@
 //! Super-twisting (second-order sliding-mode) control on the PI surface of eq 14.
 
 use crate::controller::{
-    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
+    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState, Stateful,
 };
 use crate::error::{positive_each, BuildError, Field, Rule};
 use crate::math;
@@ -95,21 +95,6 @@ pub struct SuperTwistingController {
     v: Vec2,
 }
 
-impl SuperTwistingController {
-    /// The running state: everything a step changes (see [`DynamicState`]).
-    #[inline]
-    pub fn state(&self) -> DynamicState {
-        [self.surface.z(), self.v]
-    }
-
-    /// Puts back a state [`Self::state`] gave: the controller then steps as it did then.
-    #[inline]
-    pub fn set_state(&mut self, s: &DynamicState) {
-        self.surface.set_z(s[0]);
-        self.v = s[1];
-    }
-}
-
 const CHANNELS: [&str; 2] = ["s1", "s2"];
 
 impl DynamicController for SuperTwistingController {
@@ -131,5 +116,18 @@ impl DynamicController for SuperTwistingController {
             u,
             channels: Channels::new(&CHANNELS, [s[0], s[1]]),
         }
+    }
+}
+
+impl Stateful for SuperTwistingController {
+    #[inline]
+    fn state(&self) -> DynamicState {
+        [self.surface.z(), self.v]
+    }
+
+    #[inline]
+    fn set_state(&mut self, s: &DynamicState) {
+        self.surface.set_z(s[0]);
+        self.v = s[1];
     }
 }

@@ -1,46 +1,52 @@
 //! The torque-limited sliding law: a sliding law's desired acceleration, shaped by a box QP
 //! into torques the motors can give, with anti-windup.
 
-use crate::asmdc::{Asmdc, AsmdcController};
+use crate::asmdc::Asmdc;
 use crate::box_qp::{self, BoxQpSolver, ExactBoxQp};
 use crate::controller::{
-    Build, Channels, DynamicController, DynamicInput, DynamicOutput, DynamicState,
+    Build, DynamicController, DynamicInput, DynamicOutput, DynamicState, Stateful,
 };
 use crate::error::{non_negative, positive, positive_each, BuildError, Field};
 use crate::setup::{NominalModel, Setup};
 use crate::signal::{Mat2, Vec2};
 use crate::sliding::{Desired, SlidingLaw};
-use crate::smdc::{Smdc, SmdcController};
+use crate::smdc::Smdc;
 #[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
-/// The sliding law whose desired acceleration the QP shapes.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(Serialize, Deserialize),
-    serde(tag = "type", rename_all = "snake_case")
-)]
-pub enum Inner {
-    Smdc(Smdc),
-    Asmdc(Asmdc),
+/// The parameters of a sliding law a [`TorqueQp`] shapes: checked on their own first (so that
+/// the QP's refusals come in the order of its table), then built into a [`SlidingLaw`].
+pub trait InnerLaw: Build<Controller: SlidingLaw + Stateful> {
+    /// Checks every parameter; the error names the field.
+    fn check(&self) -> Result<(), BuildError>;
 }
 
-/// Which solver finds the constrained torque.
+impl InnerLaw for Smdc {
+    fn check(&self) -> Result<(), BuildError> {
+        Smdc::check(self)
+    }
+}
+
+impl InnerLaw for Asmdc {
+    fn check(&self) -> Result<(), BuildError> {
+        Asmdc::check(self)
+    }
+}
+
+/// The one QP solver of this crate, the closed-form edge search of [`box_qp::solve`] (exact,
+/// ~tens of ns), as the value of [`TorqueQp::solver`]: `solver = "exact"` in a scenario file.
+/// A std-side configuration puts its own choice there instead (wmr-laws' `QpSolver`, which
+/// adds clarabel).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(
     feature = "serde",
     derive(Serialize, Deserialize),
     serde(rename_all = "snake_case")
 )]
-pub enum QpSolver {
-    /// The closed-form edge search of [`box_qp::solve`] (exact, ~tens of ns).
+pub enum Exact {
+    /// [`box_qp::solve`].
     #[default]
     Exact,
-    /// clarabel's interior-point method, set up once and updated per step: a reference
-    /// solver that needs std, provided by the `wmr-laws` plug-in (this crate's [`Build`]
-    /// refuses it).
-    Clarabel,
 }
 
 /// A DC motor's torque-speed line: `|tau_i| <= stall_torque (1 - |omega_i| / free_speed)`,
@@ -59,7 +65,8 @@ pub struct Motor {
     pub free_speed: f64,
 }
 
-/// Parameters of a torque-limited sliding law. Each sample it takes the inner law's desired
+/// Parameters of a torque-limited sliding law around the inner law `L` (any [`InnerLaw`]:
+/// [`Smdc`], [`Asmdc`]), with the solver choice `S`. Each sample it takes the inner law's desired
 /// acceleration `a_des = nu_c' + beta e_c + G o(s)` (eqs 22-25) and applies
 ///
 /// ```text
@@ -82,9 +89,9 @@ pub struct Motor {
     derive(Serialize, Deserialize),
     serde(deny_unknown_fields)
 )]
-pub struct TorqueQp {
+pub struct TorqueQp<L, S = Exact> {
     /// The sliding law, e.g. `[dynamic.law] type = "asmdc" ...`.
-    pub law: Inner,
+    pub law: L,
     /// Torque limit per wheel (N m), > 0.
     pub tau_max: f64,
     /// Optional speed-dependent motor limit.
@@ -99,8 +106,9 @@ pub struct TorqueQp {
     /// Torque regularization `lambda` (>= 0; 0 keeps the unconstrained law exact).
     #[cfg_attr(feature = "serde", serde(default))]
     pub lambda: f64,
+    /// The QP solver (this crate builds [`Exact`]; see [`TorqueQp::build_with`] for others).
     #[cfg_attr(feature = "serde", serde(default))]
-    pub solver: QpSolver,
+    pub solver: S,
 }
 
 #[cfg(feature = "serde")]
@@ -108,27 +116,40 @@ fn ones() -> [f64; 2] {
     [1.0; 2]
 }
 
-impl TorqueQp {
+impl<L, S: Default> TorqueQp<L, S> {
     /// `law` limited to `tau_max` per wheel, no motor line, unit weights, no
-    /// regularization, the exact solver.
-    pub const fn new(law: Inner, tau_max: f64) -> Self {
+    /// regularization, the default solver.
+    pub fn new(law: L, tau_max: f64) -> Self {
         Self {
             law,
             tau_max,
             motor: None,
             weights: [1.0; 2],
             lambda: 0.0,
-            solver: QpSolver::Exact,
+            solver: S::default(),
         }
     }
+}
 
+impl<L, S> TorqueQp<L, S> {
+    /// The same limits, weights and regularization around the inner law `law`, with the
+    /// solver choice `solver` (how a std-side configuration picks a built [`TorqueQp`]).
+    pub fn with<M, T>(&self, law: M, solver: T) -> TorqueQp<M, T> {
+        TorqueQp {
+            law,
+            tau_max: self.tau_max,
+            motor: self.motor,
+            weights: self.weights,
+            lambda: self.lambda,
+            solver,
+        }
+    }
+}
+
+impl<L: InnerLaw, S> TorqueQp<L, S> {
     /// Checks every parameter (the inner law's under `law`); the error names the field.
     pub fn check(&self) -> Result<(), BuildError> {
-        match &self.law {
-            Inner::Smdc(l) => l.check(),
-            Inner::Asmdc(l) => l.check(),
-        }
-        .map_err(|e| e.within("law"))?;
+        self.law.check().map_err(|e| e.within("law"))?;
         positive(
             Field::key("tau_max"),
             self.tau_max,
@@ -157,17 +178,15 @@ impl TorqueQp {
 
     /// The controller with the QP solver that `solver` builds for the Hessian
     /// `H = 2 (E0' W E0 + lambda I)`.
-    pub fn build_with<S>(
+    /// `H = 2 (E0' W E0 + lambda I)`, whatever [`TorqueQp::solver`] says.
+    pub fn build_with<Q>(
         &self,
         setup: &Setup,
-        solver: impl FnOnce(&Mat2) -> Result<S, BuildError>,
-    ) -> Result<TorqueQpController<S>, BuildError> {
+        solver: impl FnOnce(&Mat2) -> Result<Q, BuildError>,
+    ) -> Result<TorqueQpController<L::Controller, Q>, BuildError> {
         self.check()?;
         let nominal = setup.torque_model("torque_qp")?;
-        let law = match &self.law {
-            Inner::Smdc(l) => InnerController::Smdc(l.build(setup)?),
-            Inner::Asmdc(l) => InnerController::Asmdc(l.build(setup)?),
-        };
+        let law = self.law.build(setup)?;
         let w = Mat2::from_diagonal(&Vec2::from(self.weights));
         let e0t_w = nominal.e.transpose() * w;
         let h = (e0t_w * nominal.e + Mat2::identity() * self.lambda) * 2.0;
@@ -184,39 +203,27 @@ impl TorqueQp {
     }
 }
 
-impl Default for TorqueQp {
-    /// The paper's ASMDC limited to 5 N m per wheel, exact solver.
+impl<L: Default, S: Default> Default for TorqueQp<L, S> {
+    /// The default inner law (the paper's ASMDC for wmr-laws' configuration) limited to 5 N m
+    /// per wheel, the default (exact) solver.
     fn default() -> Self {
-        Self::new(Inner::Asmdc(Asmdc::PAPER), 5.0)
+        Self::new(L::default(), 5.0)
     }
 }
 
-impl Build for TorqueQp {
-    type Controller = TorqueQpController<ExactBoxQp>;
+impl<L: InnerLaw> Build for TorqueQp<L, Exact> {
+    type Controller = TorqueQpController<L::Controller, ExactBoxQp>;
 
     fn build(&self, setup: &Setup) -> Result<Self::Controller, BuildError> {
-        if self.solver != QpSolver::Exact {
-            return Err(BuildError::Unsupported {
-                field: Field::key("solver"),
-                reason: "only the exact solver is built without std; clarabel is built by the \
-                         wmr-laws plug-in",
-            });
-        }
         self.build_with(setup, |h| Ok(ExactBoxQp { h: *h }))
     }
 }
 
-/// The running inner law.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum InnerController {
-    Smdc(SmdcController),
-    Asmdc(AsmdcController),
-}
-
-/// The running torque-limited law, generic over its QP solver (static dispatch).
+/// The running torque-limited law, generic over its inner law `C` and its QP solver `S`
+/// (static dispatch on both).
 #[derive(Clone, Debug, PartialEq)]
-pub struct TorqueQpController<S = ExactBoxQp> {
-    law: InnerController,
+pub struct TorqueQpController<C, S = ExactBoxQp> {
+    law: C,
     tau_max: f64,
     motor: Option<Motor>,
     lambda: f64,
@@ -228,10 +235,7 @@ pub struct TorqueQpController<S = ExactBoxQp> {
     solver: S,
 }
 
-const SMDC_CHANNELS: [&str; 3] = ["s1", "s2", "saturated"];
-const ASMDC_CHANNELS: [&str; 5] = ["s1", "s2", "gamma1", "gamma2", "saturated"];
-
-impl<S> TorqueQpController<S> {
+impl<C, S> TorqueQpController<C, S> {
     /// The per-wheel limits `l` at body velocity `nu`.
     #[inline]
     pub fn limits(&self, nu: &Vec2) -> Vec2 {
@@ -246,35 +250,28 @@ impl<S> TorqueQpController<S> {
             None => Vec2::new(self.tau_max, self.tau_max),
         }
     }
+}
 
-    /// The running state, the inner law's: everything a step changes (see [`DynamicState`]).
+/// The running state is the inner law's: everything a step changes.
+impl<C: Stateful, S> Stateful for TorqueQpController<C, S> {
     #[inline]
-    pub fn state(&self) -> DynamicState {
-        match &self.law {
-            InnerController::Smdc(l) => l.state(),
-            InnerController::Asmdc(l) => l.state(),
-        }
+    fn state(&self) -> DynamicState {
+        self.law.state()
     }
 
-    /// Puts back a state [`Self::state`] gave: the controller then steps as it did then.
     #[inline]
-    pub fn set_state(&mut self, s: &DynamicState) {
-        match &mut self.law {
-            InnerController::Smdc(l) => l.set_state(s),
-            InnerController::Asmdc(l) => l.set_state(s),
-        }
+    fn set_state(&mut self, s: &DynamicState) {
+        self.law.set_state(s)
     }
 }
 
-impl<S: BoxQpSolver> DynamicController for TorqueQpController<S> {
+impl<C: SlidingLaw, S: BoxQpSolver> DynamicController for TorqueQpController<C, S> {
     // Always inlined: in a `Cascade` the command then stays in registers (see there).
     #[inline(always)]
     fn control(&mut self, input: &DynamicInput) -> DynamicOutput {
-        // Static dispatch on the inner law: one match, no trait object in the hot path.
-        let (d, e0_inv): (Desired, &Mat2) = match &self.law {
-            InnerController::Smdc(l) => (l.desired(input), l.e0_inv()),
-            InnerController::Asmdc(l) => (l.desired(input), l.e0_inv()),
-        };
+        // Static dispatch on the inner law: no trait object in the hot path.
+        let d: Desired = self.law.desired(input);
+        let e0_inv = self.law.e0_inv();
         let l = self.limits(&input.nu);
         let free = if self.lambda == 0.0 {
             e0_inv * d.a
@@ -287,17 +284,8 @@ impl<S: BoxQpSolver> DynamicController for TorqueQpController<S> {
             (self.solver.solve(&(self.two_e0t_w * d.a), &l), true)
         };
         let flag = if saturated { 1.0 } else { 0.0 };
-        let channels = match &mut self.law {
-            InnerController::Smdc(law) => {
-                law.advance(&d, !saturated);
-                Channels::new(&SMDC_CHANNELS, [d.s[0], d.s[1], flag])
-            }
-            InnerController::Asmdc(law) => {
-                let g = law.gamma_hat();
-                law.advance(&d, !saturated);
-                Channels::new(&ASMDC_CHANNELS, [d.s[0], d.s[1], g[0], g[1], flag])
-            }
-        };
+        let channels = self.law.limited_channels(&d, flag);
+        self.law.advance(&d, !saturated);
         DynamicOutput { u, channels }
     }
 }

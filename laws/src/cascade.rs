@@ -4,11 +4,11 @@
 //! registers). Pairs it does not know (plug-ins, `ltv_mpc`, the clarabel solver of
 //! `torque_qp`) run as two trait objects, with the same results.
 
-use crate::Law;
+use crate::{Inner, Law, QpSolver, TorqueQp};
 use std::any::Any;
 use wmr_controllers::{
-    Asmdc, Backstepping, Build, ComputedTorque, KinematicController, Passthrough, PurePursuit,
-    QpSolver, Smdc, SuperTwisting, TorqueQp,
+    Asmdc, Backstepping, Build, ComputedTorque, Exact, KinematicController, Passthrough,
+    PurePursuit, Smdc, SuperTwisting,
 };
 use wmr_core::cascade::{fused, Fused, Fusion};
 use wmr_core::{DynamicLaw, KinematicLaw, Setup};
@@ -46,7 +46,10 @@ where
     }
     each!(Asmdc, Smdc, SuperTwisting, ComputedTorque, Passthrough);
     match d.downcast_ref::<Law<TorqueQp>>() {
-        Some(Law(p)) if p.solver == QpSolver::Exact => Some(fused(k, p, setup)),
+        Some(Law(p)) if p.solver == QpSolver::Exact => Some(match p.law {
+            Inner::Smdc(l) => fused(k, &p.with(l, Exact::Exact), setup),
+            Inner::Asmdc(l) => fused(k, &p.with(l, Exact::Exact), setup),
+        }),
         _ => None,
     }
 }

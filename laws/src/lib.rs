@@ -29,6 +29,8 @@
 //! assert!(toml::to_string(&law).unwrap().contains("type = \"asmdc\""));
 //! ```
 
+#![warn(missing_docs)]
+
 mod backstepping;
 pub mod cascade;
 mod clarabel_qp;
@@ -42,9 +44,10 @@ mod torque_qp;
 
 pub use clarabel_qp::ClarabelBoxQp;
 pub use mpc::{Condensed, Horizon, LtvMpc, LtvMpcController, MpcSolver, MAX_HORIZON};
+pub use torque_qp::{Inner, QpSolver, TorqueQp};
 pub use wmr_controllers::{
-    Asmdc, Backstepping, ComputedTorque, Inner, Motor, Passthrough, PurePursuit, QpSolver, Smdc,
-    SuperTwisting, Switching, TorqueQp,
+    Asmdc, Backstepping, ComputedTorque, Motor, Passthrough, PurePursuit, Smdc, SuperTwisting,
+    Switching,
 };
 
 use serde::{Deserialize, Serialize};

@@ -7,7 +7,9 @@ use faer::{Accum, Mat, Par};
 
 /// Reference velocities along the horizon: `v_r, w_r` at `t_k + j h`, j = 0..N-1.
 pub struct Horizon<'a> {
+    /// `v_r` per sample (m/s).
     pub vr: &'a [f64],
+    /// `w_r` per sample (rad/s).
     pub wr: &'a [f64],
 }
 
@@ -32,6 +34,7 @@ pub struct Condensed {
 }
 
 impl Condensed {
+    /// The workspace for horizon `n`, period `h`, error weights `q` and input weights `r`.
     pub fn new(n: usize, h: f64, q: [f64; 3], r: [f64; 2]) -> Self {
         Self {
             n,
