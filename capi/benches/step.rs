@@ -19,7 +19,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 use wmr_capi::*;
 use wmr_controllers::{
-    Asmdc, Build, DynamicController, DynamicInput, Inner, InputKind, NominalModel, Setup, TorqueQp,
+    Asmdc, Build, DynamicController, DynamicInput, InputKind, NominalModel, Setup, TorqueQp,
     Vec2, VelocityCommand,
 };
 
@@ -198,7 +198,7 @@ fn steps(c: &mut Criterion) {
     });
     g.bench_function("rust/torque_qp_asmdc", |b| {
         rust_dynamic(b, &dyn_inputs, || {
-            TorqueQp::new(Inner::Asmdc(Asmdc::PAPER), 0.3)
+            TorqueQp::<Asmdc>::new(Asmdc::PAPER, 0.3)
                 .build(&rust_setup)
                 .unwrap()
         })

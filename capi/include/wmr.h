@@ -595,8 +595,8 @@ extern "C" {
 #endif // __cplusplus
 
 /**
- * Creates a backstepping kinematic controller (eq 7) for `setup` (only `control_period` is
- * read). Returns the handle, or NULL with `err` filled (`err` may be NULL).
+ * Creates a backstepping kinematic controller (eq 7) for `setup` (only `control_period` is read).
+ * Returns the handle, or NULL with `err` filled (`err` may be NULL).
  *
  * # Safety
  * `setup` and `params` are NULL or point to valid structs; `err` is NULL or points to a
@@ -611,63 +611,68 @@ struct WmrKinematic *wmr_backstepping_new(const struct WmrSetup *setup,
  * Returns the handle, or NULL with `err` filled (`err` may be NULL).
  *
  * # Safety
- * As `wmr_backstepping_new`.
+ * `setup` and `params` are NULL or point to valid structs; `err` is NULL or points to a
+ * writable `WmrError`.
  */
 struct WmrKinematic *wmr_pure_pursuit_new(const struct WmrSetup *setup,
                                           const struct WmrPurePursuitParams *params,
                                           struct WmrError *err);
 
 /**
- * Creates a sliding-mode dynamic controller (SMDC, eq 22 or 23) for the nominal model of
- * `setup`. Returns the handle, or NULL with `err` filled (`err` may be NULL).
+ * Creates a sliding-mode dynamic controller (SMDC, eq 22 or 23) for the nominal model of `setup`.
+ * Returns the handle, or NULL with `err` filled (`err` may be NULL).
  *
  * # Safety
- * As `wmr_backstepping_new`.
+ * `setup` and `params` are NULL or point to valid structs; `err` is NULL or points to a
+ * writable `WmrError`.
  */
 struct WmrDynamic *wmr_smdc_new(const struct WmrSetup *setup,
                                 const struct WmrSmdcParams *params,
                                 struct WmrError *err);
 
 /**
- * Creates an adaptive sliding-mode dynamic controller (ASMDC, eqs 24-25) for the nominal
- * model of `setup`. Returns the handle, or NULL with `err` filled (`err` may be NULL).
+ * Creates an adaptive sliding-mode dynamic controller (ASMDC, eqs 24-25) for the nominal model of `setup`.
+ * Returns the handle, or NULL with `err` filled (`err` may be NULL).
  *
  * # Safety
- * As `wmr_backstepping_new`.
+ * `setup` and `params` are NULL or point to valid structs; `err` is NULL or points to a
+ * writable `WmrError`.
  */
 struct WmrDynamic *wmr_asmdc_new(const struct WmrSetup *setup,
                                  const struct WmrAsmdcParams *params,
                                  struct WmrError *err);
 
 /**
- * Creates a super-twisting dynamic controller for the nominal model of `setup`. Returns the
- * handle, or NULL with `err` filled (`err` may be NULL).
+ * Creates a super-twisting dynamic controller for the nominal model of `setup`.
+ * Returns the handle, or NULL with `err` filled (`err` may be NULL).
  *
  * # Safety
- * As `wmr_backstepping_new`.
+ * `setup` and `params` are NULL or point to valid structs; `err` is NULL or points to a
+ * writable `WmrError`.
  */
 struct WmrDynamic *wmr_super_twisting_new(const struct WmrSetup *setup,
                                           const struct WmrSuperTwistingParams *params,
                                           struct WmrError *err);
 
 /**
- * Creates a computed-torque dynamic controller for the nominal model of `setup`. Returns the
- * handle, or NULL with `err` filled (`err` may be NULL).
+ * Creates a computed-torque dynamic controller for the nominal model of `setup`.
+ * Returns the handle, or NULL with `err` filled (`err` may be NULL).
  *
  * # Safety
- * As `wmr_backstepping_new`.
+ * `setup` and `params` are NULL or point to valid structs; `err` is NULL or points to a
+ * writable `WmrError`.
  */
 struct WmrDynamic *wmr_computed_torque_new(const struct WmrSetup *setup,
                                            const struct WmrComputedTorqueParams *params,
                                            struct WmrError *err);
 
 /**
- * Creates a torque-limited sliding controller (an SMDC or ASMDC shaped by the exact box QP)
- * for the nominal model of `setup`. Returns the handle, or NULL with `err` filled (`err` may
- * be NULL).
+ * Creates a torque-limited sliding controller (an SMDC or ASMDC shaped by the exact box QP) for the nominal model of `setup`.
+ * Returns the handle, or NULL with `err` filled (`err` may be NULL).
  *
  * # Safety
- * As `wmr_backstepping_new`.
+ * `setup` and `params` are NULL or point to valid structs; `err` is NULL or points to a
+ * writable `WmrError`.
  */
 struct WmrDynamic *wmr_torque_qp_new(const struct WmrSetup *setup,
                                      const struct WmrTorqueQpParams *params,

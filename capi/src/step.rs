@@ -2,10 +2,9 @@
 //! input checked before the controller is touched, the controller stepped with its state
 //! saved, the output checked, and only then the output written and the new state kept.
 
-use super::{
-    arg, guarded, Failure, StepFault, WmrDynamicInput, WmrDynamicOutput, WmrKinematicInput,
-    WmrKinematicOutput, WMR_ERROR_NULL_ARGUMENT, WMR_MAX_ANGLE, WMR_MAX_INPUT,
-};
+use crate::codes::{WMR_ERROR_NULL_ARGUMENT, WMR_MAX_ANGLE, WMR_MAX_INPUT};
+use crate::error::{arg, guarded, status, Failure, StepFault};
+use crate::io::{WmrDynamicInput, WmrDynamicOutput, WmrKinematicInput, WmrKinematicOutput};
 
 /// A C struct of a step as the flat list of its numbers, each with its path in the struct:
 /// what the checks read.
@@ -185,6 +184,7 @@ fn check_input<const N: usize, T: Flat<N>>(input: &T) -> Result<(), StepFault> {
 /// A handle as the step body sees it: its running controller, whose state (everything a step
 /// changes) is saved before each step, and the failure of its last step.
 pub(crate) trait Stepped {
+    /// The running controller.
     type Controller;
     /// The controller's running state as numbers.
     type State: AsRef<[f64]>;
@@ -209,11 +209,11 @@ fn all_finite(values: &[f64]) -> bool {
 /// failure is kept for `wmr_*_step_error`.
 ///
 /// # Safety
-/// Each pointer is NULL or valid: `handle` from a constructor not yet freed, `input`
-/// readable, `output` writable.
+/// Each pointer is NULL or valid: `input` readable, `output` writable (`handle`, a handle from
+/// a constructor not yet freed, is the caller's to check).
 #[inline]
 pub(crate) unsafe fn step<H, I, O, const NI: usize, const NO: usize>(
-    handle: *mut H,
+    handle: Option<&mut H>,
     input: *const I,
     output: *mut O,
     run: impl FnOnce(&mut H::Controller, &I) -> O,
@@ -223,8 +223,7 @@ where
     I: Flat<NI>,
     O: Flat<NO>,
 {
-    // SAFETY: the caller's contract: NULL or valid, exclusively ours for this call.
-    let Some(h) = (unsafe { handle.as_mut() }) else {
+    let Some(h) = handle else {
         return WMR_ERROR_NULL_ARGUMENT;
     };
     let (controller, last) = h.parts();
@@ -251,7 +250,7 @@ where
         *o = out;
         Ok(())
     });
-    let code = super::status(&result);
+    let code = status(&result);
     *last = result.err();
     code
 }

@@ -10,9 +10,9 @@ use laws::*;
 use std::ptr::{null, null_mut};
 use wmr_capi::*;
 use wmr_controllers::{
-    Asmdc, Backstepping, Build, ComputedTorque, DynamicController, DynamicInput, Inner, InputKind,
+    Asmdc, Backstepping, Build, ComputedTorque, DynamicController, DynamicInput, Exact, InputKind,
     KinematicController, KinematicInput, Motor, NominalModel, Pose, PoseError, PurePursuit,
-    QpSolver, RefSample, Setup, Smdc, SuperTwisting, Switching, TorqueQp, Vec2, VelocityCommand,
+    RefSample, Setup, Smdc, SuperTwisting, Switching, TorqueQp, Vec2, VelocityCommand,
 };
 
 fn rust_setup() -> Setup {
@@ -62,12 +62,8 @@ impl Law {
                 dyn_stepper(ComputedTorque { kp: p.kp, ki: p.ki }.build(&setup).unwrap())
             }
             Law::TorqueQp(p) => {
-                let law = match p.inner {
-                    WMR_INNER_SMDC => Inner::Smdc(smdc(&p.smdc)),
-                    _ => Inner::Asmdc(asmdc(&p.asmdc)),
-                };
                 let params = TorqueQp {
-                    law,
+                    law: (),
                     tau_max: p.tau_max,
                     motor: (p.motor.enabled != 0).then_some(Motor {
                         stall_torque: p.motor.stall_torque,
@@ -75,9 +71,16 @@ impl Law {
                     }),
                     weights: p.weights,
                     lambda: p.lambda,
-                    solver: QpSolver::Exact,
+                    solver: Exact::Exact,
                 };
-                dyn_stepper(params.build(&setup).unwrap())
+                match p.inner {
+                    WMR_INNER_SMDC => {
+                        dyn_stepper(params.with(smdc(&p.smdc), Exact::Exact).build(&setup).unwrap())
+                    }
+                    _ => dyn_stepper(
+                        params.with(asmdc(&p.asmdc), Exact::Exact).build(&setup).unwrap(),
+                    ),
+                }
             }
         }
     }

@@ -58,12 +58,19 @@ fn constructor(law: &Law) -> &'static str {
     }
 }
 
-/// The exported functions of capi/src/lib.rs whose name ends with `suffix`.
+/// The functions the committed header declares (the header test keeps it current) whose
+/// names end with `suffix`.
 fn exported(suffix: &str) -> BTreeSet<String> {
-    include_str!("../src/lib.rs")
-        .split("pub unsafe extern \"C\" fn ")
-        .skip(1)
-        .map(|rest| rest.split('(').next().unwrap().trim().to_string())
+    include_str!("../include/wmr.h")
+        .lines()
+        .filter(|line| !line.trim_start().starts_with('*') && !line.trim_start().starts_with("/*"))
+        .filter_map(|line| {
+            let start = line.find("wmr_")?;
+            let name = &line[start..line[start..].find('(')? + start];
+            name.chars()
+                .all(|c| c.is_ascii_lowercase() || c == '_')
+                .then(|| name.to_string())
+        })
         .filter(|name| name.ends_with(suffix))
         .collect()
 }
@@ -238,7 +245,7 @@ fn every_constructor_and_step_of_the_abi_is_covered() {
     assert_eq!(
         exported("_new"),
         covered,
-        "every `wmr_<law>_new` of capi/src/lib.rs needs a law in tests/support/laws.rs's \
+        "every `wmr_<law>_new` of capi/include/wmr.h needs a law in tests/support/laws.rs's \
          every_law() (and its checks here)"
     );
     let steps: BTreeSet<String> = ["wmr_dynamic_step", "wmr_kinematic_step"]

@@ -31,15 +31,10 @@
 
 #![warn(missing_docs)]
 
-mod backstepping;
+mod builtin;
 pub mod cascade;
 mod clarabel_qp;
-mod computed_torque;
 pub mod mpc;
-mod passthrough;
-mod pure_pursuit;
-mod sliding;
-mod super_twisting;
 mod torque_qp;
 
 pub use clarabel_qp::ClarabelBoxQp;
@@ -59,24 +54,3 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(transparent)]
 pub struct Law<P>(pub P);
-
-/// Registers a law whose [`Law`] builds the parameters' own controller: the typetag
-/// implementation of `$kind` (building through [`wmr_controllers::Build`]) and the catalog
-/// entry with its examples.
-macro_rules! law_plugin {
-    ($kind:ident -> $controller:ident, $params:ty, $tag:literal, $summary:expr,
-     $($name:literal => $example:expr $(; tune [$($tune:tt)*])?),+ $(,)?) => {
-        #[typetag::serde(name = $tag)]
-        impl wmr_core::$kind for $crate::Law<$params> {
-            fn build(
-                &self,
-                setup: &wmr_core::Setup,
-            ) -> Result<Box<dyn wmr_core::$controller>, wmr_core::ConfigError> {
-                Ok(Box::new(wmr_controllers::Build::build(&self.0, setup)?))
-            }
-        }
-        wmr_core::register_plugin!($kind, $summary,
-            $($name => $crate::Law($example) $(; tune [$($tune)*])?),+);
-    };
-}
-pub(crate) use law_plugin;

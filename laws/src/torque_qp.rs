@@ -1,7 +1,8 @@
 //! The torque-limited sliding law as a plug-in: the configuration a scenario file gives
 //! (`[dynamic] type = "torque_qp"`, its inner law in `[dynamic.law]`), which adds to the
 //! `no_std` law the std-side choices: the inner law by its `type` tag and the solver, exact
-//! (from `wmr-controllers`) or clarabel.
+//! (from `wmr-controllers`) or clarabel. Its catalog entry comes from the list of built-in
+//! laws, as every built-in's does.
 
 use crate::clarabel_qp::ClarabelBoxQp;
 use crate::Law;
@@ -63,8 +64,3 @@ impl DynamicLaw for Law<TorqueQp> {
         })
     }
 }
-
-wmr_core::register_plugin!(DynamicLaw,
-    "torque-limited law: min ||E0 tau - a_des||_W^2 + lambda ||tau||^2 s.t. |tau_i| <= limit, a_des of an inner SMDC or ASMDC; exact or clarabel solver, anti-windup by freezing; channels of the inner law + saturated",
-    "torque_qp" => Law(TorqueQp::default());
-        tune ["law.beta": log(0.5, 50.0), "law.eps": log(0.005, 1.0), "law.rho": log(1.0, 500.0)]);

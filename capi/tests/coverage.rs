@@ -1,0 +1,94 @@
+//! The list of built-in laws (`wmr_controllers::builtin_laws!`), the catalog and the C ABI
+//! agree: every built-in law the catalog registers is in the list (or is one of the std-only
+//! laws of wmr-laws named here), every law of the list is in the catalog, and every law of the
+//! list has its constructor in the committed header (or is named here, with the reason it has
+//! no C handle); the header has no constructor the list does not give.
+
+use std::collections::BTreeSet;
+use wmr_core::catalog::{self, Kind};
+
+/// Laws of wmr-laws that are not in the list of wmr-controllers: they need std.
+const STD_ONLY: [(Kind, &str); 1] = [
+    // A QP over the horizon, solved with faer or clarabel.
+    (Kind::KinematicLaw, "ltv_mpc"),
+];
+
+/// Laws of the list without a C handle.
+const NO_C_HANDLE: [&str; 1] = [
+    // Drives a velocity-input plant: the C ABI's setups are torque-driven robots.
+    "passthrough",
+];
+
+/// (kind, tag, C constructor) of every law of the list.
+macro_rules! listed {
+    (kinematic { $($kt:literal : $kp:ty, $kplugin:ident, c { $($kc:ident, $kf:ident, $kw:literal)? },
+                   $ks:literal, $ke:tt;)* }
+     dynamic { $($dt:literal : $dp:ty, $dplugin:ident, c { $($dc:ident, $df:ident, $dw:literal)? },
+                 $ds:literal, $de:tt;)* }) => {
+        vec![
+            $((Kind::KinematicLaw, $kt, [$(stringify!($kf))?].first().copied()),)*
+            $((Kind::DynamicLaw, $dt, [$(stringify!($df))?].first().copied()),)*
+        ]
+    };
+}
+
+fn list() -> Vec<(Kind, &'static str, Option<&'static str>)> {
+    wmr_controllers::builtin_laws!(listed)
+}
+
+/// The `wmr_<law>_new` functions the committed header declares.
+fn header_constructors() -> BTreeSet<String> {
+    include_str!("../include/wmr.h")
+        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '('))
+        .filter(|w| w.starts_with("wmr_") && w.ends_with("_new("))
+        .map(|w| w.trim_end_matches('(').to_string())
+        .collect()
+}
+
+#[test]
+fn the_catalog_is_the_list_and_the_std_only_laws() {
+    // Linked for its registrations.
+    let _ = wmr_laws::cascade::fuse;
+    let catalog: BTreeSet<(Kind, &str)> = catalog::plugins()
+        .iter()
+        .filter(|p| matches!(p.kind, Kind::KinematicLaw | Kind::DynamicLaw))
+        .map(|p| (p.kind, p.tag()))
+        .collect();
+    let mut expected: BTreeSet<(Kind, &str)> = list().iter().map(|&(k, t, _)| (k, t)).collect();
+    assert_eq!(expected.len(), list().len(), "a tag is listed twice");
+    expected.extend(STD_ONLY);
+    assert_eq!(
+        catalog, expected,
+        "a law registered in the catalog must be in wmr-controllers' builtin_laws! (or be one \
+         of STD_ONLY here), and every law of the list must be registered"
+    );
+}
+
+#[test]
+fn every_law_of_the_list_has_its_c_constructor() {
+    let constructors: BTreeSet<String> = list()
+        .iter()
+        .filter_map(|&(_, _, f)| f.map(String::from))
+        .collect();
+    assert_eq!(
+        header_constructors(),
+        constructors,
+        "capi/include/wmr.h and the list's `c {{ .. }}` entries disagree (regenerate the header)"
+    );
+    let without: BTreeSet<&str> = list()
+        .iter()
+        .filter(|(_, _, f)| f.is_none())
+        .map(|&(_, t, _)| t)
+        .collect();
+    assert_eq!(
+        without,
+        NO_C_HANDLE.into_iter().collect(),
+        "a law of the list without `c {{ WmrFooParams, wmr_foo_new, \"..\" }}` must be named in \
+         NO_C_HANDLE with its reason (and only such a law)"
+    );
+    for (_, tag, f) in list() {
+        if let Some(f) = f {
+            assert_eq!(f, format!("wmr_{tag}_new"), "the C constructor of `{tag}`");
+        }
+    }
+}
