@@ -39,9 +39,13 @@ fn list() -> Vec<(Kind, &'static str, Option<&'static str>)> {
 /// The `wmr_<law>_new` functions the committed header declares.
 fn header_constructors() -> BTreeSet<String> {
     include_str!("../include/wmr.h")
-        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '('))
-        .filter(|w| w.starts_with("wmr_") && w.ends_with("_new("))
-        .map(|w| w.trim_end_matches('(').to_string())
+        .split("wmr_")
+        .skip(1)
+        .filter_map(|rest| {
+            let name = &rest[..rest.find('(')?];
+            let plain = name.chars().all(|c| c.is_ascii_lowercase() || c == '_');
+            (plain && name.ends_with("_new")).then(|| format!("wmr_{name}"))
+        })
         .collect()
 }
 
@@ -49,14 +53,15 @@ fn header_constructors() -> BTreeSet<String> {
 fn the_catalog_is_the_list_and_the_std_only_laws() {
     // Linked for its registrations.
     let _ = wmr_laws::cascade::fuse;
-    let catalog: BTreeSet<(Kind, &str)> = catalog::plugins()
+    let catalog: BTreeSet<(Kind, String)> = catalog::plugins()
         .iter()
         .filter(|p| matches!(p.kind, Kind::KinematicLaw | Kind::DynamicLaw))
         .map(|p| (p.kind, p.tag()))
         .collect();
-    let mut expected: BTreeSet<(Kind, &str)> = list().iter().map(|&(k, t, _)| (k, t)).collect();
+    let mut expected: BTreeSet<(Kind, String)> =
+        list().iter().map(|&(k, t, _)| (k, t.to_string())).collect();
     assert_eq!(expected.len(), list().len(), "a tag is listed twice");
-    expected.extend(STD_ONLY);
+    expected.extend(STD_ONLY.map(|(k, t)| (k, t.to_string())));
     assert_eq!(
         catalog, expected,
         "a law registered in the catalog must be in wmr-controllers' builtin_laws! (or be one \
