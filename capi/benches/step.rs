@@ -19,8 +19,8 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 use wmr_capi::*;
 use wmr_controllers::{
-    Asmdc, Build, DynamicController, DynamicInput, InputKind, NominalModel, Setup, TorqueQp,
-    Vec2, VelocityCommand,
+    Asmdc, Build, DynamicController, DynamicInput, InputKind, NominalModel, Setup, TorqueQp, Vec2,
+    VelocityCommand,
 };
 
 const SAMPLES: usize = 1000;

@@ -97,6 +97,8 @@ pub struct WmrDynamic(pub(crate) Handle<Dynamic>);
 macro_rules! kind_enums {
     ($law:ident, $run:ident, $trait:ident :: $step:ident($input:ty) -> $output:ty; $($m:ident,)+) => {
         /// The parameters of a law of this kind, by its C mirror.
+        // The variants are named by the C structs (`WmrAsmdcParams`), which share a prefix.
+        #[allow(clippy::enum_variant_names)]
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub(crate) enum $law {
             $(
@@ -108,7 +110,7 @@ macro_rules! kind_enums {
         /// The running controller of a law of this kind.
         // One per handle, and the handle is boxed: the variants stay inline for static
         // dispatch.
-        #[allow(clippy::large_enum_variant)]
+        #[allow(clippy::large_enum_variant, clippy::enum_variant_names)]
         #[derive(Clone, Debug, PartialEq)]
         pub(crate) enum $run {
             $(

@@ -74,11 +74,17 @@ impl Law {
                     solver: Exact::Exact,
                 };
                 match p.inner {
-                    WMR_INNER_SMDC => {
-                        dyn_stepper(params.with(smdc(&p.smdc), Exact::Exact).build(&setup).unwrap())
-                    }
+                    WMR_INNER_SMDC => dyn_stepper(
+                        params
+                            .with(smdc(&p.smdc), Exact::Exact)
+                            .build(&setup)
+                            .unwrap(),
+                    ),
                     _ => dyn_stepper(
-                        params.with(asmdc(&p.asmdc), Exact::Exact).build(&setup).unwrap(),
+                        params
+                            .with(asmdc(&p.asmdc), Exact::Exact)
+                            .build(&setup)
+                            .unwrap(),
                     ),
                 }
             }

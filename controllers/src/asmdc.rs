@@ -124,7 +124,6 @@ impl AsmdcController {
     pub fn gamma_hat(&self) -> Vec2 {
         self.gamma_hat
     }
-
 }
 
 const CHANNELS: [&str; 4] = ["s1", "s2", "gamma1", "gamma2"];

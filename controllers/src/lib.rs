@@ -63,8 +63,8 @@ pub mod box_qp;
 mod cascade;
 mod computed_torque;
 mod controller;
-mod input_kind;
 pub mod error;
+mod input_kind;
 pub mod math;
 mod passthrough;
 mod pure_pursuit;
@@ -84,9 +84,9 @@ pub use controller::{
     KinematicController, KinematicInput, KinematicOutput, Stateful, MAX_CHANNELS,
 };
 pub use error::{BuildError, Field, PlantOffer, Rule};
+pub use input_kind::InputKind;
 pub use passthrough::{Passthrough, PassthroughController};
 pub use pure_pursuit::{PurePursuit, PurePursuitController};
-pub use input_kind::InputKind;
 pub use setup::{NominalModel, Setup};
 pub use signal::{wrap_angle, CurvePoint, Mat2, Pose, PoseError, RefSample, Vec2, VelocityCommand};
 pub use sliding::{
