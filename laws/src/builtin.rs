@@ -3,11 +3,10 @@
 //! [`Law`] (unless it has its own configuration here, as the torque QP) and its catalog entry,
 //! with the list's summary, examples and tunable ranges.
 
-// The list's examples name these, in this scope.
-use crate::{
-    Asmdc, Backstepping, ComputedTorque, Law, Passthrough, PurePursuit, Smdc, SuperTwisting,
-    TorqueQp,
-};
+// The list's examples name the parameter types of wmr-controllers in this scope, and
+// `TorqueQp`, the configuration of wmr-laws (which shadows the generic one).
+use crate::{Law, TorqueQp};
+use wmr_controllers::*;
 
 /// One entry of the list: with `built`, the typetag implementation of `$kind` for
 /// `Law<$params>` (building `$params`' own controller through [`wmr_controllers::Build`]);
