@@ -23,12 +23,12 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 use wmr::batch;
 use wmr::controllers::{Asmdc, Backstepping, Build};
-use wmr::laws::{Inner, QpSolver, TorqueQp};
 use wmr::core::cascade;
 use wmr::core::catalog::{self, Kind};
 use wmr::core::plant::{rk4_step, StagePerturbations};
 use wmr::core::trace::stream_csv;
 use wmr::laws::Law;
+use wmr::laws::{Inner, QpSolver, TorqueQp};
 use wmr::plants::DifferentialDrive;
 use wmr::studies::builtin;
 use wmr::{

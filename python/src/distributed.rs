@@ -4,28 +4,28 @@
 //! are scored anywhere. Results depend only on the seed, never on where a part ran.
 
 use crate::errors;
+use crate::errors::Failure;
 use crate::scenario::PyScenario;
 use crate::studies::{problem, study_files, tuning_files};
 use pyo3::prelude::*;
+use wmr_batch::{self as mc, Flags, Study};
 use wmr_core::Scenario;
-use wmr_studies::montecarlo::{self as mc, Flags, Study};
-use wmr_studies::tune::{Problem, Report, Scores, Search};
-use wmr_studies::StudyError;
+use wmr_tuner::{Assessment, Problem, Scores, Search};
 
 /// The spec of a study of `scenario` with `runs` and `seed` overridden, as `wmr.montecarlo`.
 fn spec(
     s: &Scenario,
     runs: Option<u64>,
     seed: Option<u64>,
-) -> Result<wmr_core::MonteCarlo, StudyError> {
-    mc::spec_with(
+) -> Result<wmr_core::MonteCarlo, Failure> {
+    Ok(mc::spec_with(
         s,
         &Flags {
             runs,
             seed,
             ..Flags::default()
         },
-    )
+    )?)
 }
 
 /// The number of runs of the study of `scenario` with `runs` and `seed` overridden; refused
@@ -58,9 +58,9 @@ pub fn montecarlo_part(
     let s = scenario.load()?;
     py.detach(|| {
         let spec = spec(&s, runs, seed)?;
-        Ok(mc::run_range(&s, &spec, start..stop, threads, false)?.encode())
+        Ok(mc::run_range(&s, &spec, start..stop, threads, &|| ())?.encode())
     })
-    .map_err(|e: StudyError| errors::study(&e))
+    .map_err(|e: Failure| errors::study(&e))
 }
 
 /// Merges encoded parts into the study and returns the text of `runs.csv` and
@@ -74,7 +74,7 @@ pub fn montecarlo_merge(py: Python<'_>, parts: Vec<String>) -> PyResult<(String,
             .collect::<Result<Vec<_>, _>>()?;
         Ok(study_files(&Study::merge(studies)?))
     })
-    .map_err(|e: StudyError| errors::study(&e))
+    .map_err(|e: Failure| errors::study(&e))
 }
 
 /// Scores the candidates (natural units, `[tune]` parameter order) on the training draws of
@@ -101,7 +101,7 @@ pub fn tune_scores(
             .install(|| problem.evaluate(&candidates, problem.training()));
         Ok(scores.iter().map(Scores::encode).collect())
     })
-    .map_err(|e: StudyError| errors::study(&e))
+    .map_err(|e: Failure| errors::study(&e))
 }
 
 /// A tuning search driven from Python: `ask` the candidates of a generation, score them
@@ -150,9 +150,9 @@ impl TuneSearch {
             .iter()
             .map(|s| Scores::decode(s))
             .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| errors::study(&e))?;
+            .map_err(|e| errors::study(&e.into()))?;
         let search = self.search.as_mut().ok_or_else(over)?;
-        search.tell(scores).map_err(|e| errors::study(&e))
+        search.tell(scores).map_err(|e| errors::study(&e.into()))
     }
 
     /// The tuned scenario and the text of `report.json` and `history.csv`, as `wmr.tune`
@@ -174,10 +174,10 @@ impl TuneSearch {
         let problem = &self.problem;
         py.detach(|| {
             mc::check_threads(threads)?;
-            let report = Report::new(problem, &outcome, threads)?;
-            tuning_files(problem, &outcome, &report)
+            let assessment = Assessment::new(problem, &outcome, threads)?;
+            tuning_files(problem, &outcome, &assessment)
         })
-        .map_err(|e: StudyError| errors::study(&e))
+        .map_err(|e: Failure| errors::study(&e))
     }
 }
 

@@ -5,8 +5,11 @@
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use std::collections::HashMap;
+use wmr_batch::BatchError;
 use wmr_core::{RunError, ScenarioError};
-use wmr_studies::StudyError;
+use wmr_report::OutputError;
+use wmr_scenarios::UnknownScenario;
+use wmr_tuner::TuneError;
 
 pyo3::create_exception!(
     wmr,
@@ -52,17 +55,75 @@ pub fn scenario(e: &ScenarioError, text: Option<&str>) -> PyErr {
     }
 }
 
-/// The exception of a study that could not run.
-pub fn study(e: &StudyError) -> PyErr {
+/// Why a call into the library crates failed: their errors under one type, for the
+/// bindings' closures (each keeps its own type and message).
+#[derive(Debug)]
+pub enum Failure {
+    /// A scenario file that does not load.
+    Scenario(ScenarioError),
+    /// A refused scenario or setting (names the field).
+    Config(wmr_core::ConfigError),
+    /// A name that is neither a built-in scenario nor a file.
+    Unknown(UnknownScenario),
+    /// A Monte Carlo study that could not run, or parts that do not merge.
+    Batch(BatchError),
+    /// A tuning that could not run, or scores that do not read back.
+    Tune(TuneError),
+    /// A run that did not complete, or results that cannot be written.
+    Output(OutputError),
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::Scenario(e) => e.fmt(f),
+            Failure::Config(e) => e.fmt(f),
+            Failure::Unknown(e) => e.fmt(f),
+            Failure::Batch(e) => e.fmt(f),
+            Failure::Tune(e) => e.fmt(f),
+            Failure::Output(e) => e.fmt(f),
+        }
+    }
+}
+
+macro_rules! failure_from {
+    ($($variant:ident($error:ty)),+) => {$(
+        impl From<$error> for Failure {
+            fn from(e: $error) -> Self {
+                Failure::$variant(e)
+            }
+        }
+    )+};
+}
+failure_from!(
+    Scenario(ScenarioError),
+    Config(wmr_core::ConfigError),
+    Unknown(UnknownScenario),
+    Batch(BatchError),
+    Tune(TuneError),
+    Output(OutputError)
+);
+
+impl From<rayon::ThreadPoolBuildError> for Failure {
+    fn from(e: rayon::ThreadPoolBuildError) -> Self {
+        Failure::Batch(BatchError::Threads(e))
+    }
+}
+
+/// The exception of a study that could not run: a refused value is a `ConfigError` naming
+/// its field, a file that cannot be written an `OSError`, anything else a `RuntimeError`.
+pub fn study(e: &Failure) -> PyErr {
     match e {
-        StudyError::Scenario(s) => scenario(s, None),
-        StudyError::Config(c) => config(c),
-        StudyError::Run {
+        Failure::Scenario(s) | Failure::Batch(BatchError::Scenario(s)) => scenario(s, None),
+        Failure::Config(c)
+        | Failure::Batch(BatchError::Config(c))
+        | Failure::Tune(TuneError::Config(c))
+        | Failure::Output(OutputError::Run {
             error: RunError::Config(c),
             ..
-        } => config(c),
-        StudyError::UnknownScenario { .. } => config_error(None, e.to_string()),
-        StudyError::Io { .. } => PyOSError::new_err(e.to_string()),
+        }) => config(c),
+        Failure::Unknown(_) => config_error(None, e.to_string()),
+        Failure::Output(OutputError::Io { .. }) => PyOSError::new_err(e.to_string()),
         _ => PyRuntimeError::new_err(e.to_string()),
     }
 }

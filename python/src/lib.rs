@@ -4,7 +4,7 @@
 //! [`laws`]. The package's Python layer (`python/wmr/__init__.py`) turns the raw results
 //! (numpy columns, the JSON and CSV text of the result files) into its documented classes.
 
-// `wmr_studies::StudyError` is large; it is returned once per call into Rust, never per step.
+// The library errors are large; one is returned once per call into Rust, never per step.
 #![allow(clippy::result_large_err)]
 
 mod distributed;

@@ -9,9 +9,9 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use std::path::PathBuf;
 use toml::Value;
-use wmr_core::tune::{locate, tree};
+use wmr_core::tune::path::locate;
 use wmr_core::{Scenario, ScenarioError};
-use wmr_studies::{builtin, cli};
+use wmr_scenarios::UnknownScenario;
 
 /// A closed-loop experiment: plant, reference, kinematic and dynamic laws, disturbances, time
 /// stepping, metric windows, and the optional `[montecarlo]` and `[tune]` tables.
@@ -24,7 +24,7 @@ pub struct PyScenario {
 impl PyScenario {
     /// The scenario of a loaded, valid `wmr_core::Scenario`.
     pub fn of(s: &Scenario) -> Self {
-        Self { tree: tree(s) }
+        Self { tree: s.tree() }
     }
 
     /// The tree as TOML text: a scenario's own serialization when it loads, else the tree's.
@@ -53,9 +53,9 @@ impl PyScenario {
     /// A built-in scenario by name (`wmr.builtins()` lists them).
     #[staticmethod]
     fn builtin(name: &str) -> PyResult<Self> {
-        builtin::builtin(name)
+        wmr_scenarios::builtin(name)
             .map(|s| Self::of(&s))
-            .ok_or_else(|| errors::study(&cli::unknown_builtin(name)))
+            .ok_or_else(|| errors::study(&UnknownScenario::new(name).into()))
     }
 
     /// Reads, parses and validates a TOML scenario file.

@@ -4,6 +4,7 @@
 //! `runs.csv`, `summary.json`, `report.json`, `history.csv`), so they equal its files.
 
 use crate::errors;
+use crate::errors::Failure;
 use crate::interrupt::{self, interrupted, Stoppable};
 use crate::laws::{PyDynamic, PyKinematic, PyLaw};
 use crate::scenario::{to_python, PyScenario};
@@ -12,11 +13,11 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::atomic::AtomicBool;
 use toml::Value;
+use wmr_batch::{self as mc, Flags};
 use wmr_core::catalog;
 use wmr_core::{Cascade, DynamicController, KinematicController, Trace};
-use wmr_studies::montecarlo::{self as mc, Flags};
-use wmr_studies::tune::{write_history, Outcome, Problem, Report, Tuner};
-use wmr_studies::{builtin, output, StudyError};
+use wmr_report::output;
+use wmr_tuner::{Assessment, Problem, Tuner, Tuning};
 
 /// One run's trace columns (names and values) and `metrics.json`.
 pub type RunResult<'py> = (Vec<String>, Vec<Bound<'py, PyArray1<f64>>>, String);
@@ -97,7 +98,7 @@ pub fn run<'py>(
     if let Some(f) = failure {
         return Err(f.into_err(py));
     }
-    let report = output::report(&s, &outcome).map_err(|e| errors::study(&e))?;
+    let report = output::metrics_file(&s, &outcome).map_err(|e| errors::study(&e.into()))?;
     let json = serde_json::to_string_pretty(&report).expect("a report is plain data") + "\n";
     let (names, arrays) = columns
         .into_iter()
@@ -139,11 +140,11 @@ pub fn montecarlo(
             ..Flags::default()
         };
         let spec = mc::spec_with(&s, &flags)?;
-        mc::run_range_until(&s, &spec, 0..spec.runs, threads, false, &stop)
+        mc::run_range_until(&s, &spec, 0..spec.runs, threads, &|| (), &stop)
     });
     match (result, raised) {
         (Ok(study), None) => Ok(study_files(&study)),
-        (Err(e), None) => Err(errors::study(&e)),
+        (Err(e), None) => Err(errors::study(&e.into())),
         (study, Some(raised)) => {
             let study = study.ok().filter(|s| !s.runs.is_empty());
             let message = match &study {
@@ -175,12 +176,9 @@ pub fn study_files(study: &mc::Study) -> (String, String) {
     study
         .write_csv(&mut csv)
         .expect("writing CSV into memory cannot fail");
-    let summary = serde_json::to_string_pretty(&study.summary())
-        .expect("a summary is plain numbers and strings")
-        + "\n";
     (
         String::from_utf8(csv).expect("the CSV writer writes UTF-8"),
-        summary,
+        study.summary().json(),
     )
 }
 
@@ -202,10 +200,10 @@ pub fn tune(
     let (result, raised) = interrupt::run(py, &stop, || {
         mc::check_threads(threads)?;
         let outcome = Tuner::new(&problem).threads(threads).stop_on(&stop).run()?;
-        let report = Report::new(&problem, &outcome, threads)?;
-        Ok((
+        let assessment = Assessment::new(&problem, &outcome, threads)?;
+        Ok::<_, Failure>((
             outcome.history.len(),
-            tuning_files(&problem, &outcome, &report)?,
+            tuning_files(&problem, &outcome, &assessment)?,
         ))
     });
     match (result, raised) {
@@ -235,24 +233,22 @@ pub fn problem(scenario: &PyScenario, budget: Option<u64>, seed: Option<u64>) ->
         t.budget = budget.unwrap_or(t.budget);
         t.seed = seed.unwrap_or(t.seed);
     }
-    Problem::new(&s).map_err(|e| errors::study(&e))
+    Problem::new(&s).map_err(|e| errors::config(&e))
 }
 
 /// The tuned scenario and the text of `report.json` and `history.csv` of a search.
 pub fn tuning_files(
     problem: &Problem,
-    outcome: &Outcome,
-    report: &Report,
-) -> Result<(PyScenario, String, String), StudyError> {
+    outcome: &Tuning,
+    assessment: &Assessment,
+) -> Result<(PyScenario, String, String), Failure> {
     let tuned = problem
         .scenario_at(&outcome.best().parameters)
         .map_err(|e| e.within("tune"))?;
-    let mut history = Vec::new();
-    write_history(problem, outcome, &mut history).expect("writing CSV into memory cannot fail");
     Ok((
         PyScenario::of(&tuned),
-        report.json(problem, outcome),
-        String::from_utf8(history).expect("the CSV writer writes UTF-8"),
+        assessment.json(problem, outcome),
+        outcome.history_csv(problem),
     ))
 }
 
@@ -289,8 +285,8 @@ pub fn plugins(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
 #[pyfunction]
 pub fn builtins(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
-    for n in builtin::NAMES {
-        let s = builtin::builtin(n).expect("every listed built-in exists");
+    for n in wmr_scenarios::NAMES {
+        let s = wmr_scenarios::builtin(n).expect("every listed built-in exists");
         d.set_item(n, s.description)?;
     }
     Ok(d)

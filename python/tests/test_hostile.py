@@ -27,7 +27,7 @@ import wmr
 import wmr.distributed
 
 PYTHON = pathlib.Path(__file__).resolve().parents[1]
-README = PYTHON.parent / "README.md"
+GUIDE = PYTHON.parent / "docs" / "python.md"
 
 
 # ---- class 4: seeds are u64, anything else is a ValueError naming the argument ----------
@@ -406,7 +406,7 @@ def run_dask_example(code: str) -> str:
 
 
 def test_the_readme_dask_example_runs_as_written():
-    text = README.read_text()
+    text = GUIDE.read_text()
     section = text[text.index("**On a Dask cluster**") :]
     example = section[section.index("```python\n") + 10 : section.index("```\n", 10)]
     assert "SLURMCluster" in example
