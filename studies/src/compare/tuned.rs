@@ -1,5 +1,5 @@
 //! The tuned comparison (`compare --tuned`): every torque law of the catalog, with the
-//! paper's backstepping, tuned by [`Tuner`] on the `paper` and `limited` scenarios with one
+//! paper's backstepping, tuned by [`wmr_tuner::Tuner`] on the `paper` and `limited` scenarios with one
 //! objective, one budget and the same training draws for every law, then its default and
 //! tuned gains scored on held-out validation draws.
 //!
