@@ -62,9 +62,9 @@ macro_rules! prototype {
 
 /// Every constructor of the list ([`constructor!`]) and [`crate::generated_source`].
 macro_rules! constructors {
-    (kinematic { $($kt:literal : $kp:ty, $kplugin:ident, c { $($kc:ident, $kf:ident, $kw:literal)? },
+    (kinematic { $($kt:literal : $kp:ty, $kplugin:ident, c { $($kc:ident $(: $kr:ident(C))?, $kf:ident, $kw:literal)? },
                    $ks:literal, $ke:tt;)* }
-     dynamic { $($dt:literal : $dp:ty, $dplugin:ident, c { $($dc:ident, $df:ident, $dw:literal)? },
+     dynamic { $($dt:literal : $dp:ty, $dplugin:ident, c { $($dc:ident $(: $dr:ident(C))?, $df:ident, $dw:literal)? },
                  $ds:literal, $de:tt;)* }) => {
         $($(constructor!(WmrKinematic, KinematicLaw, $kc, $kf, $kw, "for `setup` (only `control_period` is read)");)?)*
         $($(constructor!(WmrDynamic, DynamicLaw, $dc, $df, $dw, "for the nominal model of `setup`");)?)*

@@ -141,9 +141,9 @@ macro_rules! kind_enums {
 
 /// Every law of the list with a C mirror, by kind: [`kind_enums!`], the dynamic laws' state.
 macro_rules! kinds {
-    (kinematic { $($kt:literal : $kp:ty, $kplugin:ident, c { $($kc:ident, $kf:ident, $kw:literal)? },
+    (kinematic { $($kt:literal : $kp:ty, $kplugin:ident, c { $($kc:ident $(: $kr:ident(C))?, $kf:ident, $kw:literal)? },
                    $ks:literal, $ke:tt;)* }
-     dynamic { $($dt:literal : $dp:ty, $dplugin:ident, c { $($dc:ident, $df:ident, $dw:literal)? },
+     dynamic { $($dt:literal : $dp:ty, $dplugin:ident, c { $($dc:ident $(: $dr:ident(C))?, $df:ident, $dw:literal)? },
                  $ds:literal, $de:tt;)* }) => {
         kind_enums!(KinematicLaw, KinematicRun,
             KinematicController::command(KinematicInput) -> KinematicOutput; $($($kc,)?)*);

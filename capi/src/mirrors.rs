@@ -1,6 +1,9 @@
 //! The C parameter structs of the built-in laws, each tied to the parameter type of
 //! `wmr-controllers` it mirrors by a `From` (or `TryFrom`, where a C kind field can hold a
-//! value out of range) conversion and the [`Mirror`] trait the constructors use.
+//! value out of range) conversion and the [`Mirror`] trait the constructors use, and back by a
+//! `From` conversion (parameters to C struct, which the ABI tests use on the catalog's
+//! examples). A law of the list marked `repr(C)` (plain `f64` and `[f64; 2]` fields) has no
+//! mirror: its C struct is its parameter type itself, under the list's C name.
 
 use crate::codes::*;
 use wmr_controllers::{
@@ -27,6 +30,12 @@ macro_rules! mirror_from {
             }
         }
 
+        impl From<$law> for $c {
+            fn from(p: $law) -> Self {
+                Self { $($field: p.$field),+ }
+            }
+        }
+
         impl Mirror for $c {
             type Law = $law;
             fn law(&self) -> Result<$law, BuildError> {
@@ -43,6 +52,40 @@ mirror_from!(
     WmrSuperTwistingParams => SuperTwisting { beta, k1, k2 },
     WmrComputedTorqueParams => ComputedTorque { kp, ki },
 );
+
+/// The laws of the list marked `repr(C)`: the C name of each is its parameter type, which is
+/// its own [`Mirror`]; and the C names and parameter types of them all, for the header.
+macro_rules! direct {
+    (kinematic { $($kt:literal : $kp:ty, $kplugin:ident,
+                   c { $($kc:ident $(: $kr:ident(C))?, $kf:ident, $kw:literal)? }, $ks:literal, $ke:tt;)* }
+     dynamic { $($dt:literal : $dp:ty, $dplugin:ident,
+                 c { $($dc:ident $(: $dr:ident(C))?, $df:ident, $dw:literal)? }, $ds:literal, $de:tt;)* }) => {
+        $($($(direct!(@one $kr, $kc, $kp, $kt);)?)?)*
+        $($($(direct!(@one $dr, $dc, $dp, $dt);)?)?)*
+
+        /// (C name, Rust parameter type) of every law exposed directly.
+        pub(crate) const DIRECT: &[(&str, &str)] = &[
+            $($($((stringify!($kc), direct!(@name $kr, $kp)),)?)?)*
+            $($($((stringify!($dc), direct!(@name $dr, $dp)),)?)?)*
+        ];
+    };
+    (@one repr, $c:ident, $p:ty, $tag:literal) => {
+        #[doc = concat!("The parameters of `", $tag, "` as C sees them: their own `#[repr(C)]` type.")]
+        pub type $c = $p;
+
+        impl Mirror for $c {
+            type Law = $c;
+            fn law(&self) -> Result<$c, BuildError> {
+                Ok(*self)
+            }
+        }
+    };
+    (@name repr, $p:ty) => {
+        stringify!($p)
+    };
+}
+
+wmr_controllers::builtin_laws!(direct);
 
 impl Mirror for WmrSmdcParams {
     type Law = Smdc;
@@ -203,6 +246,21 @@ impl TryFrom<&WmrSmdcParams> for Smdc {
             k: p.k,
             switching,
         })
+    }
+}
+
+impl From<Smdc> for WmrSmdcParams {
+    fn from(p: Smdc) -> Self {
+        let (switching, eps) = match p.switching {
+            Switching::Sgn => (WMR_SWITCHING_SGN, [0.0; 2]),
+            Switching::Atan { eps } => (WMR_SWITCHING_ATAN, eps),
+        };
+        Self {
+            beta: p.beta,
+            k: p.k,
+            switching,
+            eps,
+        }
     }
 }
 

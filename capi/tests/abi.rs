@@ -10,18 +10,9 @@ use laws::*;
 use std::ptr::{null, null_mut};
 use wmr_capi::*;
 use wmr_controllers::{
-    Asmdc, Backstepping, Build, ComputedTorque, DynamicController, DynamicInput, Exact, InputKind,
-    KinematicController, KinematicInput, Motor, NominalModel, Pose, PoseError, PurePursuit,
-    RefSample, Setup, Smdc, SuperTwisting, Switching, TorqueQp, Vec2, VelocityCommand,
+    Asmdc, Backstepping, Build, ComputedTorque, Exact, Motor, PurePursuit, Smdc, SuperTwisting,
+    Switching, TorqueQp,
 };
-
-fn rust_setup() -> Setup {
-    Setup {
-        control_period: 1e-3,
-        input: InputKind::Torque,
-        nominal: Some(NominalModel::differential_drive(4.0, 3.75, 0.03, 0.15)),
-    }
-}
 
 impl Law {
     /// The wmr-controllers controller these parameters build, as a boxed step function.
@@ -29,7 +20,7 @@ impl Law {
         let setup = rust_setup();
         // Each step draws its input from the rng and returns (ABI input as floats, outputs).
         match self {
-            Law::Backstepping(p) => {
+            Law::WmrBacksteppingParams(p) => {
                 let c = Backstepping {
                     k1: p.k1,
                     k2: p.k2,
@@ -39,7 +30,7 @@ impl Law {
                 .unwrap();
                 kin_stepper(c)
             }
-            Law::PurePursuit(p) => kin_stepper(
+            Law::WmrPurePursuitParams(p) => kin_stepper(
                 PurePursuit {
                     lookahead: p.lookahead,
                     k_s: p.k_s,
@@ -47,9 +38,9 @@ impl Law {
                 .build(&setup)
                 .unwrap(),
             ),
-            Law::Smdc(p) => dyn_stepper(smdc(p).build(&setup).unwrap()),
-            Law::Asmdc(p) => dyn_stepper(asmdc(p).build(&setup).unwrap()),
-            Law::SuperTwisting(p) => dyn_stepper(
+            Law::WmrSmdcParams(p) => dyn_stepper(smdc(p).build(&setup).unwrap()),
+            Law::WmrAsmdcParams(p) => dyn_stepper(asmdc(p).build(&setup).unwrap()),
+            Law::WmrSuperTwistingParams(p) => dyn_stepper(
                 SuperTwisting {
                     beta: p.beta,
                     k1: p.k1,
@@ -58,10 +49,10 @@ impl Law {
                 .build(&setup)
                 .unwrap(),
             ),
-            Law::ComputedTorque(p) => {
+            Law::WmrComputedTorqueParams(p) => {
                 dyn_stepper(ComputedTorque { kp: p.kp, ki: p.ki }.build(&setup).unwrap())
             }
-            Law::TorqueQp(p) => {
+            Law::WmrTorqueQpParams(p) => {
                 let params = TorqueQp {
                     law: (),
                     tau_max: p.tau_max,
@@ -88,6 +79,12 @@ impl Law {
                     ),
                 }
             }
+            // A law added later is checked through its catalog examples (`examples()`).
+            #[allow(unreachable_patterns)]
+            other => panic!(
+                "no hand-written Rust controller for {}",
+                other.constructor()
+            ),
         }
     }
 }
@@ -114,66 +111,22 @@ fn asmdc(p: &WmrAsmdcParams) -> Asmdc {
     }
 }
 
-/// One step on the next random input: (the input as floats, the outputs as floats).
-type Stepper = Box<dyn FnMut(&mut Rng, usize) -> (Vec<f64>, Vec<f64>)>;
-
-fn kin_stepper<C: KinematicController + 'static>(mut c: C) -> Stepper {
-    Box::new(move |rng, k| {
-        let i = kinematic_input(rng, k);
-        let reference = RefSample {
-            pose: Pose::new(i.reference.pose.x, i.reference.pose.y, i.reference.pose.phi),
-            nu: Vec2::from(i.reference.nu),
-            nu_dot: Vec2::from(i.reference.nu_dot),
-        };
-        let pose = Pose::new(i.pose.x, i.pose.y, i.pose.phi);
-        let error = PoseError::between(&reference.pose, &pose);
-        let out = c.command(&KinematicInput {
-            t: i.t,
-            pose,
-            nu: Vec2::from(i.nu),
-            reference: &reference,
-            error,
-        });
-        let mut v = vec![
-            out.command.nu_c[0],
-            out.command.nu_c[1],
-            out.command.nu_c_dot[0],
-            out.command.nu_c_dot[1],
-            error.e1,
-            error.e2,
-            error.e3,
-        ];
-        v.extend_from_slice(out.channels.values());
-        (kin_floats(&i), v)
-    })
-}
-
-fn dyn_stepper<C: DynamicController + 'static>(mut c: C) -> Stepper {
-    Box::new(move |rng, k| {
-        let i = dynamic_input(rng, k);
-        let out = c.control(&DynamicInput {
-            t: i.t,
-            nu: Vec2::from(i.nu),
-            command: VelocityCommand {
-                nu_c: Vec2::from(i.nu_c),
-                nu_c_dot: Vec2::from(i.nu_c_dot),
-            },
-        });
-        let mut v = vec![out.u[0], out.u[1]];
-        v.extend_from_slice(out.channels.values());
-        (dyn_floats(&i), v)
-    })
-}
-
 // ---------------------------------------------------------------------------------------------
 // Tests
 // ---------------------------------------------------------------------------------------------
 
 #[test]
 fn abi_outputs_equal_the_rust_controllers_bit_for_bit() {
-    for (name, law) in every_law() {
+    let hand = hand_cases().into_iter().map(|(name, law)| {
+        let rust = law.rust();
+        (name, law, rust)
+    });
+    let cases: Vec<_> = hand.chain(examples()).collect();
+    // The catalog's examples of the built laws with a C struct are among them.
+    let from_catalog = cases.iter().filter(|(n, ..)| n.starts_with("catalog "));
+    assert!(from_catalog.count() >= 7);
+    for (name, law, mut rust) in cases {
         let abi = law.handle();
-        let mut rust = law.rust();
         let (mut rng_a, mut rng_r) = (Rng(7), Rng(7));
         let mut saturated = 0;
         for k in 0..400 {
@@ -241,7 +194,7 @@ fn reset_equals_a_fresh_create() {
         }
     }
     // And the reset matters: a stateful law that is NOT reset answers differently.
-    let law = Law::Asmdc(ASMDC);
+    let law = Law::WmrAsmdcParams(ASMDC);
     let (used, fresh) = (law.handle(), law.handle());
     for k in 0..100 {
         used.step(&mut Rng(k as u64), k);
@@ -273,7 +226,7 @@ fn refused(law: Law, setup: &WmrSetup, code: i32, field: &str, message_start: &s
 fn refused_parameters_give_code_field_and_message() {
     // The brief's example, and it is exactly BuildError's Display.
     let m = refused(
-        Law::Asmdc(WmrAsmdcParams {
+        Law::WmrAsmdcParams(WmrAsmdcParams {
             rho: [50.0, -50.0],
             ..ASMDC
         }),
@@ -294,7 +247,7 @@ fn refused_parameters_give_code_field_and_message() {
     let mut p = qp(WMR_INNER_ASMDC);
     p.asmdc.rho[1] = -50.0;
     refused(
-        Law::TorqueQp(p),
+        Law::WmrTorqueQpParams(p),
         &SETUP,
         WMR_ERROR_PARAMETER,
         "law.rho[1]",
@@ -303,7 +256,7 @@ fn refused_parameters_give_code_field_and_message() {
     let mut p = qp(WMR_INNER_SMDC);
     p.smdc.eps[0] = 0.0;
     refused(
-        Law::TorqueQp(p),
+        Law::WmrTorqueQpParams(p),
         &SETUP,
         WMR_ERROR_PARAMETER,
         "law.switching.eps[0]",
@@ -316,7 +269,7 @@ fn refused_parameters_give_code_field_and_message() {
         free_speed: -1.0,
     };
     refused(
-        Law::TorqueQp(p),
+        Law::WmrTorqueQpParams(p),
         &SETUP,
         WMR_ERROR_PARAMETER,
         "motor.free_speed",
@@ -324,13 +277,15 @@ fn refused_parameters_give_code_field_and_message() {
     );
     // A disabled motor's values are not read.
     p.motor.enabled = 0;
-    assert!(Law::TorqueQp(p).create(&SETUP, &mut new_error()).is_some());
+    assert!(Law::WmrTorqueQpParams(p)
+        .create(&SETUP, &mut new_error())
+        .is_some());
 
     // Unsupported: clarabel is not built here.
     let mut p = qp(WMR_INNER_ASMDC);
     p.solver = WMR_QP_SOLVER_CLARABEL;
     refused(
-        Law::TorqueQp(p),
+        Law::WmrTorqueQpParams(p),
         &SETUP,
         WMR_ERROR_UNSUPPORTED,
         "solver",
@@ -339,7 +294,7 @@ fn refused_parameters_give_code_field_and_message() {
 
     // Kind values from C outside their range.
     refused(
-        Law::Smdc(WmrSmdcParams {
+        Law::WmrSmdcParams(WmrSmdcParams {
             switching: 7,
             ..SMDC_ATAN
         }),
@@ -352,7 +307,7 @@ fn refused_parameters_give_code_field_and_message() {
     let mut p = qp(9);
     p.inner = 9;
     refused(
-        Law::TorqueQp(p),
+        Law::WmrTorqueQpParams(p),
         &SETUP,
         WMR_ERROR_PARAMETER,
         "inner",
@@ -361,7 +316,7 @@ fn refused_parameters_give_code_field_and_message() {
     let mut p = qp(WMR_INNER_SMDC);
     p.solver = 2;
     refused(
-        Law::TorqueQp(p),
+        Law::WmrTorqueQpParams(p),
         &SETUP,
         WMR_ERROR_PARAMETER,
         "solver",
@@ -370,7 +325,7 @@ fn refused_parameters_give_code_field_and_message() {
 
     // NaN and stability conditions.
     refused(
-        Law::Backstepping(WmrBacksteppingParams {
+        Law::WmrBacksteppingParams(WmrBacksteppingParams {
             k1: 10.0,
             k2: f64::NAN,
             k3: 10.0,
@@ -381,7 +336,7 @@ fn refused_parameters_give_code_field_and_message() {
         "`k2`: must be a finite number, got NaN",
     );
     refused(
-        Law::SuperTwisting(WmrSuperTwistingParams {
+        Law::WmrSuperTwistingParams(WmrSuperTwistingParams {
             beta: 5.0,
             k1: [9.5, 1.0],
             k2: [44.0, 44.0],
@@ -392,7 +347,7 @@ fn refused_parameters_give_code_field_and_message() {
         "`k1[1]`: the condition k1 > sqrt(k2) of the super-twisting algorithm fails",
     );
     refused(
-        Law::PurePursuit(WmrPurePursuitParams {
+        Law::WmrPurePursuitParams(WmrPurePursuitParams {
             lookahead: 0.3,
             k_s: -1.0,
         }),
@@ -404,14 +359,14 @@ fn refused_parameters_give_code_field_and_message() {
 
     // The setup.
     refused(
-        Law::Asmdc(ASMDC),
+        Law::WmrAsmdcParams(ASMDC),
         &WmrSetup { mass: 0.0, ..SETUP },
         WMR_ERROR_PARAMETER,
         "setup.mass",
         "`setup.mass`: the nominal mass m (kg) must be > 0, got 0.0",
     );
     refused(
-        Law::Backstepping(WmrBacksteppingParams {
+        Law::WmrBacksteppingParams(WmrBacksteppingParams {
             k1: 1.0,
             k2: 1.0,
             k3: 1.0,
@@ -429,7 +384,7 @@ fn refused_parameters_give_code_field_and_message() {
         control_period: 0.01,
         ..WmrSetup::default()
     };
-    assert!(Law::PurePursuit(WmrPurePursuitParams {
+    assert!(Law::WmrPurePursuitParams(WmrPurePursuitParams {
         lookahead: 0.3,
         k_s: 0.0
     })
@@ -440,7 +395,7 @@ fn refused_parameters_give_code_field_and_message() {
 #[test]
 fn success_clears_the_error_and_a_null_error_pointer_is_fine() {
     let mut err = new_error();
-    let h = Law::Asmdc(ASMDC).create(&SETUP, &mut err);
+    let h = Law::WmrAsmdcParams(ASMDC).create(&SETUP, &mut err);
     assert!(h.is_some());
     assert_eq!(err.code, WMR_OK);
     assert_eq!(err.field_str(), "");
@@ -457,7 +412,7 @@ fn success_clears_the_error_and_a_null_error_pointer_is_fine() {
 #[test]
 fn error_strings_are_terminated_within_their_arrays() {
     let mut err = new_error();
-    let law = Law::SuperTwisting(WmrSuperTwistingParams {
+    let law = Law::WmrSuperTwistingParams(WmrSuperTwistingParams {
         beta: 5.0,
         k1: [1.0, 9.5],
         k2: [44.0, 44.0],

@@ -21,9 +21,9 @@ const NO_C_HANDLE: [&str; 1] = [
 
 /// (kind, tag, C constructor) of every law of the list.
 macro_rules! listed {
-    (kinematic { $($kt:literal : $kp:ty, $kplugin:ident, c { $($kc:ident, $kf:ident, $kw:literal)? },
+    (kinematic { $($kt:literal : $kp:ty, $kplugin:ident, c { $($kc:ident $(: $kr:ident(C))?, $kf:ident, $kw:literal)? },
                    $ks:literal, $ke:tt;)* }
-     dynamic { $($dt:literal : $dp:ty, $dplugin:ident, c { $($dc:ident, $df:ident, $dw:literal)? },
+     dynamic { $($dt:literal : $dp:ty, $dplugin:ident, c { $($dc:ident $(: $dr:ident(C))?, $df:ident, $dw:literal)? },
                  $ds:literal, $de:tt;)* }) => {
         vec![
             $((Kind::KinematicLaw, $kt, [$(stringify!($kf))?].first().copied()),)*

@@ -1,7 +1,9 @@
 //! The committed header `capi/include/wmr.h` is exactly what cbindgen generates from
 //! `capi/src/lib.rs` (and the modules it declares) with `capi/cbindgen.toml`, plus the
 //! constructors the list of laws generates, whose prototypes `wmr_capi::generated_source`
-//! gives as Rust source (cbindgen does not expand macros). On a mismatch the test fails and says how to
+//! gives as Rust source (cbindgen does not expand macros), plus the parameter struct of each law
+//! the list exposes directly (`wmr_capi::direct_structs`), copied from its source file in
+//! `wmr-controllers` under its C name. On a mismatch the test fails and says how to
 //! regenerate it: `WMR_BLESS=1 cargo test -p wmr-capi --test header` writes the header.
 //!
 //! cbindgen runs as a library on the source file (`Builder::with_src`), so no nested cargo
@@ -25,11 +27,80 @@ fn source_with_generated(dir: &Path, test: &str) -> PathBuf {
         let mut text = std::fs::read_to_string(&path).unwrap();
         if path.file_name() == Some("lib.rs".as_ref()) {
             text += wmr_capi::generated_source();
+            for &(c_name, rust) in wmr_capi::direct_structs() {
+                text += &direct_struct(c_name, rust);
+            }
         }
         let to = copy.join(path.file_name().unwrap());
         std::fs::write(&to, text).unwrap_or_else(|e| panic!("{}: {e}", to.display()));
     }
     copy.join("lib.rs")
+}
+
+/// The declaration of the parameter struct `rust` (a path; its last segment is the struct's
+/// name) as its file in `controllers/src` writes it, its doc comments and `#[repr(C)]` kept and
+/// its other attributes dropped, renamed `c_name`. Panics unless it is `#[repr(C)]` with
+/// `f64` and `[f64; 2]` fields only (what C reads as plain numbers).
+fn direct_struct(c_name: &str, rust: &str) -> String {
+    let name = rust.rsplit("::").next().unwrap().trim();
+    let dir = crate_dir().join("../controllers/src");
+    let opening = format!("pub struct {name} {{");
+    let source = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|f| std::fs::read_to_string(f.unwrap().path()).unwrap())
+        .find(|text| text.lines().any(|l| l == opening))
+        .unwrap_or_else(|| panic!("no `{opening}` in {}", dir.display()));
+    let lines: Vec<&str> = source.lines().collect();
+    let at = lines.iter().position(|l| *l == opening).unwrap();
+    // The item's doc comment and attributes: the lines above up to a blank line or code.
+    let attribute = |l: &str| ["///", "#[", " ", ")]"].iter().any(|p| l.starts_with(p));
+    let start = (0..at)
+        .rev()
+        .find(|&i| !attribute(lines[i]))
+        .map_or(0, |i| i + 1);
+    let head = &lines[start..at];
+    assert!(
+        head.contains(&"#[repr(C)]"),
+        "`{name}` is exposed directly in C (`{c_name}: repr(C)` in the list) but is not \
+         `#[repr(C)]`: give it a mirror in capi/src/mirrors.rs or make it `#[repr(C)]`"
+    );
+    let end = at + lines[at..].iter().position(|l| *l == "}").unwrap();
+    let mut text: String = head
+        .iter()
+        .filter(|l| l.starts_with("///") || **l == "#[repr(C)]")
+        .map(|l| format!("{l}\n"))
+        .collect();
+    text += &format!("pub struct {c_name} {{\n");
+    for line in &lines[at + 1..end] {
+        let field = line.trim();
+        assert!(
+            field.starts_with("///")
+                || field.starts_with("pub ")
+                    && (field.ends_with(": f64,") || field.ends_with(": [f64; 2],")),
+            "`{name}` is exposed directly in C but its line `{field}` is not a documented \
+             `pub` field of type f64 or [f64; 2]: give it a mirror in capi/src/mirrors.rs"
+        );
+        text += &format!("{line}\n");
+    }
+    text + "}\n\n"
+}
+
+#[test]
+fn a_direct_struct_is_its_declaration_renamed() {
+    // Backstepping is `#[repr(C)]` with three f64 gains (its C mirror is a struct of its own).
+    let text = direct_struct("WmrDemo", "$crate :: Backstepping");
+    assert!(
+        text.starts_with("/// Gains of the backstepping law of eq 7:\n"),
+        "{text}"
+    );
+    assert!(
+        !text.contains("cfg_attr") && !text.contains("derive"),
+        "{text}"
+    );
+    assert!(
+        text.ends_with("#[repr(C)]\npub struct WmrDemo {\n    /// Gain on the longitudinal error `e1` (1/s), > 0.\n    pub k1: f64,\n    /// Gain on the lateral error `e2` (1/m^2), > 0.\n    pub k2: f64,\n    /// Gain on the heading error `e3` (1/m), > 0.\n    pub k3: f64,\n}\n\n"),
+        "{text}"
+    );
 }
 
 fn generate(dir: &Path, test: &str) -> Vec<u8> {

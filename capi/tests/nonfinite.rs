@@ -1,5 +1,5 @@
 //! The C ABI never hands back a non-finite number as a result, and a refused step changes
-//! nothing, for every law of the ABI (the table below must list every constructor):
+//! nothing, for every law of the ABI (`every_law` must create with every constructor of the header):
 //! - NaN, +inf or -inf in any input field: `WMR_ERROR_NONFINITE_INPUT`, the field named, the
 //!   output struct untouched, and the following steps bit for bit those of a twin controller
 //!   that never saw the bad sample;
@@ -44,19 +44,6 @@ const DYN_FIELDS: [&str; 7] = [
     "input.nu_c_dot[0]",
     "input.nu_c_dot[1]",
 ];
-
-/// The constructor of the ABI that creates `law`.
-fn constructor(law: &Law) -> &'static str {
-    match law {
-        Law::Backstepping(_) => "wmr_backstepping_new",
-        Law::PurePursuit(_) => "wmr_pure_pursuit_new",
-        Law::Smdc(_) => "wmr_smdc_new",
-        Law::Asmdc(_) => "wmr_asmdc_new",
-        Law::SuperTwisting(_) => "wmr_super_twisting_new",
-        Law::ComputedTorque(_) => "wmr_computed_torque_new",
-        Law::TorqueQp(_) => "wmr_torque_qp_new",
-    }
-}
 
 /// The functions the committed header declares (the header test keeps it current) whose
 /// names end with `suffix`.
@@ -240,7 +227,7 @@ fn refused_step_changes_nothing(
 fn every_constructor_and_step_of_the_abi_is_covered() {
     let covered: BTreeSet<String> = every_law()
         .iter()
-        .map(|(_, law)| constructor(law).to_string())
+        .map(|(_, law)| law.constructor().to_string())
         .collect();
     assert_eq!(
         exported("_new"),
@@ -288,7 +275,7 @@ fn the_torque_qp_refuses_nan_instead_of_giving_zero_torque() {
     // Before, a NaN velocity made every edge of the box QP NaN and the law answered 0 N m.
     for (name, law) in every_law()
         .into_iter()
-        .filter(|(_, l)| matches!(l, Law::TorqueQp(_)))
+        .filter(|(_, l)| matches!(l, Law::WmrTorqueQpParams(_)))
     {
         let h = law.handle();
         let mut out = sentinel(&h);
@@ -369,7 +356,7 @@ fn a_finite_glitch_beyond_the_input_bound_is_refused_and_changes_nothing() {
 #[test]
 fn an_overflowing_step_is_refused_and_the_state_restored() {
     // Huge (valid) gains on ordinary inputs: e1 = 3 m times k1 = 1.7e308 overflows.
-    let law = Law::Backstepping(WmrBacksteppingParams {
+    let law = Law::WmrBacksteppingParams(WmrBacksteppingParams {
         k1: 1.7e308,
         k2: 1.0,
         k3: 1.0,
@@ -387,7 +374,7 @@ fn an_overflowing_step_is_refused_and_the_state_restored() {
 fn a_step_whose_next_state_would_overflow_is_refused_and_undone() {
     // gamma_hat += rho s o h with rho = 1e306, s ~ 2e5 (o ~ 1), h = 1e-3: 2e308, +inf in the
     // state, while this step's torque (from the gamma_hat before, ~1e305) is finite.
-    let law = Law::Asmdc(WmrAsmdcParams {
+    let law = Law::WmrAsmdcParams(WmrAsmdcParams {
         rho: [1e306, 1e306],
         ..ASMDC
     });
@@ -408,7 +395,7 @@ fn a_step_whose_next_state_would_overflow_is_refused_and_undone() {
 
 #[test]
 fn the_step_error_follows_the_last_step_and_the_reset() {
-    let law = Law::Asmdc(ASMDC);
+    let law = Law::WmrAsmdcParams(ASMDC);
     let h = law.handle();
     let good = [0.0, 0.1, 0.0, 0.2, 0.0, 0.0, 0.0];
     let mut bad = good;
@@ -504,7 +491,7 @@ fn the_control_period_has_a_range_for_every_law() {
     }
     // The message says the range and the fix.
     let mut err = new_error();
-    let law = Law::Asmdc(ASMDC);
+    let law = Law::WmrAsmdcParams(ASMDC);
     let setup = WmrSetup {
         control_period: 1e308,
         ..SETUP
@@ -527,7 +514,7 @@ fn the_nominal_model_has_ranges_for_every_dynamic_law() {
         ("half_track", |s, v| s.half_track = v, 1e-3, 100.0),
     ];
     for (name, law) in every_law() {
-        let kinematic = matches!(law, Law::Backstepping(_) | Law::PurePursuit(_));
+        let kinematic = law.is_kinematic();
         for (field, set, min, max) in values {
             let with = |v| {
                 let mut s = SETUP;
@@ -576,7 +563,7 @@ fn the_torque_qp_limits_have_ranges() {
             let with = |v| {
                 let mut p = base;
                 set(&mut p, v);
-                Law::TorqueQp(p)
+                Law::WmrTorqueQpParams(p)
             };
             for bad in [min * 0.999 - 1e-300, max * 1.001, 1e308, f64::NAN] {
                 let mut err = new_error();

@@ -106,7 +106,7 @@ pub use torque_qp::{Exact, InnerLaw, Motor, TorqueQp, TorqueQpController};
 /// Calls `$then! { kinematic { .. } dynamic { .. } }` with one entry per built-in law:
 ///
 /// ```text
-/// "tag": Params, plugin, c { CMirror, wmr_tag_new, "what the constructor creates" },
+/// "tag": Params, plugin, c { CStruct, wmr_tag_new, "what the constructor creates" },
 ///     "catalog summary", { "example" => expr; tune ["path": log(low, high), ..], .. };
 /// ```
 ///
@@ -117,6 +117,9 @@ pub use torque_qp::{Exact, InnerLaw, Motor, TorqueQp, TorqueQpController};
 ///   configuration (the torque QP: inner law by tag, std-side solver);
 /// - `c { .. }`: the C parameter struct of `wmr-capi` and the constructor, or `c {}` for a law
 ///   without a C handle (the passthrough drives velocity plants, which the C ABI has none of);
+///   `c { WmrFooParams: repr(C), wmr_foo_new, ".." }` exposes a `#[repr(C)]` parameter type
+///   of plain `f64` and `[f64; 2]` fields directly, under that C name (no mirror in
+///   `wmr-capi`: the header declares the type as its file here writes it);
 /// - the summary and the examples (with their tunable ranges) of the catalog, as
 ///   `wmr_core::register_plugin!` takes them; the examples are expressions of `wmr-laws`
 ///   (where `TorqueQp` is its configuration), each wrapped in `Law(..)` there.

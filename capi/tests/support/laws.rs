@@ -6,6 +6,8 @@
 
 use std::ffi::CStr;
 use wmr_capi::*;
+// The catalog's examples name the parameter types of wmr-controllers.
+use wmr_controllers::*;
 
 // ---------------------------------------------------------------------------------------------
 // Fixtures
@@ -100,6 +102,65 @@ pub fn dynamic_input(rng: &mut Rng, k: usize) -> WmrDynamicInput {
     }
 }
 
+pub fn rust_setup() -> Setup {
+    Setup {
+        control_period: 1e-3,
+        input: InputKind::Torque,
+        nominal: Some(NominalModel::differential_drive(4.0, 3.75, 0.03, 0.15)),
+    }
+}
+
+/// One step on the next random input: (the input as floats, the outputs as floats).
+pub type Stepper = Box<dyn FnMut(&mut Rng, usize) -> (Vec<f64>, Vec<f64>)>;
+
+pub fn kin_stepper<C: KinematicController + 'static>(mut c: C) -> Stepper {
+    Box::new(move |rng, k| {
+        let i = kinematic_input(rng, k);
+        let reference = RefSample {
+            pose: Pose::new(i.reference.pose.x, i.reference.pose.y, i.reference.pose.phi),
+            nu: Vec2::from(i.reference.nu),
+            nu_dot: Vec2::from(i.reference.nu_dot),
+        };
+        let pose = Pose::new(i.pose.x, i.pose.y, i.pose.phi);
+        let error = PoseError::between(&reference.pose, &pose);
+        let out = c.command(&KinematicInput {
+            t: i.t,
+            pose,
+            nu: Vec2::from(i.nu),
+            reference: &reference,
+            error,
+        });
+        let mut v = vec![
+            out.command.nu_c[0],
+            out.command.nu_c[1],
+            out.command.nu_c_dot[0],
+            out.command.nu_c_dot[1],
+            error.e1,
+            error.e2,
+            error.e3,
+        ];
+        v.extend_from_slice(out.channels.values());
+        (kin_floats(&i), v)
+    })
+}
+
+pub fn dyn_stepper<C: DynamicController + 'static>(mut c: C) -> Stepper {
+    Box::new(move |rng, k| {
+        let i = dynamic_input(rng, k);
+        let out = c.control(&DynamicInput {
+            t: i.t,
+            nu: Vec2::from(i.nu),
+            command: VelocityCommand {
+                nu_c: Vec2::from(i.nu_c),
+                nu_c_dot: Vec2::from(i.nu_c_dot),
+            },
+        });
+        let mut v = vec![out.u[0], out.u[1]];
+        v.extend_from_slice(out.channels.values());
+        (dyn_floats(&i), v)
+    })
+}
+
 pub fn bits(v: &[f64]) -> Vec<u64> {
     v.iter().map(|x| x.to_bits()).collect()
 }
@@ -117,15 +178,76 @@ pub fn new_error() -> WmrError {
 // Thin safe wrappers over the ABI, for the tests
 // ---------------------------------------------------------------------------------------------
 
-pub enum Law {
-    Backstepping(WmrBacksteppingParams),
-    PurePursuit(WmrPurePursuitParams),
-    Smdc(WmrSmdcParams),
-    Asmdc(WmrAsmdcParams),
-    SuperTwisting(WmrSuperTwistingParams),
-    ComputedTorque(WmrComputedTorqueParams),
-    TorqueQp(WmrTorqueQpParams),
+/// The laws of the C ABI ([`Law`], one variant per C parameter struct of the list, named by
+/// it), and [`examples`]: the catalog's examples of the listed laws whose configuration is
+/// their parameters (`built`), each turned into its C struct by the conversion the mirror
+/// gives (or as it is, for a law exposed directly), with the Rust controller it must equal.
+macro_rules! c_laws {
+    (kinematic { $($kt:literal : $kp:ty, $kplugin:ident,
+                   c { $($kc:ident $(: $kr:ident(C))?, $kf:ident, $kw:literal)? }, $ks:literal, $ke:tt;)* }
+     dynamic { $($dt:literal : $dp:ty, $dplugin:ident,
+                 c { $($dc:ident $(: $dr:ident(C))?, $df:ident, $dw:literal)? }, $ds:literal, $de:tt;)* }) => {
+        /// The parameters of one law of the C ABI, by its C struct.
+        #[allow(clippy::enum_variant_names)]
+        pub enum Law {
+            $($($kc($kc),)?)*
+            $($($dc($dc),)?)*
+        }
+
+        impl Law {
+            pub fn create(&self, setup: &WmrSetup, err: &mut WmrError) -> Option<Handle> {
+                // SAFETY: valid pointers to live structs.
+                let h = unsafe {
+                    match self {
+                        $($(Law::$kc(p) => Handle::Kin($kf(setup, p, err)),)?)*
+                        $($(Law::$dc(p) => Handle::Dyn($df(setup, p, err)),)?)*
+                    }
+                };
+                let null = match h {
+                    Handle::Kin(p) => p.is_null(),
+                    Handle::Dyn(p) => p.is_null(),
+                };
+                (!null).then_some(h)
+            }
+
+            /// The constructor of the ABI that creates it.
+            pub fn constructor(&self) -> &'static str {
+                match self {
+                    $($(Law::$kc(_) => stringify!($kf),)?)*
+                    $($(Law::$dc(_) => stringify!($df),)?)*
+                }
+            }
+
+            /// Whether it is a kinematic law.
+            pub fn is_kinematic(&self) -> bool {
+                match self {
+                    $($(Law::$kc(_) => true,)?)*
+                    $($(Law::$dc(_) => false,)?)*
+                }
+            }
+        }
+
+        /// The catalog's examples of the listed `built` laws with a C handle: (name, C
+        /// parameters, the Rust controller of the example itself).
+        pub fn examples() -> Vec<(&'static str, Law, Stepper)> {
+            let mut all: Vec<(&'static str, Law, Stepper)> = Vec::new();
+            $($(c_laws!(@examples all, kin_stepper, $kplugin, $kc, $kp, $ke);)?)*
+            $($(c_laws!(@examples all, dyn_stepper, $dplugin, $dc, $dp, $de);)?)*
+            all
+        }
+    };
+    (@examples $all:ident, $stepper:ident, own, $c:ident, $p:ty, $e:tt) => {};
+    (@examples $all:ident, $stepper:ident, built, $c:ident, $p:ty,
+     { $($name:literal => $example:expr $(; tune [$($t:tt)*])?),+ }) => {
+        $({
+            let p: $p = $example;
+            let rust = $stepper(p.build(&rust_setup()).unwrap());
+            $all.push((concat!("catalog ", $name), Law::$c(<$c>::from(p)), rust));
+        })+
+    };
 }
+
+wmr_controllers::builtin_laws!(c_laws);
 
 pub enum Handle {
     Kin(*mut WmrKinematic),
@@ -133,26 +255,6 @@ pub enum Handle {
 }
 
 impl Law {
-    pub fn create(&self, setup: &WmrSetup, err: &mut WmrError) -> Option<Handle> {
-        // SAFETY: valid pointers to live structs.
-        let h = unsafe {
-            match self {
-                Law::Backstepping(p) => Handle::Kin(wmr_backstepping_new(setup, p, err)),
-                Law::PurePursuit(p) => Handle::Kin(wmr_pure_pursuit_new(setup, p, err)),
-                Law::Smdc(p) => Handle::Dyn(wmr_smdc_new(setup, p, err)),
-                Law::Asmdc(p) => Handle::Dyn(wmr_asmdc_new(setup, p, err)),
-                Law::SuperTwisting(p) => Handle::Dyn(wmr_super_twisting_new(setup, p, err)),
-                Law::ComputedTorque(p) => Handle::Dyn(wmr_computed_torque_new(setup, p, err)),
-                Law::TorqueQp(p) => Handle::Dyn(wmr_torque_qp_new(setup, p, err)),
-            }
-        };
-        let null = match h {
-            Handle::Kin(p) => p.is_null(),
-            Handle::Dyn(p) => p.is_null(),
-        };
-        (!null).then_some(h)
-    }
-
     pub fn handle(&self) -> Handle {
         let mut err = new_error();
         self.create(&SETUP, &mut err)
@@ -257,9 +359,15 @@ impl Drop for Handle {
     }
 }
 
+/// Every law of the ABI: the hand-written cases and the catalog's [`examples`].
+pub fn every_law() -> Vec<(&'static str, Law)> {
+    let examples = examples().into_iter().map(|(name, law, _)| (name, law));
+    hand_cases().into_iter().chain(examples).collect()
+}
+
 /// One of each law, with options on (sgn and atan SMDC, ASMDC with leakage and dead zone,
 /// torque QP on either inner law, with a motor line and regularization).
-pub fn every_law() -> Vec<(&'static str, Law)> {
+pub fn hand_cases() -> Vec<(&'static str, Law)> {
     let mut qp_motor = qp(WMR_INNER_ASMDC);
     qp_motor.motor = WmrMotorParams {
         enabled: 1,
@@ -271,7 +379,7 @@ pub fn every_law() -> Vec<(&'static str, Law)> {
     vec![
         (
             "backstepping",
-            Law::Backstepping(WmrBacksteppingParams {
+            Law::WmrBacksteppingParams(WmrBacksteppingParams {
                 k1: 10.0,
                 k2: 25.0,
                 k3: 10.0,
@@ -279,24 +387,24 @@ pub fn every_law() -> Vec<(&'static str, Law)> {
         ),
         (
             "pure_pursuit",
-            Law::PurePursuit(WmrPurePursuitParams {
+            Law::WmrPurePursuitParams(WmrPurePursuitParams {
                 lookahead: 0.3,
                 k_s: 2.0,
             }),
         ),
         (
             "smdc_sgn",
-            Law::Smdc(WmrSmdcParams {
+            Law::WmrSmdcParams(WmrSmdcParams {
                 switching: WMR_SWITCHING_SGN,
                 eps: [0.0, 0.0],
                 ..SMDC_ATAN
             }),
         ),
-        ("smdc_atan", Law::Smdc(SMDC_ATAN)),
-        ("asmdc", Law::Asmdc(ASMDC)),
+        ("smdc_atan", Law::WmrSmdcParams(SMDC_ATAN)),
+        ("asmdc", Law::WmrAsmdcParams(ASMDC)),
         (
             "asmdc_leak_dead_zone",
-            Law::Asmdc(WmrAsmdcParams {
+            Law::WmrAsmdcParams(WmrAsmdcParams {
                 gamma0: [1.0, 2.0],
                 sigma: [0.5, 0.1],
                 dead_zone: [0.2, 0.3],
@@ -305,7 +413,7 @@ pub fn every_law() -> Vec<(&'static str, Law)> {
         ),
         (
             "super_twisting",
-            Law::SuperTwisting(WmrSuperTwistingParams {
+            Law::WmrSuperTwistingParams(WmrSuperTwistingParams {
                 beta: 5.0,
                 k1: [9.5, 9.5],
                 k2: [44.0, 44.0],
@@ -313,13 +421,16 @@ pub fn every_law() -> Vec<(&'static str, Law)> {
         ),
         (
             "computed_torque",
-            Law::ComputedTorque(WmrComputedTorqueParams {
+            Law::WmrComputedTorqueParams(WmrComputedTorqueParams {
                 kp: [10.0, 10.0],
                 ki: [25.0, 25.0],
             }),
         ),
-        ("torque_qp_smdc", Law::TorqueQp(qp(WMR_INNER_SMDC))),
-        ("torque_qp_asmdc", Law::TorqueQp(qp(WMR_INNER_ASMDC))),
-        ("torque_qp_motor", Law::TorqueQp(qp_motor)),
+        ("torque_qp_smdc", Law::WmrTorqueQpParams(qp(WMR_INNER_SMDC))),
+        (
+            "torque_qp_asmdc",
+            Law::WmrTorqueQpParams(qp(WMR_INNER_ASMDC)),
+        ),
+        ("torque_qp_motor", Law::WmrTorqueQpParams(qp_motor)),
     ]
 }
