@@ -1,5 +1,5 @@
-//! The C ABI from the Rust side: refused parameters give the right code, field and message
-//! (and NULL); a reset equals a fresh create; every law's outputs through the ABI equal the
+//! The C ABI from the Rust side (refused parameters: `refusals.rs`, ranges: `ranges.rs`): a
+//! reset equals a fresh create; every law's outputs through the ABI equal the
 //! wmr-controllers controller's bit for bit on random inputs; NULL arguments are refused
 //! without crashing.
 
@@ -10,18 +10,9 @@ use laws::*;
 use std::ptr::{null, null_mut};
 use wmr_capi::*;
 use wmr_controllers::{
-    Asmdc, Backstepping, Build, ComputedTorque, DynamicController, DynamicInput, Exact, InputKind,
-    KinematicController, KinematicInput, Motor, NominalModel, Pose, PoseError, PurePursuit,
-    RefSample, Setup, Smdc, SuperTwisting, Switching, TorqueQp, Vec2, VelocityCommand,
+    Asmdc, Backstepping, Build, ComputedTorque, Exact, Motor, PurePursuit, Smdc, SuperTwisting,
+    Switching, TorqueQp,
 };
-
-fn rust_setup() -> Setup {
-    Setup {
-        control_period: 1e-3,
-        input: InputKind::Torque,
-        nominal: Some(NominalModel::differential_drive(4.0, 3.75, 0.03, 0.15)),
-    }
-}
 
 impl Law {
     /// The wmr-controllers controller these parameters build, as a boxed step function.
@@ -29,7 +20,7 @@ impl Law {
         let setup = rust_setup();
         // Each step draws its input from the rng and returns (ABI input as floats, outputs).
         match self {
-            Law::Backstepping(p) => {
+            Law::WmrBacksteppingParams(p) => {
                 let c = Backstepping {
                     k1: p.k1,
                     k2: p.k2,
@@ -39,7 +30,7 @@ impl Law {
                 .unwrap();
                 kin_stepper(c)
             }
-            Law::PurePursuit(p) => kin_stepper(
+            Law::WmrPurePursuitParams(p) => kin_stepper(
                 PurePursuit {
                     lookahead: p.lookahead,
                     k_s: p.k_s,
@@ -47,9 +38,9 @@ impl Law {
                 .build(&setup)
                 .unwrap(),
             ),
-            Law::Smdc(p) => dyn_stepper(smdc(p).build(&setup).unwrap()),
-            Law::Asmdc(p) => dyn_stepper(asmdc(p).build(&setup).unwrap()),
-            Law::SuperTwisting(p) => dyn_stepper(
+            Law::WmrSmdcParams(p) => dyn_stepper(smdc(p).build(&setup).unwrap()),
+            Law::WmrAsmdcParams(p) => dyn_stepper(asmdc(p).build(&setup).unwrap()),
+            Law::WmrSuperTwistingParams(p) => dyn_stepper(
                 SuperTwisting {
                     beta: p.beta,
                     k1: p.k1,
@@ -58,10 +49,10 @@ impl Law {
                 .build(&setup)
                 .unwrap(),
             ),
-            Law::ComputedTorque(p) => {
+            Law::WmrComputedTorqueParams(p) => {
                 dyn_stepper(ComputedTorque { kp: p.kp, ki: p.ki }.build(&setup).unwrap())
             }
-            Law::TorqueQp(p) => {
+            Law::WmrTorqueQpParams(p) => {
                 let params = TorqueQp {
                     law: (),
                     tau_max: p.tau_max,
@@ -88,6 +79,12 @@ impl Law {
                     ),
                 }
             }
+            // A law added later is checked through its catalog examples (`examples()`).
+            #[allow(unreachable_patterns)]
+            other => panic!(
+                "no hand-written Rust controller for {}",
+                other.constructor()
+            ),
         }
     }
 }
@@ -114,66 +111,22 @@ fn asmdc(p: &WmrAsmdcParams) -> Asmdc {
     }
 }
 
-/// One step on the next random input: (the input as floats, the outputs as floats).
-type Stepper = Box<dyn FnMut(&mut Rng, usize) -> (Vec<f64>, Vec<f64>)>;
-
-fn kin_stepper<C: KinematicController + 'static>(mut c: C) -> Stepper {
-    Box::new(move |rng, k| {
-        let i = kinematic_input(rng, k);
-        let reference = RefSample {
-            pose: Pose::new(i.reference.pose.x, i.reference.pose.y, i.reference.pose.phi),
-            nu: Vec2::from(i.reference.nu),
-            nu_dot: Vec2::from(i.reference.nu_dot),
-        };
-        let pose = Pose::new(i.pose.x, i.pose.y, i.pose.phi);
-        let error = PoseError::between(&reference.pose, &pose);
-        let out = c.command(&KinematicInput {
-            t: i.t,
-            pose,
-            nu: Vec2::from(i.nu),
-            reference: &reference,
-            error,
-        });
-        let mut v = vec![
-            out.command.nu_c[0],
-            out.command.nu_c[1],
-            out.command.nu_c_dot[0],
-            out.command.nu_c_dot[1],
-            error.e1,
-            error.e2,
-            error.e3,
-        ];
-        v.extend_from_slice(out.channels.values());
-        (kin_floats(&i), v)
-    })
-}
-
-fn dyn_stepper<C: DynamicController + 'static>(mut c: C) -> Stepper {
-    Box::new(move |rng, k| {
-        let i = dynamic_input(rng, k);
-        let out = c.control(&DynamicInput {
-            t: i.t,
-            nu: Vec2::from(i.nu),
-            command: VelocityCommand {
-                nu_c: Vec2::from(i.nu_c),
-                nu_c_dot: Vec2::from(i.nu_c_dot),
-            },
-        });
-        let mut v = vec![out.u[0], out.u[1]];
-        v.extend_from_slice(out.channels.values());
-        (dyn_floats(&i), v)
-    })
-}
-
 // ---------------------------------------------------------------------------------------------
 // Tests
 // ---------------------------------------------------------------------------------------------
 
 #[test]
 fn abi_outputs_equal_the_rust_controllers_bit_for_bit() {
-    for (name, law) in every_law() {
+    let hand = hand_cases().into_iter().map(|(name, law)| {
+        let rust = law.rust();
+        (name, law, rust)
+    });
+    let cases: Vec<_> = hand.chain(examples()).collect();
+    // The catalog's examples of the built laws with a C struct are among them.
+    let from_catalog = cases.iter().filter(|(n, ..)| n.starts_with("catalog "));
+    assert!(from_catalog.count() >= 7);
+    for (name, law, mut rust) in cases {
         let abi = law.handle();
-        let mut rust = law.rust();
         let (mut rng_a, mut rng_r) = (Rng(7), Rng(7));
         let mut saturated = 0;
         for k in 0..400 {
@@ -241,7 +194,7 @@ fn reset_equals_a_fresh_create() {
         }
     }
     // And the reset matters: a stateful law that is NOT reset answers differently.
-    let law = Law::Asmdc(ASMDC);
+    let law = Law::WmrAsmdcParams(ASMDC);
     let (used, fresh) = (law.handle(), law.handle());
     for k in 0..100 {
         used.step(&mut Rng(k as u64), k);
@@ -251,196 +204,10 @@ fn reset_equals_a_fresh_create() {
     assert_ne!(bits(&a), bits(&b));
 }
 
-/// What a refused parameter must give: NULL, the code, the field, and the sentence that
-/// wmr-controllers' BuildError displays.
-fn refused(law: Law, setup: &WmrSetup, code: i32, field: &str, message_start: &str) -> String {
-    let mut err = new_error();
-    assert!(
-        law.create(setup, &mut err).is_none(),
-        "`{field}` should be refused"
-    );
-    assert_eq!(err.code, code, "{}", err.message_str());
-    assert_eq!(err.field_str(), field);
-    let m = err.message_str();
-    assert!(
-        m.starts_with(message_start),
-        "message {m:?} should start with {message_start:?}"
-    );
-    m
-}
-
-#[test]
-fn refused_parameters_give_code_field_and_message() {
-    // The brief's example, and it is exactly BuildError's Display.
-    let m = refused(
-        Law::Asmdc(WmrAsmdcParams {
-            rho: [50.0, -50.0],
-            ..ASMDC
-        }),
-        &SETUP,
-        WMR_ERROR_PARAMETER,
-        "rho[1]",
-        "`rho[1]`: the adaptation gain rho of eq 24 must be > 0, got -50.0; give a positive value",
-    );
-    let rust = Asmdc {
-        rho: [50.0, -50.0],
-        ..Asmdc::PAPER
-    }
-    .build(&rust_setup())
-    .unwrap_err();
-    assert_eq!(m, rust.to_string());
-
-    // The torque QP's inner law: under `law.`.
-    let mut p = qp(WMR_INNER_ASMDC);
-    p.asmdc.rho[1] = -50.0;
-    refused(
-        Law::TorqueQp(p),
-        &SETUP,
-        WMR_ERROR_PARAMETER,
-        "law.rho[1]",
-        "`law.rho[1]`: the adaptation gain rho of eq 24 must be > 0",
-    );
-    let mut p = qp(WMR_INNER_SMDC);
-    p.smdc.eps[0] = 0.0;
-    refused(
-        Law::TorqueQp(p),
-        &SETUP,
-        WMR_ERROR_PARAMETER,
-        "law.switching.eps[0]",
-        "`law.switching.eps[0]`: the boundary-layer width eps of eq 23 must be > 0",
-    );
-    let mut p = qp(WMR_INNER_ASMDC);
-    p.motor = WmrMotorParams {
-        enabled: 1,
-        stall_torque: 2.0,
-        free_speed: -1.0,
-    };
-    refused(
-        Law::TorqueQp(p),
-        &SETUP,
-        WMR_ERROR_PARAMETER,
-        "motor.free_speed",
-        "`motor.free_speed`: the no-load wheel speed (rad/s) must be > 0, got -1.0",
-    );
-    // A disabled motor's values are not read.
-    p.motor.enabled = 0;
-    assert!(Law::TorqueQp(p).create(&SETUP, &mut new_error()).is_some());
-
-    // Unsupported: clarabel is not built here.
-    let mut p = qp(WMR_INNER_ASMDC);
-    p.solver = WMR_QP_SOLVER_CLARABEL;
-    refused(
-        Law::TorqueQp(p),
-        &SETUP,
-        WMR_ERROR_UNSUPPORTED,
-        "solver",
-        "`solver`: only the exact solver is built without std",
-    );
-
-    // Kind values from C outside their range.
-    refused(
-        Law::Smdc(WmrSmdcParams {
-            switching: 7,
-            ..SMDC_ATAN
-        }),
-        &SETUP,
-        WMR_ERROR_PARAMETER,
-        "switching",
-        "`switching`: the switching kind (WMR_SWITCHING_SGN = 0, WMR_SWITCHING_ATAN = 1) must be \
-         0..=1, got 7",
-    );
-    let mut p = qp(9);
-    p.inner = 9;
-    refused(
-        Law::TorqueQp(p),
-        &SETUP,
-        WMR_ERROR_PARAMETER,
-        "inner",
-        "`inner`: the inner-law kind",
-    );
-    let mut p = qp(WMR_INNER_SMDC);
-    p.solver = 2;
-    refused(
-        Law::TorqueQp(p),
-        &SETUP,
-        WMR_ERROR_PARAMETER,
-        "solver",
-        "`solver`: the QP solver",
-    );
-
-    // NaN and stability conditions.
-    refused(
-        Law::Backstepping(WmrBacksteppingParams {
-            k1: 10.0,
-            k2: f64::NAN,
-            k3: 10.0,
-        }),
-        &SETUP,
-        WMR_ERROR_PARAMETER,
-        "k2",
-        "`k2`: must be a finite number, got NaN",
-    );
-    refused(
-        Law::SuperTwisting(WmrSuperTwistingParams {
-            beta: 5.0,
-            k1: [9.5, 1.0],
-            k2: [44.0, 44.0],
-        }),
-        &SETUP,
-        WMR_ERROR_PARAMETER,
-        "k1[1]",
-        "`k1[1]`: the condition k1 > sqrt(k2) of the super-twisting algorithm fails",
-    );
-    refused(
-        Law::PurePursuit(WmrPurePursuitParams {
-            lookahead: 0.3,
-            k_s: -1.0,
-        }),
-        &SETUP,
-        WMR_ERROR_PARAMETER,
-        "k_s",
-        "`k_s`: the along-track gain (1/s) must be >= 0, got -1.0",
-    );
-
-    // The setup.
-    refused(
-        Law::Asmdc(ASMDC),
-        &WmrSetup { mass: 0.0, ..SETUP },
-        WMR_ERROR_PARAMETER,
-        "setup.mass",
-        "`setup.mass`: the nominal mass m (kg) must be > 0, got 0.0",
-    );
-    refused(
-        Law::Backstepping(WmrBacksteppingParams {
-            k1: 1.0,
-            k2: 1.0,
-            k3: 1.0,
-        }),
-        &WmrSetup {
-            control_period: -1e-3,
-            ..SETUP
-        },
-        WMR_ERROR_PARAMETER,
-        "setup.control_period",
-        "`setup.control_period`: the control period (s) must be > 0",
-    );
-    // A kinematic law reads no nominal model: an all-zero one is fine.
-    let kin_only = WmrSetup {
-        control_period: 0.01,
-        ..WmrSetup::default()
-    };
-    assert!(Law::PurePursuit(WmrPurePursuitParams {
-        lookahead: 0.3,
-        k_s: 0.0
-    })
-    .create(&kin_only, &mut new_error())
-    .is_some());
-}
-
 #[test]
 fn success_clears_the_error_and_a_null_error_pointer_is_fine() {
     let mut err = new_error();
-    let h = Law::Asmdc(ASMDC).create(&SETUP, &mut err);
+    let h = Law::WmrAsmdcParams(ASMDC).create(&SETUP, &mut err);
     assert!(h.is_some());
     assert_eq!(err.code, WMR_OK);
     assert_eq!(err.field_str(), "");
@@ -457,7 +224,7 @@ fn success_clears_the_error_and_a_null_error_pointer_is_fine() {
 #[test]
 fn error_strings_are_terminated_within_their_arrays() {
     let mut err = new_error();
-    let law = Law::SuperTwisting(WmrSuperTwistingParams {
+    let law = Law::WmrSuperTwistingParams(WmrSuperTwistingParams {
         beta: 5.0,
         k1: [1.0, 9.5],
         k2: [44.0, 44.0],

@@ -1,13 +1,12 @@
 //! The C ABI never hands back a non-finite number as a result, and a refused step changes
-//! nothing, for every law of the ABI (the table below must list every constructor):
+//! nothing, for every law of the ABI (`every_law` must create with every constructor of the
+//! header; setup values and torque-QP limits outside their documented ranges: `ranges.rs`):
 //! - NaN, +inf or -inf in any input field: `WMR_ERROR_NONFINITE_INPUT`, the field named, the
 //!   output struct untouched, and the following steps bit for bit those of a twin controller
 //!   that never saw the bad sample;
 //! - a heading beyond `WMR_MAX_ANGLE`, or any number beyond `WMR_MAX_INPUT`: `WMR_ERROR_INPUT_RANGE`, likewise;
 //! - a step whose output or next state would overflow: `WMR_ERROR_NONFINITE_OUTPUT`, the
-//!   state restored (the twin agrees afterwards);
-//! - setup values and torque-QP limits outside their documented ranges are refused at
-//!   creation, the bounds themselves accepted.
+//!   state restored (the twin agrees afterwards).
 
 #[path = "support/laws.rs"]
 mod laws;
@@ -44,19 +43,6 @@ const DYN_FIELDS: [&str; 7] = [
     "input.nu_c_dot[0]",
     "input.nu_c_dot[1]",
 ];
-
-/// The constructor of the ABI that creates `law`.
-fn constructor(law: &Law) -> &'static str {
-    match law {
-        Law::Backstepping(_) => "wmr_backstepping_new",
-        Law::PurePursuit(_) => "wmr_pure_pursuit_new",
-        Law::Smdc(_) => "wmr_smdc_new",
-        Law::Asmdc(_) => "wmr_asmdc_new",
-        Law::SuperTwisting(_) => "wmr_super_twisting_new",
-        Law::ComputedTorque(_) => "wmr_computed_torque_new",
-        Law::TorqueQp(_) => "wmr_torque_qp_new",
-    }
-}
 
 /// The functions the committed header declares (the header test keeps it current) whose
 /// names end with `suffix`.
@@ -240,7 +226,7 @@ fn refused_step_changes_nothing(
 fn every_constructor_and_step_of_the_abi_is_covered() {
     let covered: BTreeSet<String> = every_law()
         .iter()
-        .map(|(_, law)| constructor(law).to_string())
+        .map(|(_, law)| law.constructor().to_string())
         .collect();
     assert_eq!(
         exported("_new"),
@@ -288,7 +274,7 @@ fn the_torque_qp_refuses_nan_instead_of_giving_zero_torque() {
     // Before, a NaN velocity made every edge of the box QP NaN and the law answered 0 N m.
     for (name, law) in every_law()
         .into_iter()
-        .filter(|(_, l)| matches!(l, Law::TorqueQp(_)))
+        .filter(|(_, l)| matches!(l, Law::WmrTorqueQpParams(_)))
     {
         let h = law.handle();
         let mut out = sentinel(&h);
@@ -369,7 +355,7 @@ fn a_finite_glitch_beyond_the_input_bound_is_refused_and_changes_nothing() {
 #[test]
 fn an_overflowing_step_is_refused_and_the_state_restored() {
     // Huge (valid) gains on ordinary inputs: e1 = 3 m times k1 = 1.7e308 overflows.
-    let law = Law::Backstepping(WmrBacksteppingParams {
+    let law = Law::WmrBacksteppingParams(WmrBacksteppingParams {
         k1: 1.7e308,
         k2: 1.0,
         k3: 1.0,
@@ -387,7 +373,7 @@ fn an_overflowing_step_is_refused_and_the_state_restored() {
 fn a_step_whose_next_state_would_overflow_is_refused_and_undone() {
     // gamma_hat += rho s o h with rho = 1e306, s ~ 2e5 (o ~ 1), h = 1e-3: 2e308, +inf in the
     // state, while this step's torque (from the gamma_hat before, ~1e305) is finite.
-    let law = Law::Asmdc(WmrAsmdcParams {
+    let law = Law::WmrAsmdcParams(WmrAsmdcParams {
         rho: [1e306, 1e306],
         ..ASMDC
     });
@@ -408,7 +394,7 @@ fn a_step_whose_next_state_would_overflow_is_refused_and_undone() {
 
 #[test]
 fn the_step_error_follows_the_last_step_and_the_reset() {
-    let law = Law::Asmdc(ASMDC);
+    let law = Law::WmrAsmdcParams(ASMDC);
     let h = law.handle();
     let good = [0.0, 0.1, 0.0, 0.2, 0.0, 0.0, 0.0];
     let mut bad = good;
@@ -450,147 +436,5 @@ fn the_step_error_follows_the_last_step_and_the_reset() {
             wmr_kinematic_step_error(null(), &mut e),
             WMR_ERROR_NULL_ARGUMENT
         );
-    }
-}
-
-/// `law` on `setup` must be refused with `setup.<field>` and the value in the message.
-fn setup_refused(name: &str, law: &Law, setup: &WmrSetup, field: &str, value: f64) {
-    let mut err = new_error();
-    assert!(
-        law.create(setup, &mut err).is_none(),
-        "{name}: {field} = {value:?} was accepted"
-    );
-    assert_eq!(err.code, WMR_ERROR_PARAMETER, "{name}");
-    assert_eq!(err.field_str(), format!("setup.{field}"), "{name}");
-    let m = err.message_str();
-    assert!(m.contains(&format!("got {value:?}")), "{name}: {m}");
-}
-
-fn accepted(name: &str, law: &Law, setup: &WmrSetup) {
-    let mut err = new_error();
-    assert!(
-        law.create(setup, &mut err).is_some(),
-        "{name}: {setup:?} refused: {}",
-        err.message_str()
-    );
-}
-
-#[test]
-fn the_control_period_has_a_range_for_every_law() {
-    for (name, law) in every_law() {
-        for bad in [
-            1e308,
-            0.0,
-            -1.0,
-            f64::NAN,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            9.9e-7,
-            10.000_001,
-        ] {
-            let setup = WmrSetup {
-                control_period: bad,
-                ..SETUP
-            };
-            setup_refused(name, &law, &setup, "control_period", bad);
-        }
-        for ok in [1e-6, 10.0] {
-            let setup = WmrSetup {
-                control_period: ok,
-                ..SETUP
-            };
-            accepted(name, &law, &setup);
-        }
-    }
-    // The message says the range and the fix.
-    let mut err = new_error();
-    let law = Law::Asmdc(ASMDC);
-    let setup = WmrSetup {
-        control_period: 1e308,
-        ..SETUP
-    };
-    assert!(law.create(&setup, &mut err).is_none());
-    assert_eq!(
-        err.message_str(),
-        "`setup.control_period`: the control period (s) must be in [1e-6, 10.0], got 1e308; \
-         give a value in that range"
-    );
-}
-
-#[test]
-fn the_nominal_model_has_ranges_for_every_dynamic_law() {
-    type Set = fn(&mut WmrSetup, f64);
-    let values: [(&str, Set, f64, f64); 4] = [
-        ("mass", |s, v| s.mass = v, 1e-3, 1e6),
-        ("inertia", |s, v| s.inertia = v, 1e-6, 1e7),
-        ("wheel_radius", |s, v| s.wheel_radius = v, 1e-3, 100.0),
-        ("half_track", |s, v| s.half_track = v, 1e-3, 100.0),
-    ];
-    for (name, law) in every_law() {
-        let kinematic = matches!(law, Law::Backstepping(_) | Law::PurePursuit(_));
-        for (field, set, min, max) in values {
-            let with = |v| {
-                let mut s = SETUP;
-                set(&mut s, v);
-                s
-            };
-            for bad in [min * 0.999, max * 1.001, 1e308, 0.0, -1.0, f64::NAN] {
-                if kinematic {
-                    // A kinematic law reads no nominal model.
-                    accepted(name, &law, &with(bad));
-                } else {
-                    setup_refused(name, &law, &with(bad), field, bad);
-                }
-            }
-            for ok in [min, max] {
-                accepted(name, &law, &with(ok));
-            }
-        }
-    }
-}
-
-#[test]
-fn the_torque_qp_limits_have_ranges() {
-    type Set = fn(&mut WmrTorqueQpParams, f64);
-    let limits: [(&str, Set, f64, f64); 6] = [
-        ("tau_max", |p, v| p.tau_max = v, 1e-6, 1e7),
-        (
-            "motor.stall_torque",
-            |p, v| p.motor.stall_torque = v,
-            1e-6,
-            1e7,
-        ),
-        ("motor.free_speed", |p, v| p.motor.free_speed = v, 1e-3, 1e6),
-        ("weights[0]", |p, v| p.weights[0] = v, 1e-6, 1e6),
-        ("weights[1]", |p, v| p.weights[1] = v, 1e-6, 1e6),
-        ("lambda", |p, v| p.lambda = v, 0.0, 1e6),
-    ];
-    for inner in [WMR_INNER_SMDC, WMR_INNER_ASMDC] {
-        let mut base = qp(inner);
-        base.motor = WmrMotorParams {
-            enabled: 1,
-            stall_torque: 1.5,
-            free_speed: 40.0,
-        };
-        for (field, set, min, max) in limits {
-            let with = |v| {
-                let mut p = base;
-                set(&mut p, v);
-                Law::TorqueQp(p)
-            };
-            for bad in [min * 0.999 - 1e-300, max * 1.001, 1e308, f64::NAN] {
-                let mut err = new_error();
-                assert!(
-                    with(bad).create(&SETUP, &mut err).is_none(),
-                    "{field} = {bad:?} accepted"
-                );
-                assert_eq!(err.code, WMR_ERROR_PARAMETER);
-                assert_eq!(err.field_str(), field);
-                assert!(err.message_str().contains(&format!("got {bad:?}")));
-            }
-            for ok in [min, max] {
-                accepted(field, &with(ok), &SETUP);
-            }
-        }
     }
 }
