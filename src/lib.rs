@@ -22,6 +22,8 @@
 //! Linking this crate links every plug-in of the workspace, so that scenario files can name
 //! any of them.
 
+#![warn(missing_docs)]
+
 pub use wmr_batch as batch;
 pub use wmr_controllers as controllers;
 pub use wmr_core as core;

@@ -6,6 +6,7 @@
 
 // The library errors are large; one is returned once per call into Rust, never per step.
 #![allow(clippy::result_large_err)]
+#![warn(missing_docs)]
 
 mod distributed;
 mod errors;
