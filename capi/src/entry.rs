@@ -173,27 +173,23 @@ pub unsafe extern "C" fn wmr_dynamic_step(
 ) -> i32 {
     // SAFETY: forwarded from this function's contract.
     unsafe {
-        step::step(
-            handle.as_mut().map(|h| &mut h.0),
-            input,
-            output,
-            |controller, i: &WmrDynamicInput| {
-                let out = controller.control(&DynamicInput {
-                    t: i.t,
-                    nu: vec2(i.nu),
-                    command: VelocityCommand {
-                        nu_c: vec2(i.nu_c),
-                        nu_c_dot: vec2(i.nu_c_dot),
-                    },
-                });
-                let (values, n) = channels(out.channels.values());
-                WmrDynamicOutput {
-                    tau: [out.u[0], out.u[1]],
-                    channels: values,
-                    n_channels: n,
-                }
-            },
-        )
+        let handle = handle.as_mut().map(|h| &mut h.0);
+        step::step(handle, input, output, |controller, i: &WmrDynamicInput| {
+            let out = controller.control(&DynamicInput {
+                t: i.t,
+                nu: vec2(i.nu),
+                command: VelocityCommand {
+                    nu_c: vec2(i.nu_c),
+                    nu_c_dot: vec2(i.nu_c_dot),
+                },
+            });
+            let (values, n) = channels(out.channels.values());
+            WmrDynamicOutput {
+                tau: [out.u[0], out.u[1]],
+                channels: values,
+                n_channels: n,
+            }
+        })
     }
 }
 

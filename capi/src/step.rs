@@ -80,20 +80,12 @@ impl Flat<7> for WmrDynamicInput {
 }
 
 impl Flat<13> for WmrKinematicOutput {
+    #[rustfmt::skip]
     const PATHS: [&'static str; 13] = [
-        "output.nu_c[0]",
-        "output.nu_c[1]",
-        "output.nu_c_dot[0]",
-        "output.nu_c_dot[1]",
-        "output.error[0]",
-        "output.error[1]",
-        "output.error[2]",
-        "output.channels[0]",
-        "output.channels[1]",
-        "output.channels[2]",
-        "output.channels[3]",
-        "output.channels[4]",
-        "output.channels[5]",
+        "output.nu_c[0]", "output.nu_c[1]", "output.nu_c_dot[0]", "output.nu_c_dot[1]",
+        "output.error[0]", "output.error[1]", "output.error[2]",
+        "output.channels[0]", "output.channels[1]", "output.channels[2]",
+        "output.channels[3]", "output.channels[4]", "output.channels[5]",
     ];
     #[inline]
     fn values(&self) -> [f64; 13] {
@@ -117,15 +109,11 @@ impl Flat<13> for WmrKinematicOutput {
 }
 
 impl Flat<8> for WmrDynamicOutput {
+    #[rustfmt::skip]
     const PATHS: [&'static str; 8] = [
-        "output.tau[0]",
-        "output.tau[1]",
-        "output.channels[0]",
-        "output.channels[1]",
-        "output.channels[2]",
-        "output.channels[3]",
-        "output.channels[4]",
-        "output.channels[5]",
+        "output.tau[0]", "output.tau[1]",
+        "output.channels[0]", "output.channels[1]", "output.channels[2]",
+        "output.channels[3]", "output.channels[4]", "output.channels[5]",
     ];
     #[inline]
     fn values(&self) -> [f64; 8] {

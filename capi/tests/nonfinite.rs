@@ -17,20 +17,12 @@ use std::ptr::{null, null_mut};
 use wmr_capi::*;
 
 /// The paths of the kinematic input's numbers, in the order of `kin_floats`.
+#[rustfmt::skip]
 const KIN_FIELDS: [&str; 13] = [
-    "input.t",
-    "input.pose.x",
-    "input.pose.y",
-    "input.pose.phi",
-    "input.nu[0]",
-    "input.nu[1]",
-    "input.reference.pose.x",
-    "input.reference.pose.y",
-    "input.reference.pose.phi",
-    "input.reference.nu[0]",
-    "input.reference.nu[1]",
-    "input.reference.nu_dot[0]",
-    "input.reference.nu_dot[1]",
+    "input.t", "input.pose.x", "input.pose.y", "input.pose.phi", "input.nu[0]", "input.nu[1]",
+    "input.reference.pose.x", "input.reference.pose.y", "input.reference.pose.phi",
+    "input.reference.nu[0]", "input.reference.nu[1]",
+    "input.reference.nu_dot[0]", "input.reference.nu_dot[1]",
 ];
 
 /// The paths of the dynamic input's numbers, in the order of `dyn_floats`.
