@@ -24,7 +24,15 @@ echo "== the Python package (pip install ./python, pytest)"
 venv=target/venv
 [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r python/requirements-dev.txt
-PATH="$PWD/$venv/bin:$PATH" CARGO_TARGET_DIR="$PWD/target" "$venv/bin/python" -m pip install --quiet --disable-pip-version-check \
-    --no-build-isolation --force-reinstall --no-deps ./python
+# The build's whole output goes to target/python-build.log; on a failure its end is printed
+# (pip's own summary cuts cargo's error off), with the disk space left.
+log=target/python-build.log
+if ! PATH="$PWD/$venv/bin:$PATH" CARGO_TARGET_DIR="$PWD/target" "$venv/bin/python" -m pip install -v --disable-pip-version-check \
+    --no-build-isolation --force-reinstall --no-deps ./python >"$log" 2>&1; then
+    echo "error: building the Python extension failed; the end of $log:" >&2
+    tail -n 60 "$log" >&2
+    df -h . >&2
+    exit 1
+fi
 WMR_BIN="$PWD/target/release/wmr" "$venv/bin/python" -m pytest -q python/tests
 echo "all tests passed"
