@@ -250,7 +250,15 @@ fn plant(c: &mut Criterion) {
                 mid: at(t + 5e-4),
                 end: at(t + 1e-3),
             };
-            black_box(rk4_step(&plant, t, 1e-3, black_box(&p.state), &u, &d))
+            black_box(rk4_step(
+                &plant,
+                t,
+                1e-3,
+                black_box(&p.state),
+                &mut [],
+                &u,
+                &d,
+            ))
         })
     });
 }

@@ -12,11 +12,11 @@ use wmr::{
 };
 
 /// Every sample of the paper-asmdc run (30 s at 1 kHz, disturbance from 10 s).
-fn recording() -> Vec<Sample> {
-    struct Keep(Vec<Sample>);
+fn recording() -> Vec<Sample<'static>> {
+    struct Keep(Vec<Sample<'static>>);
     impl Observer for Keep {
         fn observe(&mut self, s: &Sample) {
-            self.0.push(*s);
+            self.0.push(s.rigid());
         }
     }
     let mut keep = Keep(Vec::new());
@@ -38,7 +38,7 @@ fn setups() -> [Setup; 2] {
     [torque, velocity]
 }
 
-fn input(s: &Sample) -> KinematicInput<'_> {
+fn input<'a>(s: &'a Sample<'_>) -> KinematicInput<'a> {
     KinematicInput {
         t: s.t,
         pose: s.state.pose,

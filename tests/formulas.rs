@@ -10,11 +10,11 @@ use wmr::{Observer, Plant, Sample};
 
 /// Records every sample.
 #[derive(Default)]
-struct Samples(Vec<Sample>);
+struct Samples(Vec<Sample<'static>>);
 
 impl Observer for Samples {
     fn observe(&mut self, s: &Sample) {
-        self.0.push(*s);
+        self.0.push(s.rigid());
     }
 }
 
@@ -82,7 +82,7 @@ fn check_command_derivative(s: &wmr::Scenario) {
 
 /// Backstepping on the kinematic unicycle (perfect velocity tracking), started off the
 /// reference.
-fn kinematic_run(reference: Box<dyn wmr::Reference>, t_end: f64) -> (Vec<Sample>, f64) {
+fn kinematic_run(reference: Box<dyn wmr::Reference>, t_end: f64) -> (Vec<Sample<'static>>, f64) {
     let mut s = builtin::builtin("paper-asmdc").unwrap();
     s.plant = Box::new(Unicycle::default());
     s.dynamic = Box::new(Law(Passthrough {}));

@@ -176,7 +176,7 @@ fn no_step_allocates() {
                     mid: Perturbation::at(&disturbances, t + 5e-4),
                     end: Perturbation::at(&disturbances, t + 1e-3),
                 };
-                x = rk4_step(&*p, t, 1e-3, &x, &Vec2::new(0.1, -0.1), &d);
+                x = rk4_step(&*p, t, 1e-3, &x, &mut [], &Vec2::new(0.1, -0.1), &d);
             }
             black_box(x);
         });

@@ -7,12 +7,12 @@ use wmr::{KinematicInput, Observer, PoseError, Sample};
 
 /// A recorded stretch of the paper-asmdc run: the (true) state and reference of 1000
 /// consecutive samples from t = 12 s (disturbance on).
-pub fn recording() -> Vec<Sample> {
-    struct Keep(Vec<Sample>);
+pub fn recording() -> Vec<Sample<'static>> {
+    struct Keep(Vec<Sample<'static>>);
     impl Observer for Keep {
         fn observe(&mut self, s: &Sample) {
             if s.t >= 12.0 && self.0.len() < 1000 {
-                self.0.push(*s);
+                self.0.push(s.rigid());
             }
         }
     }
@@ -26,7 +26,7 @@ pub fn recording() -> Vec<Sample> {
 
 /// The kinematic controller's input at a sample, the error of eq 5 computed as the simulator
 /// computes it.
-pub fn kinematic_input(s: &Sample) -> KinematicInput<'_> {
+pub fn kinematic_input<'a>(s: &'a Sample<'_>) -> KinematicInput<'a> {
     KinematicInput {
         t: s.t,
         pose: s.state.pose,

@@ -64,6 +64,7 @@ mod cascade;
 mod computed_torque;
 mod controller;
 pub mod error;
+pub mod estimate;
 mod input_kind;
 pub mod math;
 mod passthrough;
@@ -84,6 +85,7 @@ pub use controller::{
     KinematicController, KinematicInput, KinematicOutput, Stateful, MAX_CHANNELS,
 };
 pub use error::{BuildError, Field, PlantOffer, Rule};
+pub use estimate::{Estimate, Estimator, Measurements, PoseFix};
 pub use input_kind::InputKind;
 pub use passthrough::{Passthrough, PassthroughController};
 pub use pure_pursuit::{PurePursuit, PurePursuitController};

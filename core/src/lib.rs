@@ -13,6 +13,7 @@
 
 pub mod cascade;
 pub mod catalog;
+pub mod command_path;
 pub mod disturbance;
 mod draw;
 pub mod dynamic;
@@ -38,6 +39,7 @@ pub mod tune;
 pub mod unsigned;
 
 pub use cascade::{Cascade, CascadeController, CascadeOutput};
+pub use command_path::CommandPath;
 pub use disturbance::{Disturbance, Harmonic, Level, Perturbation, Variable, Variation};
 pub use draw::Draw;
 pub use dynamic::DynamicLaw;
@@ -45,7 +47,7 @@ pub use error::{ConfigError, SimError};
 pub use kinematic::KinematicLaw;
 pub use metrics::{ErrorStats, Metrics, Window, WindowMetrics};
 pub use montecarlo::{Drawn, MonteCarlo, Spread};
-pub use plant::{Initial, Plant, PlantState, UncertainParameters};
+pub use plant::{Initial, Plant, PlantState, UncertainParameters, MAX_INTERNAL, MAX_OUTPUTS};
 pub use reference::Reference;
 pub use scenario::{Scenario, ScenarioError};
 pub use schedule::Schedule;

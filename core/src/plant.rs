@@ -1,5 +1,6 @@
 //! The plant: a continuous-time system whose state lives apart from it, in [`PlantState`].
 
+pub use crate::command_path::CommandPath;
 use crate::disturbance::{Level, Perturbation};
 use crate::error::ConfigError;
 use dyn_clone::DynClone;
@@ -46,17 +47,107 @@ impl PlantState {
     }
 }
 
-/// A continuous-time plant `x' = f(t, x, u, d)` with the state [`PlantState`]. Only
-/// [`Plant::derivative`] is required.
+/// The most internal states a plant may carry (motor currents, wheel speeds, lag states...).
+pub const MAX_INTERNAL: usize = 16;
+
+/// The most derived outputs (trace columns such as wheel torque or slip) a plant may report.
+pub const MAX_OUTPUTS: usize = 16;
+
+/// A continuous-time plant `(x', z') = f(t, x, z, u, d)`: the rigid state `x` of
+/// [`PlantState`] (pose and body velocity, which the laws see) and the plant's own internal
+/// states `z` (none unless [`Plant::internal_names`] names some). Only [`Plant::derivative`]
+/// is required.
 ///
 /// At each sample the simulator turns the law's command into the input the actuators deliver
-/// ([`Plant::actuate`]), holds that constant over the control period and integrates `f` by
-/// classic RK4, calling `derivative` at each stage time with the disturbances evaluated there.
+/// ([`Plant::command_path`], then [`Plant::actuate`]), holds that constant over the control
+/// period and integrates `f` by classic RK4 over `x` and `z` together, calling `derivative`
+/// at each stage time with the disturbances evaluated there.
+///
+/// A plant with internal states, here a first-order lag `z' = (u - z) / tau` between the
+/// command and a point mass's force (a plug-in author's template):
+///
+/// ```
+/// use serde::{Deserialize, Serialize};
+/// use wmr_core::{Perturbation, Plant, PlantState, Pose, Vec2};
+///
+/// #[derive(Clone, Debug, Serialize, Deserialize)]
+/// struct LaggedMass { mass: f64, tau: f64 }
+///
+/// #[typetag::serde(name = "lagged_mass")]
+/// impl Plant for LaggedMass {
+///     fn derivative(&self, _t: f64, x: &PlantState, z: &[f64], u: &Vec2, _d: &Perturbation,
+///                   dz: &mut [f64]) -> PlantState {
+///         dz[0] = (u[0] - z[0]) / self.tau; // the force lags the command
+///         PlantState {
+///             pose: Pose::new(x.nu[0], 0.0, 0.0),
+///             nu: Vec2::new(z[0] / self.mass, 0.0),
+///         }
+///     }
+///     fn internal_names(&self) -> Vec<&'static str> {
+///         vec!["force"]
+///     }
+/// }
+///
+/// let plant = LaggedMass { mass: 2.0, tau: 0.1 };
+/// let (x, z) = (PlantState::default(), [1.0]);
+/// let mut dz = [0.0];
+/// let f = plant.derivative(0.0, &x, &z, &Vec2::new(3.0, 0.0), &Perturbation::default(), &mut dz);
+/// assert_eq!((f.nu[0], dz[0]), (0.5, 20.0));
+/// ```
 #[typetag::serde(tag = "type")]
 pub trait Plant: DynClone + Debug + Send + Sync {
-    /// `x'` at time `t` for the applied input `u` (see [`Plant::actuate`]) and the summed
-    /// disturbances `d` at `t`.
-    fn derivative(&self, t: f64, x: &PlantState, u: &Vec2, d: &Perturbation) -> PlantState;
+    /// `x'` at time `t` for the internal states `z`, the applied input `u` (see
+    /// [`Plant::actuate`]) and the summed disturbances `d` at `t`; writes `z'` into `dz`
+    /// (`z` and `dz` have the length of [`Plant::internal_names`], empty for a plant
+    /// without internal states).
+    fn derivative(
+        &self,
+        t: f64,
+        x: &PlantState,
+        z: &[f64],
+        u: &Vec2,
+        d: &Perturbation,
+        dz: &mut [f64],
+    ) -> PlantState;
+
+    /// The names of the internal states, in the order of `z` (trace columns); at most
+    /// [`MAX_INTERNAL`]. None by default. Called once per run.
+    fn internal_names(&self) -> Vec<&'static str> {
+        Vec::new()
+    }
+
+    /// The internal states at the start of a run from the rigid initial state `x` (wheels
+    /// rolling without slip, motors at rest...): zero unless the plant says otherwise.
+    fn initial_internal(&self, x: &PlantState, z: &mut [f64]) {
+        let _ = x;
+        z.fill(0.0);
+    }
+
+    /// The angular speeds `(omega_r, omega_l)` of the right and left wheels (rad/s), for a
+    /// plant that has wheels: what motors, encoders and odometry see. `None` by default.
+    fn wheel_speeds(&self, t: f64, x: &PlantState, z: &[f64]) -> Option<Vec2> {
+        let _ = (t, x, z);
+        None
+    }
+
+    /// The names of the derived outputs the plant reports at each sample (wheel torque,
+    /// voltage, slip...), written to the trace after the internal states; at most
+    /// [`MAX_OUTPUTS`]. None by default. Called once per run.
+    fn output_names(&self) -> Vec<&'static str> {
+        Vec::new()
+    }
+
+    /// The derived outputs at a sample, in the order of [`Plant::output_names`], for the
+    /// state `(x, z)` and the input `u` applied from there.
+    fn outputs(&self, t: f64, x: &PlantState, z: &[f64], u: &Vec2, out: &mut [f64]) {
+        let _ = (t, x, z, u, out);
+    }
+
+    /// What happens to the law's command before [`Plant::actuate`]: a transport delay and a
+    /// rate limit, none by default.
+    fn command_path(&self) -> CommandPath {
+        CommandPath::default()
+    }
 
     /// The input the actuators deliver when the law commands `u`: `u` itself unless the plant
     /// models its actuators (saturation, say).
@@ -64,8 +155,8 @@ pub trait Plant: DynClone + Debug + Send + Sync {
         *u
     }
 
-    /// Whether [`Plant::actuate`] can change the input; traces then also record the applied
-    /// input.
+    /// Whether [`Plant::command_path`] or [`Plant::actuate`] can change the input; traces
+    /// then also record the applied input.
     fn models_actuators(&self) -> bool {
         false
     }
@@ -141,10 +232,29 @@ pub struct StagePerturbations {
     pub end: Perturbation,
 }
 
-/// One classic RK4 step of length `h` from `(t, x)` with `u` held, the disturbances taken at
-/// each stage time (`d.start` at `t`, `d.mid` at both `t + h/2` stages, `d.end` at `t + h`).
+/// One classic RK4 step of length `h` from `(t, x, z)` with `u` held, the disturbances taken
+/// at each stage time (`d.start` at `t`, `d.mid` at both `t + h/2` stages, `d.end` at
+/// `t + h`). The internal states `z` (empty for most plants) are advanced in place by the
+/// same stages; a plant without them takes exactly the arithmetic it took before they existed.
 #[inline]
 pub fn rk4_step<P: Plant + ?Sized>(
+    plant: &P,
+    t: f64,
+    h: f64,
+    x: &PlantState,
+    z: &mut [f64],
+    u: &Vec2,
+    d: &StagePerturbations,
+) -> PlantState {
+    if z.is_empty() {
+        return rk4_rigid(plant, t, h, x, u, d);
+    }
+    rk4_internal(plant, t, h, x, z, u, d)
+}
+
+/// [`rk4_step`] for a plant without internal states.
+#[inline(always)]
+fn rk4_rigid<P: Plant + ?Sized>(
     plant: &P,
     t: f64,
     h: f64,
@@ -153,10 +263,71 @@ pub fn rk4_step<P: Plant + ?Sized>(
     d: &StagePerturbations,
 ) -> PlantState {
     let half = 0.5 * h;
-    let k1 = plant.derivative(t, x, u, &d.start);
-    let k2 = plant.derivative(t + half, &x.add_scaled(half, &k1), u, &d.mid);
-    let k3 = plant.derivative(t + half, &x.add_scaled(half, &k2), u, &d.mid);
-    let k4 = plant.derivative(t + h, &x.add_scaled(h, &k3), u, &d.end);
+    let k1 = plant.derivative(t, x, &[], u, &d.start, &mut []);
+    let k2 = plant.derivative(t + half, &x.add_scaled(half, &k1), &[], u, &d.mid, &mut []);
+    let k3 = plant.derivative(t + half, &x.add_scaled(half, &k2), &[], u, &d.mid, &mut []);
+    let k4 = plant.derivative(t + h, &x.add_scaled(h, &k3), &[], u, &d.end, &mut []);
+    combine(x, h, [&k1, &k2, &k3, &k4])
+}
+
+/// [`rk4_step`] for a plant with internal states `z` (at most [`MAX_INTERNAL`]).
+#[inline(never)]
+fn rk4_internal<P: Plant + ?Sized>(
+    plant: &P,
+    t: f64,
+    h: f64,
+    x: &PlantState,
+    z: &mut [f64],
+    u: &Vec2,
+    d: &StagePerturbations,
+) -> PlantState {
+    let n = z.len();
+    let half = 0.5 * h;
+    let mut k = [[0.0; MAX_INTERNAL]; 4];
+    let mut stage = [0.0; MAX_INTERNAL];
+    let at = |stage: &mut [f64; MAX_INTERNAL], z: &[f64], kz: &[f64; MAX_INTERNAL], s: f64| {
+        for i in 0..n {
+            stage[i] = z[i] + s * kz[i];
+        }
+    };
+    let k1 = plant.derivative(t, x, z, u, &d.start, &mut k[0][..n]);
+    at(&mut stage, z, &k[0], half);
+    let k2 = plant.derivative(
+        t + half,
+        &x.add_scaled(half, &k1),
+        &stage[..n],
+        u,
+        &d.mid,
+        &mut k[1][..n],
+    );
+    at(&mut stage, z, &k[1], half);
+    let k3 = plant.derivative(
+        t + half,
+        &x.add_scaled(half, &k2),
+        &stage[..n],
+        u,
+        &d.mid,
+        &mut k[2][..n],
+    );
+    at(&mut stage, z, &k[2], h);
+    let k4 = plant.derivative(
+        t + h,
+        &x.add_scaled(h, &k3),
+        &stage[..n],
+        u,
+        &d.end,
+        &mut k[3][..n],
+    );
+    let sixth = h / 6.0;
+    for i in 0..n {
+        z[i] += sixth * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+    }
+    combine(x, h, [&k1, &k2, &k3, &k4])
+}
+
+/// `x + h/6 (k1 + 2 k2 + 2 k3 + k4)`, the RK4 update of the rigid state.
+#[inline(always)]
+fn combine(x: &PlantState, h: f64, [k1, k2, k3, k4]: [&PlantState; 4]) -> PlantState {
     let sixth = h / 6.0;
     PlantState {
         pose: Pose::new(

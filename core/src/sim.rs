@@ -6,9 +6,10 @@
 //! `u_k` is held while the plant takes `control_every` classic RK4 steps of `dt`, with
 //! disturbances evaluated at every stage (docs/model.md, "Sampled control").
 
+use crate::command_path::CommandPathState;
 use crate::disturbance::{Disturbance, Perturbation};
 use crate::error::{positive, ConfigError, Field, SimError, MAX_ANGLE};
-use crate::plant::{rk4_step, Plant, PlantState, StagePerturbations};
+use crate::plant::{rk4_step, Plant, PlantState, StagePerturbations, MAX_INTERNAL, MAX_OUTPUTS};
 use crate::reference::Reference;
 use crate::sensor::{Sensor, SensorState};
 use serde::{Deserialize, Serialize};
@@ -148,6 +149,10 @@ pub struct RunInfo {
     /// Whether the plant models its actuators, so that the applied input can differ from the
     /// commanded one (traces then record both).
     pub actuators: bool,
+    /// The plant's internal states, by name ([`Plant::internal_names`]).
+    pub internal: Vec<&'static str>,
+    /// The plant's derived outputs, by name ([`Plant::output_names`]).
+    pub outputs: Vec<&'static str>,
     /// Diagnostic channel names: the dynamic controller's, then the kinematic controller's.
     pub channels: Vec<&'static str>,
     /// Steps at which a controller fell back to a degraded output: 0 when observers start,
@@ -160,13 +165,20 @@ pub type SampleChannels = [f64; 2 * MAX_CHANNELS];
 
 /// Everything known at one sample `t_k`.
 #[derive(Clone, Copy, Debug)]
-pub struct Sample {
+pub struct Sample<'a> {
     /// Index of the sample, from 0.
     pub k: u64,
     /// Its time `t_k = k T_c` (s).
     pub t: f64,
     /// The (true) plant state at `t_k`.
     pub state: PlantState,
+    /// The state the laws saw at `t_k`: the true state, or what the sensor or estimator made
+    /// of it.
+    pub seen: PlantState,
+    /// The plant's internal states at `t_k`, as named by [`RunInfo::internal`].
+    pub internal: &'a [f64],
+    /// The plant's derived outputs at `t_k`, as named by [`RunInfo::outputs`].
+    pub outputs: &'a [f64],
     /// The reference robot at `t_k` (eq 4).
     pub reference: RefSample,
     /// The tracking error `e = (e1, e2, e3)` (eq 5).
@@ -175,12 +187,25 @@ pub struct Sample {
     pub command: VelocityCommand,
     /// The input `u_k` the law commanded.
     pub u: Vec2,
-    /// The input the plant applies over `[t_k, t_k + h)` (`u` after its actuators).
+    /// The input the plant applies over `[t_k, t_k + h)` (`u` after its command path and
+    /// actuators).
     pub applied: Vec2,
     /// Diagnostic channels, as named by [`RunInfo::channels`]; `n_channels` are meaningful.
     pub channels: SampleChannels,
     /// How many of `channels` are meaningful.
     pub n_channels: usize,
+}
+
+impl Sample<'_> {
+    /// This sample without the plant's internal states and outputs: what a recording of the
+    /// rigid state, the reference and the commands keeps past the run.
+    pub fn rigid(&self) -> Sample<'static> {
+        Sample {
+            internal: &[],
+            outputs: &[],
+            ..*self
+        }
+    }
 }
 
 /// Sees every sample of a run, like an argmin observer. Only [`Observer::observe`] is
@@ -347,12 +372,35 @@ where
             control_period: settings.control_period(),
             input: self.plant.input_kind(),
             actuators: self.plant.models_actuators(),
+            internal: self.plant.internal_names(),
+            outputs: self.plant.output_names(),
             channels: Vec::new(),
             fallbacks: 0,
         };
+        let (n_z, n_out) = (info.internal.len(), info.outputs.len());
+        if n_z > MAX_INTERNAL || n_out > MAX_OUTPUTS {
+            return Err(ConfigError::at(
+                "type",
+                format!(
+                    "this plant has {n_z} internal states and {n_out} outputs; at most \
+                     {MAX_INTERNAL} and {MAX_OUTPUTS} are supported"
+                ),
+            )
+            .within("plant")
+            .into());
+        }
+        let path = self.plant.command_path();
+        path.validate().map_err(|e| e.within("plant"))?;
+        let mut path = CommandPathState::new(&path, settings.control_period());
         let (mut n_dyn, mut n_kin) = (0, 0);
         check_state(0.0, initial)?;
         let mut x = *initial;
+        let mut z = [0.0; MAX_INTERNAL];
+        let z = &mut z[..n_z];
+        self.plant.initial_internal(&x, z);
+        check_internal(0.0, &info.internal, z)?;
+        let mut outputs = [0.0; MAX_OUTPUTS];
+        let outputs = &mut outputs[..n_out];
         // The disturbance at the end of one RK4 step is the one at the start of the next.
         let mut d_start = Perturbation::at(self.disturbances, 0.0);
         let mut sensor = SensorState::new(&settings.sensor);
@@ -405,11 +453,17 @@ where
             let mut channels = [0.0; 2 * MAX_CHANNELS];
             channels[..n_dyn].copy_from_slice(dyn_ch);
             channels[n_dyn..n_dyn + n_kin].copy_from_slice(kin_ch);
-            let applied = self.plant.actuate(&out.u);
+            let applied = self.plant.actuate(&path.pass(&out.u));
+            if n_out > 0 {
+                self.plant.outputs(t, &x, z, &applied, outputs);
+            }
             observer.observe(&Sample {
                 k,
                 t,
                 state: x,
+                seen,
+                internal: z,
+                outputs,
                 reference,
                 error,
                 command: kin.command,
@@ -434,10 +488,14 @@ where
                     mid: Perturbation::at(self.disturbances, t_j + 0.5 * dt),
                     end: Perturbation::at(self.disturbances, (j + 1) as f64 * dt),
                 };
-                x = rk4_step(self.plant, t_j, dt, &x, &applied, &d);
+                x = rk4_step(self.plant, t_j, dt, &x, z, &applied, &d);
                 d_start = d.end;
             }
-            check_state(((k + 1) * m) as f64 * dt, &x)?;
+            let t_next = ((k + 1) * m) as f64 * dt;
+            check_state(t_next, &x)?;
+            if n_z > 0 {
+                check_internal(t_next, &info.internal, z)?;
+            }
         }
         info.fallbacks = self.controller.fallbacks();
         Ok(info)
@@ -471,6 +529,14 @@ fn state_error(t: f64, x: &PlantState) -> SimError {
             t,
             value: x.pose.phi,
         },
+    }
+}
+
+/// Refuses non-finite internal states, naming the first by its trace name.
+fn check_internal(t: f64, names: &[&'static str], z: &[f64]) -> Result<(), SimError> {
+    match names.iter().zip(z).find(|(_, v)| !v.is_finite()) {
+        None => Ok(()),
+        Some((&quantity, &value)) => Err(SimError::NonFinite { t, quantity, value }),
     }
 }
 

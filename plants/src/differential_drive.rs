@@ -170,7 +170,15 @@ impl DifferentialDrive {
 #[typetag::serde(name = "differential_drive")]
 impl Plant for DifferentialDrive {
     #[inline]
-    fn derivative(&self, t: f64, x: &PlantState, u: &Vec2, d: &Perturbation) -> PlantState {
+    fn derivative(
+        &self,
+        t: f64,
+        x: &PlantState,
+        _z: &[f64],
+        u: &Vec2,
+        d: &Perturbation,
+        _dz: &mut [f64],
+    ) -> PlantState {
         let a = &self.actual;
         let (m, i, r, b) = (
             a.mass.at(t),
@@ -275,7 +283,14 @@ mod tests {
             pose: Pose::new(0.0, 0.0, 0.3),
             nu: Vec2::new(2.0, 0.0),
         };
-        let d = plant.derivative(0.0, &x, &Vec2::new(0.06, 0.06), &Perturbation::default());
+        let d = plant.derivative(
+            0.0,
+            &x,
+            &[],
+            &Vec2::new(0.06, 0.06),
+            &Perturbation::default(),
+            &mut [],
+        );
         // v' = 2 tau / (r m) = 0.12 / 0.12 = 1 m/s^2; no turning.
         assert_relative_eq!(d.nu[0], 1.0, epsilon = 1e-12);
         assert_eq!(d.nu[1], 0.0);
@@ -296,8 +311,8 @@ mod tests {
             accel: Vec2::new(0.5, -0.5),
             torque: Vec2::new(0.03, 0.0),
         };
-        let early = plant.derivative(0.5, &x, &Vec2::new(0.03, 0.0), &d);
-        let late = plant.derivative(1.5, &x, &Vec2::new(0.03, 0.0), &d);
+        let early = plant.derivative(0.5, &x, &[], &Vec2::new(0.03, 0.0), &d, &mut []);
+        let late = plant.derivative(1.5, &x, &[], &Vec2::new(0.03, 0.0), &d, &mut []);
         assert_relative_eq!(early.nu[0], 0.06 / (0.03 * 4.0) + 0.5, epsilon = 1e-12);
         assert_relative_eq!(late.nu[0], 0.06 / (0.03 * 8.0) + 0.5, epsilon = 1e-12);
         assert_relative_eq!(
@@ -320,7 +335,7 @@ mod tests {
         let x = PlantState::default();
         let applied = plant.actuate(&Vec2::new(3.0, -0.02));
         assert_eq!(applied, Vec2::new(0.05, -0.02));
-        let f = plant.derivative(0.0, &x, &applied, &d);
+        let f = plant.derivative(0.0, &x, &[], &applied, &d, &mut []);
         // (0.05 + 0.01 + (-0.02)) / (r m) with r m = 0.12.
         assert_relative_eq!(f.nu[0], 0.04 / 0.12, epsilon = 1e-12);
         let mut bad = plant.clone();

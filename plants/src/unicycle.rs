@@ -11,7 +11,15 @@ pub struct Unicycle {}
 #[typetag::serde(name = "unicycle")]
 impl Plant for Unicycle {
     #[inline]
-    fn derivative(&self, _t: f64, x: &PlantState, _u: &Vec2, _d: &Perturbation) -> PlantState {
+    fn derivative(
+        &self,
+        _t: f64,
+        x: &PlantState,
+        _z: &[f64],
+        _u: &Vec2,
+        _d: &Perturbation,
+        _dz: &mut [f64],
+    ) -> PlantState {
         let (s, c) = x.pose.phi.sin_cos();
         PlantState {
             pose: Pose::new(x.nu[0] * c, x.nu[0] * s, x.nu[1]),

@@ -146,20 +146,33 @@ pub struct Row {
     pub error: (Vec<f64>, Vec<f64>),
 }
 
-/// Records every sample, to replay the controller inputs for timing.
+/// What the cascade saw at one sample, to replay it for timing.
+struct Seen {
+    t: f64,
+    state: wmr_core::PlantState,
+    reference: wmr_core::RefSample,
+    error: wmr_core::PoseError,
+}
+
+/// Records what the cascade saw at every sample, to replay the controller inputs for timing.
 #[derive(Default)]
-struct Samples(Vec<Sample>);
+struct Samples(Vec<Seen>);
 
 impl Observer for Samples {
     fn observe(&mut self, s: &Sample) {
-        self.0.push(*s);
+        self.0.push(Seen {
+            t: s.t,
+            state: s.seen,
+            reference: s.reference,
+            error: wmr_core::PoseError::between(&s.reference.pose, &s.seen.pose),
+        });
     }
 }
 
 /// Mean per-step time of the pair over the run's own samples: the cascade, built afresh as
 /// runs build it, is fed the recorded states in a tight loop (the plant and observers are not
 /// timed).
-fn time_step(s: &Scenario, samples: &[Sample]) -> f64 {
+fn time_step(s: &Scenario, samples: &[Seen]) -> f64 {
     let Ok(mut c) = s.controller() else {
         return f64::NAN;
     };

@@ -6,7 +6,8 @@ use std::io::{self, Write};
 
 /// The first columns of every trace, in order; the plant input's two columns follow
 /// (`tau_r,tau_l` for a torque plant), then, for a plant that models its actuators, the
-/// applied input's (`tau_applied_r,tau_applied_l`), then the laws' diagnostic channels.
+/// applied input's (`tau_applied_r,tau_applied_l`), then the plant's internal states and
+/// derived outputs by their names, then the laws' diagnostic channels.
 pub const STATE_COLUMNS: [&str; 14] = [
     "t", "x", "y", "phi", "xr", "yr", "phir", "e1", "e2", "e3", "v", "w", "vc", "wc",
 ];
@@ -118,6 +119,8 @@ impl Trace {
             .iter()
             .chain(info.input.columns().iter())
             .chain(applied)
+            .chain(info.internal.iter())
+            .chain(info.outputs.iter())
             .chain(info.channels.iter())
             .map(|s| s.to_string())
             .collect();
@@ -163,6 +166,8 @@ impl Observer for Trace {
         if self.applied {
             self.data.extend_from_slice(&[s.applied[0], s.applied[1]]);
         }
+        self.data.extend_from_slice(s.internal);
+        self.data.extend_from_slice(s.outputs);
         self.data.extend_from_slice(&s.channels[..s.n_channels]);
     }
 }
