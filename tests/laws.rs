@@ -12,7 +12,7 @@ use wmr::laws::{
 };
 use wmr::plants::{DifferentialDrive, NominalParameters, Unicycle};
 use wmr::studies::builtin;
-use wmr::{DynamicLaw, Metrics, Scenario, Sensor, Trace, Window};
+use wmr::{DynamicLaw, GaussianSensor, Metrics, Scenario, Trace, Window};
 
 fn run(s: &Scenario) -> Trace {
     let mut t = Trace::new();
@@ -112,26 +112,26 @@ fn super_twisting_refuses_gains_outside_its_condition() {
 
 #[test]
 fn asmdc_leakage_bounds_the_gain_and_dead_zone_ignores_noise() {
-    let gamma_end = |law: Asmdc, sensor: Sensor| {
+    let gamma_end = |law: Asmdc, sensor: GaussianSensor| {
         let mut s = paper_with(Box::new(Law(law)));
         s.sim.sensor = sensor;
         let t = run(&s);
         let g = col(&t, "gamma1");
         (g[g.len() - 1], max_error_after(&t, 15.0))
     };
-    let plain = gamma_end(Asmdc::PAPER, Sensor::default());
+    let plain = gamma_end(Asmdc::PAPER, GaussianSensor::default());
     let mut leaky = Asmdc::PAPER;
     leaky.sigma = [0.2; 2];
-    let with_leak = gamma_end(leaky, Sensor::default());
+    let with_leak = gamma_end(leaky, GaussianSensor::default());
     assert!(
         with_leak.0 < plain.0,
         "leakage lowers gamma: {with_leak:?} vs {plain:?}"
     );
     assert!(with_leak.1 < 0.01, "and still tracks: {with_leak:?}");
-    let noisy = Sensor {
+    let noisy = GaussianSensor {
         velocity_std: [0.01, 0.02],
         seed: 5,
-        ..Sensor::default()
+        ..GaussianSensor::default()
     };
     let pumped = gamma_end(Asmdc::PAPER, noisy);
     let mut dz = Asmdc::PAPER;
@@ -304,7 +304,7 @@ fn ltv_mpc_tracks_within_its_bounds_on_the_kinematic_plant() {
 fn sensor_noise_is_seeded_and_delay_degrades_tracking() {
     let noisy = |seed: u64, delay: u32| {
         let mut s = builtin::builtin("paper-asmdc").unwrap();
-        s.sim.sensor = Sensor {
+        s.sim.sensor = GaussianSensor {
             pose_std: [1e-3, 1e-3, 5e-3],
             velocity_std: [5e-3, 1e-2],
             delay,

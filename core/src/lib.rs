@@ -30,6 +30,7 @@ pub mod reference;
 mod register;
 pub mod scenario;
 pub mod schedule;
+pub mod sensing;
 pub mod sensor;
 pub mod sim;
 pub mod trace;
@@ -51,7 +52,8 @@ pub use plant::{Initial, Plant, PlantState, UncertainParameters, MAX_INTERNAL, M
 pub use reference::Reference;
 pub use scenario::{Scenario, ScenarioError};
 pub use schedule::Schedule;
-pub use sensor::Sensor;
+pub use sensing::{EstimatorSpec, Sensor, SensorKind};
+pub use sensor::GaussianSensor;
 pub use sim::{Observer, RunError, RunInfo, Sample, SimSettings, Simulator};
 pub use trace::Trace;
 pub use tune::{Aggregate, Constraint, Metric, Objective, Parameter, Scale, Tune, Validation};

@@ -130,6 +130,18 @@ pub trait Plant: DynClone + Debug + Send + Sync {
         None
     }
 
+    /// Adds the inertia `j` (kg m^2, about each wheel's axle) that a drive train puts on every
+    /// wheel (a motor's rotor through its gear, `N^2 J_m`). Called once, when an actuator is
+    /// composed with the plant; refused by default (a plant that does not model it).
+    fn add_rotor_inertia(&mut self, j: f64) -> Result<(), ConfigError> {
+        let _ = j;
+        Err(ConfigError::at(
+            "type",
+            "this plant does not model the inertia a motor adds to its wheels; set the \
+             actuator's rotor_inertia to 0 or use a plant that has wheels",
+        ))
+    }
+
     /// The names of the derived outputs the plant reports at each sample (wheel torque,
     /// voltage, slip...), written to the trace after the internal states; at most
     /// [`MAX_OUTPUTS`]. None by default. Called once per run.

@@ -20,10 +20,10 @@ use wmr_controllers::{Pose, Vec2};
 /// The longest measurement delay, in control samples.
 pub const MAX_DELAY: u32 = 64;
 
-/// Sensor model of the sampled loop.
+/// GaussianSensor model of the sampled loop.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Sensor {
+pub struct GaussianSensor {
     /// Standard deviation of the noise on the measured `x, y` (m) and `phi` (rad).
     #[serde(default, deserialize_with = "crate::exact::array")]
     pub pose_std: [f64; 3],
@@ -39,7 +39,7 @@ pub struct Sensor {
     pub seed: u64,
 }
 
-impl Sensor {
+impl GaussianSensor {
     /// Whether the sensor is exact and immediate.
     pub fn is_ideal(&self) -> bool {
         !self.noisy() && self.delay == 0
@@ -73,8 +73,8 @@ impl Sensor {
 /// The run-time sensor: its noise generator and a fixed ring of past measurements (no
 /// allocation per sample).
 #[derive(Debug)]
-pub struct SensorState {
-    config: Sensor,
+pub struct GaussianState {
+    config: GaussianSensor,
     /// `config.is_ideal()` and `config.noisy()`, decided once.
     ideal: bool,
     noisy: bool,
@@ -83,9 +83,9 @@ pub struct SensorState {
     taken: u64,
 }
 
-impl SensorState {
+impl GaussianState {
     /// A sensor configured by `config`, its noise seeded by `config`'s seed, nothing delayed yet.
-    pub fn new(config: &Sensor) -> Self {
+    pub fn new(config: &GaussianSensor) -> Self {
         Self {
             config: *config,
             ideal: config.is_ideal(),
@@ -144,7 +144,7 @@ mod tests {
 
     #[test]
     fn ideal_sensor_is_the_identity() {
-        let mut s = SensorState::new(&Sensor::default());
+        let mut s = GaussianState::new(&GaussianSensor::default());
         for k in 0..5 {
             assert_eq!(s.measure(&state(k as f64)), state(k as f64));
         }
@@ -152,9 +152,9 @@ mod tests {
 
     #[test]
     fn delay_shifts_by_whole_samples() {
-        let mut s = SensorState::new(&Sensor {
+        let mut s = GaussianState::new(&GaussianSensor {
             delay: 3,
-            ..Sensor::default()
+            ..GaussianSensor::default()
         });
         let seen: Vec<f64> = (0..200)
             .map(|k| s.measure(&state(k as f64)).pose.x)
@@ -168,14 +168,14 @@ mod tests {
 
     #[test]
     fn noise_has_its_standard_deviation_and_is_seeded() {
-        let cfg = Sensor {
+        let cfg = GaussianSensor {
             pose_std: [0.0, 0.5, 0.0],
             velocity_std: [0.0, 0.0],
             delay: 0,
             seed: 11,
         };
-        let draw = |cfg: &Sensor| -> Vec<f64> {
-            let mut s = SensorState::new(cfg);
+        let draw = |cfg: &GaussianSensor| -> Vec<f64> {
+            let mut s = GaussianState::new(cfg);
             (0..20_000).map(|_| s.measure(&state(0.0)).pose.y).collect()
         };
         let y = draw(&cfg);
@@ -187,8 +187,8 @@ mod tests {
             "{mean} {sd}"
         );
         assert_eq!(y, draw(&cfg), "same seed, same noise");
-        assert_ne!(y, draw(&Sensor { seed: 12, ..cfg }));
-        let mut s = SensorState::new(&cfg);
+        assert_ne!(y, draw(&GaussianSensor { seed: 12, ..cfg }));
+        let mut s = GaussianState::new(&cfg);
         assert_eq!(
             s.measure(&state(0.0)).pose.x,
             0.0,

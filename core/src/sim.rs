@@ -11,7 +11,7 @@ use crate::disturbance::{Disturbance, Perturbation};
 use crate::error::{positive, ConfigError, Field, SimError, MAX_ANGLE};
 use crate::plant::{rk4_step, Plant, PlantState, StagePerturbations, MAX_INTERNAL, MAX_OUTPUTS};
 use crate::reference::Reference;
-use crate::sensor::{Sensor, SensorState};
+use crate::sensor::{GaussianSensor, GaussianState};
 use serde::{Deserialize, Serialize};
 use wmr_controllers::{
     CascadeController, CascadeOutput, InputKind, KinematicInput, PoseError, RefSample, Setup, Vec2,
@@ -35,8 +35,8 @@ pub struct SimSettings {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_position_error: Option<f64>,
     /// What the controller measures (exact and immediate unless set).
-    #[serde(default, skip_serializing_if = "Sensor::is_ideal")]
-    pub sensor: Sensor,
+    #[serde(default, skip_serializing_if = "GaussianSensor::is_ideal")]
+    pub sensor: GaussianSensor,
 }
 
 fn one() -> u32 {
@@ -403,7 +403,7 @@ where
         let outputs = &mut outputs[..n_out];
         // The disturbance at the end of one RK4 step is the one at the start of the next.
         let mut d_start = Perturbation::at(self.disturbances, 0.0);
-        let mut sensor = SensorState::new(&settings.sensor);
+        let mut sensor = GaussianState::new(&settings.sensor);
         for k in 0..=n {
             let t = (k * m) as f64 * dt;
             let reference = self.reference.sample(t);

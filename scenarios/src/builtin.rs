@@ -1,7 +1,7 @@
 //! The built-in scenarios: the paper's experiments, exactly as docs/model.md pins them.
 
 use wmr_core::reference::Sinusoid;
-use wmr_core::{DynamicLaw, Harmonic, Initial, Scenario, Sensor, SimSettings, Window};
+use wmr_core::{DynamicLaw, GaussianSensor, Harmonic, Initial, Scenario, SimSettings, Window};
 use wmr_laws::{Asmdc, Backstepping, Law, Smdc};
 use wmr_plants::DifferentialDrive;
 
@@ -95,7 +95,7 @@ pub fn paper(name: &str, description: &str, dynamic: Box<dyn DynamicLaw>) -> Sce
             control_every: 1,
             // The path is ~6 m long and 0.5 m wide, the initial error 0.58 m: 2 m off is lost.
             max_position_error: Some(2.0),
-            sensor: Sensor::default(),
+            sensor: GaussianSensor::default(),
         },
         initial: Initial::default(),
         plant: Box::new(DifferentialDrive::default()),

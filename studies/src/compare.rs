@@ -16,8 +16,8 @@ use std::io::Write;
 use std::time::Instant;
 use wmr_core::catalog::{self, Kind};
 use wmr_core::{
-    DynamicLaw, KinematicInput, KinematicLaw, Metrics, Observer, RunError, Sample, Scenario,
-    Sensor, Trace, Window,
+    DynamicLaw, GaussianSensor, KinematicInput, KinematicLaw, Metrics, Observer, RunError, Sample,
+    Scenario, Trace, Window,
 };
 use wmr_plants::{DifferentialDrive, NominalParameters};
 use wmr_report::plot::{self, Panel, Series, PALETTE};
@@ -60,7 +60,7 @@ pub fn cases() -> Vec<Case> {
         ..DifferentialDrive::default()
     });
     let mut noisy = paper();
-    noisy.sim.sensor = Sensor {
+    noisy.sim.sensor = GaussianSensor {
         pose_std: [1e-3, 1e-3, 5e-3],
         velocity_std: [5e-3, 1e-2],
         delay: 0,
