@@ -24,6 +24,8 @@ echo "== the Python package (pip install ./python, pytest)"
 venv=target/venv
 [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r python/requirements-dev.txt
+# The extension's crates fetched first (retried: the registry is the one network this needs).
+CARGO_NET_RETRY=10 cargo fetch --manifest-path python/Cargo.toml
 # The build's whole output goes to target/python-build.log; on a failure its end is printed
 # (pip's own summary cuts cargo's error off), with the disk space left.
 log=target/python-build.log

@@ -8,7 +8,7 @@ use crate::exact::{self, Exact};
 use crate::study::{RunResult, Study};
 use serde::{Deserialize, Serialize};
 use wmr_core::error::printable;
-use wmr_core::metrics::{ErrorStats, InputStats};
+use wmr_core::metrics::{ErrorStats, EstimationStats, InputStats, SignalStats};
 use wmr_core::{Scenario, WindowMetrics};
 
 /// The format tag of the text; a change of the layout changes it.
@@ -87,7 +87,9 @@ impl From<RunText> for RunResult {
 }
 
 /// A window's metrics: `position` and `heading` as `[rms, max, iae, ise]`, `commanded` and
-/// `applied` as `[tv, energy, peak]`.
+/// `applied` as `[tv, energy, peak]`; for a run with an estimator, `estimation` as its
+/// position and heading statistics then the NEES; for a plant with internal states or
+/// outputs, `signals` as `[name, [rms, peak]]`.
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct WindowText {
@@ -99,6 +101,10 @@ struct WindowText {
     heading: [Exact; 4],
     commanded: [Exact; 3],
     applied: [Exact; 3],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    estimation: Option<([Exact; 4], [Exact; 4], Exact)>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    signals: Vec<(String, [Exact; 2])>,
 }
 
 impl From<&WindowMetrics> for WindowText {
@@ -114,6 +120,15 @@ impl From<&WindowMetrics> for WindowText {
             heading: e(&w.heading),
             commanded: i(&w.commanded),
             applied: i(&w.applied),
+            estimation: w
+                .estimation
+                .as_ref()
+                .map(|s| (e(&s.position), e(&s.heading), Exact(s.nees))),
+            signals: w
+                .signals
+                .iter()
+                .map(|s| (s.name.clone(), [Exact(s.rms), Exact(s.peak)]))
+                .collect(),
         }
     }
 }
@@ -140,6 +155,22 @@ impl From<WindowText> for WindowMetrics {
             heading: e(w.heading),
             commanded: i(w.commanded),
             applied: i(w.applied),
+            estimation: w
+                .estimation
+                .map(|(position, heading, nees)| EstimationStats {
+                    position: e(position),
+                    heading: e(heading),
+                    nees: nees.0,
+                }),
+            signals: w
+                .signals
+                .into_iter()
+                .map(|(name, [rms, peak])| SignalStats {
+                    name,
+                    rms: rms.0,
+                    peak: peak.0,
+                })
+                .collect(),
         }
     }
 }

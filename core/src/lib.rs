@@ -46,7 +46,7 @@ pub use draw::Draw;
 pub use dynamic::DynamicLaw;
 pub use error::{ConfigError, SimError};
 pub use kinematic::KinematicLaw;
-pub use metrics::{ErrorStats, Metrics, Window, WindowMetrics};
+pub use metrics::{ErrorStats, EstimationStats, Metrics, SignalStats, Window, WindowMetrics};
 pub use montecarlo::{Drawn, MonteCarlo, Spread};
 pub use plant::{Initial, Plant, PlantState, UncertainParameters, MAX_INTERNAL, MAX_OUTPUTS};
 pub use reference::Reference;

@@ -244,13 +244,44 @@ pub struct StagePerturbations {
     pub end: Perturbation,
 }
 
+/// What [`rk4_step`] integrates: `(x', z')` at `(t, x, z)` for the input `u` held and the
+/// disturbances `d`. Every [`Plant`] is one; the simulator also integrates a plant together
+/// with states it appends (the wheel angles that encoders read).
+pub trait Dynamics {
+    /// `x'`, writing `z'` into `dz` (as [`Plant::derivative`]).
+    fn rates(
+        &self,
+        t: f64,
+        x: &PlantState,
+        z: &[f64],
+        u: &Vec2,
+        d: &Perturbation,
+        dz: &mut [f64],
+    ) -> PlantState;
+}
+
+impl<P: Plant + ?Sized> Dynamics for P {
+    #[inline(always)]
+    fn rates(
+        &self,
+        t: f64,
+        x: &PlantState,
+        z: &[f64],
+        u: &Vec2,
+        d: &Perturbation,
+        dz: &mut [f64],
+    ) -> PlantState {
+        self.derivative(t, x, z, u, d, dz)
+    }
+}
+
 /// One classic RK4 step of length `h` from `(t, x, z)` with `u` held, the disturbances taken
 /// at each stage time (`d.start` at `t`, `d.mid` at both `t + h/2` stages, `d.end` at
 /// `t + h`). The internal states `z` (empty for most plants) are advanced in place by the
 /// same stages; a plant without them takes exactly the arithmetic it took before they existed.
 #[inline]
-pub fn rk4_step<P: Plant + ?Sized>(
-    plant: &P,
+pub fn rk4_step<D: Dynamics + ?Sized>(
+    plant: &D,
     t: f64,
     h: f64,
     x: &PlantState,
@@ -266,8 +297,8 @@ pub fn rk4_step<P: Plant + ?Sized>(
 
 /// [`rk4_step`] for a plant without internal states.
 #[inline(always)]
-fn rk4_rigid<P: Plant + ?Sized>(
-    plant: &P,
+fn rk4_rigid<D: Dynamics + ?Sized>(
+    plant: &D,
     t: f64,
     h: f64,
     x: &PlantState,
@@ -275,17 +306,17 @@ fn rk4_rigid<P: Plant + ?Sized>(
     d: &StagePerturbations,
 ) -> PlantState {
     let half = 0.5 * h;
-    let k1 = plant.derivative(t, x, &[], u, &d.start, &mut []);
-    let k2 = plant.derivative(t + half, &x.add_scaled(half, &k1), &[], u, &d.mid, &mut []);
-    let k3 = plant.derivative(t + half, &x.add_scaled(half, &k2), &[], u, &d.mid, &mut []);
-    let k4 = plant.derivative(t + h, &x.add_scaled(h, &k3), &[], u, &d.end, &mut []);
+    let k1 = plant.rates(t, x, &[], u, &d.start, &mut []);
+    let k2 = plant.rates(t + half, &x.add_scaled(half, &k1), &[], u, &d.mid, &mut []);
+    let k3 = plant.rates(t + half, &x.add_scaled(half, &k2), &[], u, &d.mid, &mut []);
+    let k4 = plant.rates(t + h, &x.add_scaled(h, &k3), &[], u, &d.end, &mut []);
     combine(x, h, [&k1, &k2, &k3, &k4])
 }
 
 /// [`rk4_step`] for a plant with internal states `z` (at most [`MAX_INTERNAL`]).
 #[inline(never)]
-fn rk4_internal<P: Plant + ?Sized>(
-    plant: &P,
+fn rk4_internal<D: Dynamics + ?Sized>(
+    plant: &D,
     t: f64,
     h: f64,
     x: &PlantState,
@@ -302,9 +333,9 @@ fn rk4_internal<P: Plant + ?Sized>(
             stage[i] = z[i] + s * kz[i];
         }
     };
-    let k1 = plant.derivative(t, x, z, u, &d.start, &mut k[0][..n]);
+    let k1 = plant.rates(t, x, z, u, &d.start, &mut k[0][..n]);
     at(&mut stage, z, &k[0], half);
-    let k2 = plant.derivative(
+    let k2 = plant.rates(
         t + half,
         &x.add_scaled(half, &k1),
         &stage[..n],
@@ -313,7 +344,7 @@ fn rk4_internal<P: Plant + ?Sized>(
         &mut k[1][..n],
     );
     at(&mut stage, z, &k[1], half);
-    let k3 = plant.derivative(
+    let k3 = plant.rates(
         t + half,
         &x.add_scaled(half, &k2),
         &stage[..n],
@@ -322,7 +353,7 @@ fn rk4_internal<P: Plant + ?Sized>(
         &mut k[2][..n],
     );
     at(&mut stage, z, &k[2], h);
-    let k4 = plant.derivative(
+    let k4 = plant.rates(
         t + h,
         &x.add_scaled(h, &k3),
         &stage[..n],

@@ -11,6 +11,7 @@ use crate::metrics::{Window, MAX_WINDOWS};
 use crate::montecarlo::MonteCarlo;
 use crate::plant::{Initial, Plant};
 use crate::reference::Reference;
+use crate::sensing::{EstimatorSpec, Sensing, Sensor};
 use crate::sim::{self, Observer, RunError, RunInfo, SimSettings, Simulator};
 use crate::tune::Tune;
 use serde::{Deserialize, Serialize};
@@ -100,6 +101,13 @@ pub struct Scenario {
     #[serde(default)]
     /// The input disturbances (`[[disturbances]]`), added together.
     pub disturbances: Vec<Box<dyn Disturbance>>,
+    /// The sensors (`[[sensors]]`) whose measurements the estimator turns into what the laws
+    /// see; none by default (the laws see `[sim.sensor]`'s measurement).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sensors: Vec<Box<dyn Sensor>>,
+    /// The estimator (`[estimator]`) between the sensors and the laws.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub estimator: Option<Box<dyn EstimatorSpec>>,
     #[serde(default)]
     /// Named time windows metrics are also reported over.
     pub windows: Vec<Window>,
@@ -313,6 +321,14 @@ impl Scenario {
         cascade::pair(&*self.kinematic, &*self.dynamic, &self.setup())
     }
 
+    /// The scenario's sensors and estimator, as the simulator takes them.
+    pub fn sensing(&self) -> Sensing<'_> {
+        Sensing {
+            sensors: &self.sensors,
+            estimator: self.estimator.as_deref(),
+        }
+    }
+
     /// Checks every part, as a run would before its first step; the error names the field.
     pub fn validate(&self) -> Result<(), ConfigError> {
         check_name(&self.name)?;
@@ -334,6 +350,8 @@ impl Scenario {
             &self.disturbances,
         )?;
         self.initial.validate().map_err(|e| e.within("initial"))?;
+        self.sensing()
+            .check(&*self.plant, self.sim.sensor.is_ideal())?;
         if self.windows.len() > MAX_WINDOWS {
             return Err(ConfigError::at(
                 "windows",
@@ -395,6 +413,7 @@ impl Scenario {
             reference: &*self.reference,
             controller,
             disturbances: &self.disturbances,
+            sensing: self.sensing(),
         }
         .run(&self.sim, &self.initial.state(), observer)
     }

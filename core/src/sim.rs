@@ -11,11 +11,12 @@ use crate::disturbance::{Disturbance, Perturbation};
 use crate::error::{positive, ConfigError, Field, SimError, MAX_ANGLE};
 use crate::plant::{rk4_step, Plant, PlantState, StagePerturbations, MAX_INTERNAL, MAX_OUTPUTS};
 use crate::reference::Reference;
+use crate::sensing::{truth, EstimatorSetup, Sensing, WithWheelAngles};
 use crate::sensor::{GaussianSensor, GaussianState};
 use serde::{Deserialize, Serialize};
 use wmr_controllers::{
-    CascadeController, CascadeOutput, InputKind, KinematicInput, PoseError, RefSample, Setup, Vec2,
-    VelocityCommand, MAX_CHANNELS,
+    CascadeController, CascadeOutput, Estimate, InputKind, KinematicInput, PoseError, RefSample,
+    Setup, Vec2, VelocityCommand, MAX_CHANNELS,
 };
 
 /// Time stepping and stop conditions of a run.
@@ -153,6 +154,9 @@ pub struct RunInfo {
     pub internal: Vec<&'static str>,
     /// The plant's derived outputs, by name ([`Plant::output_names`]).
     pub outputs: Vec<&'static str>,
+    /// Whether the laws see an estimator's estimate (`Some`), and whether it comes with a
+    /// pose covariance (`Some(true)`: traces and metrics then also report the NEES).
+    pub estimate: Option<bool>,
     /// Diagnostic channel names: the dynamic controller's, then the kinematic controller's.
     pub channels: Vec<&'static str>,
     /// Steps at which a controller fell back to a degraded output: 0 when observers start,
@@ -175,6 +179,9 @@ pub struct Sample<'a> {
     /// The state the laws saw at `t_k`: the true state, or what the sensor or estimator made
     /// of it.
     pub seen: PlantState,
+    /// The estimator's output at `t_k` (its pose and velocity are `seen`), with its pose
+    /// covariance where it keeps one; `None` without an estimator.
+    pub estimate: Option<Estimate>,
     /// The plant's internal states at `t_k`, as named by [`RunInfo::internal`].
     pub internal: &'a [f64],
     /// The plant's derived outputs at `t_k`, as named by [`RunInfo::outputs`].
@@ -324,6 +331,7 @@ pub fn check<P: Plant + ?Sized, R: Reference + ?Sized>(
 ///     reference: &reference,
 ///     controller: &mut controller,
 ///     disturbances: &disturbances,
+///     sensing: Default::default(), // the laws see the true state
 /// };
 /// let info = simulator.run(&settings, &Initial::default().state(), &mut metrics)?;
 /// assert_eq!(info.samples, 10_001); // t_k = k ms, k = 0..=10 000
@@ -341,6 +349,9 @@ pub struct Simulator<'a, P: ?Sized, R: ?Sized, C: ?Sized> {
     pub controller: &'a mut C,
     /// The input disturbances, added together.
     pub disturbances: &'a [Box<dyn Disturbance>],
+    /// The sensors and estimator between the plant and the laws (none: the laws see the
+    /// `[sim.sensor]` measurement).
+    pub sensing: Sensing<'a>,
 }
 
 impl<P, R, C> Simulator<'_, P, R, C>
@@ -361,6 +372,7 @@ where
         observer: &mut O,
     ) -> Result<RunInfo, RunError> {
         check(settings, self.plant, self.reference, self.disturbances)?;
+        self.sensing.check(self.plant, settings.sensor.is_ideal())?;
         let n = settings.periods();
         let m = settings.control_every as u64;
         let dt = settings.dt;
@@ -374,9 +386,15 @@ where
             actuators: self.plant.models_actuators(),
             internal: self.plant.internal_names(),
             outputs: self.plant.output_names(),
+            estimate: None,
             channels: Vec::new(),
             fallbacks: 0,
         };
+        // The plant's own internal states, then the wheel angles when a sensor reads them.
+        let n_plant = info.internal.len();
+        if self.sensing.needs_wheels() {
+            info.internal.extend(WHEEL_ANGLES);
+        }
         let (n_z, n_out) = (info.internal.len(), info.outputs.len());
         if n_z > MAX_INTERNAL || n_out > MAX_OUTPUTS {
             return Err(ConfigError::at(
@@ -397,8 +415,17 @@ where
         let mut x = *initial;
         let mut z = [0.0; MAX_INTERNAL];
         let z = &mut z[..n_z];
-        self.plant.initial_internal(&x, z);
+        self.plant.initial_internal(&x, &mut z[..n_plant]);
         check_internal(0.0, &info.internal, z)?;
+        let angles = WithWheelAngles {
+            plant: self.plant,
+            n: n_plant,
+        };
+        let mut sensing = self.sensing.start(&EstimatorSetup {
+            control_period: settings.control_period(),
+            nominal: self.plant.nominal_model(),
+            initial: *initial,
+        })?;
         let mut outputs = [0.0; MAX_OUTPUTS];
         let outputs = &mut outputs[..n_out];
         // The disturbance at the end of one RK4 step is the one at the start of the next.
@@ -407,8 +434,21 @@ where
         for k in 0..=n {
             let t = (k * m) as f64 * dt;
             let reference = self.reference.sample(t);
-            // The controllers see the measurement; the observers, the true state and error.
-            let seen = sensor.measure(&x);
+            // The controllers see the measurement or the estimate; the observers, the true
+            // state and error too.
+            let (seen, estimate) = match &mut sensing {
+                None => (sensor.measure(&x), None),
+                Some(run) => {
+                    let e = run.step(&truth(self.plant, k, t, &x, z, n_plant));
+                    let seen = PlantState {
+                        pose: e.pose,
+                        nu: e.nu,
+                    };
+                    check_estimate(t, &seen)?;
+                    (seen, Some(e))
+                }
+            };
+            let ideal = sensing.is_none() && sensor.is_ideal();
             let error = PoseError::between(&reference.pose, &x.pose);
             let CascadeOutput {
                 kinematic: kin,
@@ -418,7 +458,7 @@ where
                 pose: seen.pose,
                 nu: seen.nu,
                 reference: &reference,
-                error: if sensor.is_ideal() {
+                error: if ideal {
                     error
                 } else {
                     PoseError::between(&reference.pose, &seen.pose)
@@ -428,6 +468,7 @@ where
             if k == 0 {
                 // The channels come with the first outputs; observers start with their names.
                 (n_dyn, n_kin) = (dyn_ch.len(), kin_ch.len());
+                info.estimate = estimate.map(|e| e.pose_covariance.is_some());
                 info.channels = out
                     .channels
                     .names()
@@ -462,6 +503,7 @@ where
                 t,
                 state: x,
                 seen,
+                estimate,
                 internal: z,
                 outputs,
                 reference,
@@ -488,7 +530,11 @@ where
                     mid: Perturbation::at(self.disturbances, t_j + 0.5 * dt),
                     end: Perturbation::at(self.disturbances, (j + 1) as f64 * dt),
                 };
-                x = rk4_step(self.plant, t_j, dt, &x, z, &applied, &d);
+                x = if n_z > n_plant {
+                    rk4_step(&angles, t_j, dt, &x, z, &applied, &d)
+                } else {
+                    rk4_step(self.plant, t_j, dt, &x, z, &applied, &d)
+                };
                 d_start = d.end;
             }
             let t_next = ((k + 1) * m) as f64 * dt;
@@ -529,6 +575,32 @@ fn state_error(t: f64, x: &PlantState) -> SimError {
             t,
             value: x.pose.phi,
         },
+    }
+}
+
+/// The trace names of the wheel angles the simulator integrates for sensors that read them.
+pub const WHEEL_ANGLES: [&str; 2] = ["theta_r", "theta_l"];
+
+/// Refuses a non-finite estimate, naming the component.
+fn check_estimate(t: f64, seen: &PlantState) -> Result<(), SimError> {
+    match seen.first_non_finite() {
+        None => Ok(()),
+        Some((name, value)) => Err(SimError::NonFinite {
+            t,
+            quantity: estimated(name),
+            value,
+        }),
+    }
+}
+
+/// The trace name of an estimated component (`x` -> `x_hat`).
+fn estimated(name: &str) -> &'static str {
+    match name {
+        "x" => "x_hat",
+        "y" => "y_hat",
+        "phi" => "phi_hat",
+        "v" => "v_hat",
+        _ => "w_hat",
     }
 }
 

@@ -103,6 +103,8 @@ pub fn paper(name: &str, description: &str, dynamic: Box<dyn DynamicLaw>) -> Sce
         kinematic: Box::new(Law(Backstepping::PAPER)),
         dynamic,
         disturbances: vec![Box::new(Harmonic::default())],
+        sensors: Vec::new(),
+        estimator: None,
         windows: paper_windows(),
         montecarlo: None,
         tune: None,

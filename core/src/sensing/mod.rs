@@ -6,8 +6,10 @@
 //! ([`crate::sensor::GaussianSensor`]), exact and immediate unless configured.
 
 mod estimator;
+mod run;
 
 pub use estimator::{EstimatorSetup, EstimatorSpec};
+pub use run::{truth, Sensing, SensingRun, WithWheelAngles};
 pub use wmr_controllers::{Estimate, Estimator, Measurements, PoseFix};
 
 use crate::error::ConfigError;
@@ -87,4 +89,20 @@ dyn_clone::clone_trait_object!(Sensor);
 pub trait SensorRun: Send {
     /// Measures `truth` into `out`.
     fn measure(&mut self, truth: &Truth, out: &mut Measurements);
+}
+
+/// The normalized estimation error squared of a pose estimate (Bar-Shalom et al. 2001,
+/// section 5.4): `e^T P^-1 e` with `e = (x_hat - x, y_hat - y, wrap(phi_hat - phi))` and `P`
+/// the estimate's pose covariance. `None` for an estimate without a covariance, or one that
+/// is not positive definite.
+pub fn nees(estimate: &Estimate, truth: &Pose) -> Option<f64> {
+    let p = estimate.pose_covariance?;
+    let p = nalgebra::Matrix3::from_fn(|i, j| p[i][j]);
+    let e = nalgebra::Vector3::new(
+        estimate.pose.x - truth.x,
+        estimate.pose.y - truth.y,
+        wmr_controllers::wrap_angle(estimate.pose.phi - truth.phi),
+    );
+    let chol = p.cholesky()?;
+    Some(e.dot(&chol.solve(&e)))
 }

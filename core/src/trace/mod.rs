@@ -5,5 +5,5 @@ mod csv;
 mod record;
 mod stream;
 
-pub use record::{Trace, STATE_COLUMNS};
+pub use record::{Trace, ESTIMATE_COLUMNS, STATE_COLUMNS};
 pub use stream::{stream_csv, TraceStream};

@@ -7,10 +7,15 @@ use std::io::{self, Write};
 /// The first columns of every trace, in order; the plant input's two columns follow
 /// (`tau_r,tau_l` for a torque plant), then, for a plant that models its actuators, the
 /// applied input's (`tau_applied_r,tau_applied_l`), then the plant's internal states and
-/// derived outputs by their names, then the laws' diagnostic channels.
+/// derived outputs by their names, then, when the laws see an estimator's estimate,
+/// [`ESTIMATE_COLUMNS`] (and `nees` for an estimator with a covariance), then the laws'
+/// diagnostic channels.
 pub const STATE_COLUMNS: [&str; 14] = [
     "t", "x", "y", "phi", "xr", "yr", "phir", "e1", "e2", "e3", "v", "w", "vc", "wc",
 ];
+
+/// The estimate's columns: what the laws saw, then the NEES of an estimate with a covariance.
+pub const ESTIMATE_COLUMNS: [&str; 6] = ["x_hat", "y_hat", "phi_hat", "v_hat", "w_hat", "nees"];
 
 /// Every sample of a run, row-major, with its column names.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -19,6 +24,8 @@ pub struct Trace {
     data: Vec<f64>,
     /// Whether rows hold the applied input too.
     applied: bool,
+    /// Whether rows hold the estimate, and its NEES.
+    estimate: Option<bool>,
 }
 
 impl Trace {
@@ -115,16 +122,23 @@ impl Trace {
         } else {
             &[]
         };
+        let estimate: &[&str] = match info.estimate {
+            None => &[],
+            Some(false) => &ESTIMATE_COLUMNS[..5],
+            Some(true) => &ESTIMATE_COLUMNS,
+        };
         self.columns = STATE_COLUMNS
             .iter()
             .chain(info.input.columns().iter())
             .chain(applied)
             .chain(info.internal.iter())
             .chain(info.outputs.iter())
+            .chain(estimate)
             .chain(info.channels.iter())
             .map(|s| s.to_string())
             .collect();
         self.applied = info.actuators;
+        self.estimate = info.estimate;
         self.data.clear();
         self.data.reserve_exact(rows * self.columns.len());
     }
@@ -168,6 +182,17 @@ impl Observer for Trace {
         }
         self.data.extend_from_slice(s.internal);
         self.data.extend_from_slice(s.outputs);
+        if let Some(covariance) = self.estimate {
+            let (p, nu) = (&s.seen.pose, &s.seen.nu);
+            self.data
+                .extend_from_slice(&[p.x, p.y, p.phi, nu[0], nu[1]]);
+            if covariance {
+                let nees = s
+                    .estimate
+                    .and_then(|e| crate::sensing::nees(&e, &s.state.pose));
+                self.data.push(nees.unwrap_or(f64::NAN));
+            }
+        }
         self.data.extend_from_slice(&s.channels[..s.n_channels]);
     }
 }

@@ -8,8 +8,13 @@
 //! energy `sum |u|^2 h` and peak `max |u_i|`. A window without samples has no metrics (NaN in
 //! Rust, `"status": "no samples"` in JSON), never zeros.
 
+mod extra;
+
+pub use extra::{EstimationStats, SignalStats};
+
 use crate::error::{non_negative, ConfigError, Field};
 use crate::sim::{Observer, RunInfo, Sample};
+use extra::{ErrorAcc, EstimationAcc, SignalAcc};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Serialize, Serializer};
 use wmr_controllers::Vec2;
@@ -133,6 +138,10 @@ pub struct WindowMetrics {
     pub commanded: InputStats,
     /// The input as the plant applied it (after actuator saturation).
     pub applied: InputStats,
+    /// How far the estimate the laws saw was from the truth, for a run with an estimator.
+    pub estimation: Option<EstimationStats>,
+    /// RMS and peak of the plant's internal states and outputs, in the trace's order.
+    pub signals: Vec<SignalStats>,
 }
 
 impl Default for WindowMetrics {
@@ -163,6 +172,12 @@ impl Serialize for WindowMetrics {
             m.serialize_entry("heading", &self.heading)?;
             m.serialize_entry("commanded", &self.commanded)?;
             m.serialize_entry("applied", &self.applied)?;
+            if let Some(e) = &self.estimation {
+                m.serialize_entry("estimation", e)?;
+            }
+            if !self.signals.is_empty() {
+                m.serialize_entry("signals", &self.signals)?;
+            }
         } else {
             m.serialize_entry("status", "no samples")?;
         }
@@ -222,14 +237,12 @@ impl InputAcc {
 #[derive(Clone, Debug, Default)]
 struct Acc {
     n: u64,
-    sum_e2: f64,
-    sum_e: f64,
-    max_e: f64,
-    sum_h2: f64,
-    sum_h: f64,
-    max_h: f64,
+    position: ErrorAcc,
+    heading: ErrorAcc,
     commanded: InputAcc,
     applied: InputAcc,
+    estimation: EstimationAcc,
+    signals: SignalAcc,
 }
 
 /// An observer that accumulates [`WindowMetrics`] for the whole run (window `all`) and for
@@ -283,6 +296,10 @@ pub struct Metrics {
     windows: Vec<Window>,
     acc: Vec<Acc>,
     h: f64,
+    /// Whether the run's laws saw an estimate.
+    estimated: bool,
+    /// The plant's internal states and outputs, by name.
+    signals: Vec<&'static str>,
 }
 
 impl Metrics {
@@ -294,6 +311,8 @@ impl Metrics {
             acc: vec![Acc::default(); all.len()],
             windows: all,
             h: 0.0,
+            estimated: false,
+            signals: Vec::new(),
         }
     }
 
@@ -302,35 +321,17 @@ impl Metrics {
         self.windows
             .iter()
             .zip(&self.acc)
-            .map(|(w, a)| {
-                let n = a.n as f64;
-                let stats = |sum2: f64, sum: f64, max: f64| {
-                    if a.n == 0 {
-                        ErrorStats {
-                            rms: f64::NAN,
-                            max: f64::NAN,
-                            iae: f64::NAN,
-                            ise: f64::NAN,
-                        }
-                    } else {
-                        ErrorStats {
-                            rms: (sum2 / n).sqrt(),
-                            max,
-                            iae: sum * self.h,
-                            ise: sum2 * self.h,
-                        }
-                    }
-                };
-                WindowMetrics {
-                    name: w.name.clone(),
-                    start: w.start,
-                    end: w.end,
-                    samples: a.n,
-                    position: stats(a.sum_e2, a.sum_e, a.max_e),
-                    heading: stats(a.sum_h2, a.sum_h, a.max_h),
-                    commanded: a.commanded.stats(a.n),
-                    applied: a.applied.stats(a.n),
-                }
+            .map(|(w, a)| WindowMetrics {
+                name: w.name.clone(),
+                start: w.start,
+                end: w.end,
+                samples: a.n,
+                position: a.position.stats(a.n, self.h),
+                heading: a.heading.stats(a.n, self.h),
+                commanded: a.commanded.stats(a.n),
+                applied: a.applied.stats(a.n),
+                estimation: self.estimated.then(|| a.estimation.stats(a.n, self.h)),
+                signals: a.signals.stats(&self.signals, a.n),
             })
             .collect()
     }
@@ -344,7 +345,13 @@ impl Metrics {
 impl Observer for Metrics {
     fn start(&mut self, info: &RunInfo) {
         self.h = info.control_period;
-        self.acc.iter_mut().for_each(|a| *a = Acc::default());
+        self.estimated = info.estimate.is_some();
+        self.signals = info.internal.iter().chain(&info.outputs).copied().collect();
+        let n = self.signals.len();
+        self.acc.iter_mut().for_each(|a| {
+            *a = Acc::default();
+            a.signals.reset(n);
+        });
     }
 
     fn observe(&mut self, s: &Sample) {
@@ -355,14 +362,16 @@ impl Observer for Metrics {
                 continue;
             }
             a.n += 1;
-            a.sum_e2 += e * e;
-            a.sum_e += e;
-            a.max_e = a.max_e.max(e);
-            a.sum_h2 += eh * eh;
-            a.sum_h += eh;
-            a.max_h = a.max_h.max(eh);
+            a.position.add(e);
+            a.heading.add(eh);
             a.commanded.add(&s.u, self.h);
             a.applied.add(&s.applied, self.h);
+            if self.estimated {
+                a.estimation.add(s);
+            }
+            if !self.signals.is_empty() {
+                a.signals.add(s);
+            }
         }
     }
 }
