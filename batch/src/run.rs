@@ -57,8 +57,13 @@ pub fn run_range_until(
     progress: &(dyn Fn() + Sync),
     stop: &AtomicBool,
 ) -> Result<Study, BatchError> {
-    spec.validate(base.sim.t_end, &*base.plant, &base.disturbances)
-        .map_err(|e| e.within("montecarlo"))?;
+    spec.validate(
+        base.sim.t_end,
+        &*base.plant,
+        &base.sensors,
+        &base.disturbances,
+    )
+    .map_err(|e| e.within("montecarlo"))?;
     if runs.start > runs.end || runs.end > spec.runs {
         return Err(BatchError::Parts(format!(
             "runs {}..{} are not a part of the study's runs 0..{}; give a range inside it",

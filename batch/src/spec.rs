@@ -78,8 +78,13 @@ pub fn spec_with(scenario: &Scenario, flags: &Flags) -> Result<MonteCarlo, Batch
         .within("montecarlo")
         .into());
     }
-    spec.validate(t_end, &*scenario.plant, &scenario.disturbances)
-        .map_err(|e| e.within("montecarlo"))?;
+    spec.validate(
+        t_end,
+        &*scenario.plant,
+        &scenario.sensors,
+        &scenario.disturbances,
+    )
+    .map_err(|e| e.within("montecarlo"))?;
     Ok(spec)
 }
 

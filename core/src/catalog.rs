@@ -18,6 +18,13 @@ pub enum Kind {
     DynamicLaw,
     /// A [`crate::Disturbance`]: an input disturbance (`[[disturbances]]`).
     Disturbance,
+    /// A [`crate::Sensor`]: what the robot measures (`[[sensors]]`).
+    Sensor,
+    /// A [`crate::EstimatorSpec`]: what the laws see of the measurements (`[estimator]`).
+    EstimatorSpec,
+    /// An actuator between a law and a plant's wheels (`[plant.actuator]` of an `actuated`
+    /// plant).
+    Actuator,
 }
 
 impl Kind {
@@ -29,6 +36,9 @@ impl Kind {
             Kind::KinematicLaw => "kinematic",
             Kind::DynamicLaw => "dynamic",
             Kind::Disturbance => "disturbances",
+            Kind::Sensor => "sensors",
+            Kind::EstimatorSpec => "estimator",
+            Kind::Actuator => "plant.actuator",
         }
     }
 }

@@ -3,8 +3,8 @@
 
 use crate::error::ConfigError;
 use crate::montecarlo::MonteCarlo;
-use crate::plant::unknown_parameter;
 use crate::scenario::Scenario;
+use crate::uncertain;
 
 /// One run's draw: the drawn scenario and the drawn values, in [`MonteCarlo::columns`] order.
 #[derive(Clone, Debug)]
@@ -17,6 +17,7 @@ pub struct Draw {
 
 impl Scenario {
     /// This scenario with the draw of run `run` of `spec` applied: actual plant parameters
+    /// and sensor parameters
     /// scaled (the controller's nominal model unchanged), initial pose offset, disturbances
     /// varied, and the run's own sensor-noise seed; validated. The same `(spec.seed, run)`
     /// always gives the same scenario.
@@ -25,10 +26,7 @@ impl Scenario {
         let mut s = self.clone();
         s.name = format!("{}-run{run}", self.name);
         for (name, factor) in &drawn.factors {
-            match s.plant.uncertain() {
-                Some(u) => u.scale(name, *factor)?,
-                None => return Err(unknown_parameter(name, &[])),
-            }
+            uncertain::scale(&mut *s.plant, &mut s.sensors, name, *factor)?;
         }
         let [dx, dy, dphi] = drawn.initial;
         s.initial.x += dx;
@@ -48,6 +46,11 @@ impl Scenario {
             }
         }
         s.sim.sensor.seed = drawn.sensor_seed;
+        // Each sensor its own stream of the run's seed (SplitMix64 steps apart).
+        for (i, sensor) in s.sensors.iter_mut().enumerate() {
+            let offset = (i as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            sensor.reseed(drawn.sensor_seed.wrapping_add(offset));
+        }
         s.validate().map_err(|e| {
             let field = e.field();
             ConfigError::at(&field, format!("{} (in run {run})", e.message()))

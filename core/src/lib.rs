@@ -37,6 +37,7 @@ pub mod trace;
 pub mod tunable;
 #[allow(missing_docs)] // the tuning schema, which moves to wmr-tuner (issue 20)
 pub mod tune;
+pub mod uncertain;
 pub mod unsigned;
 
 pub use cascade::{Cascade, CascadeController, CascadeOutput};

@@ -12,7 +12,7 @@
 //! seed = 7
 //! threshold = 0.01        # m: success if the max position error after `transient` is below
 //! transient = 15.0        # s
-//! [montecarlo.parameters] # factors on the plant's ACTUAL parameters
+//! [montecarlo.parameters] # factors on the plant's ACTUAL parameters (a sensor's: sensors.gyro.noise_std)
 //! mass = { uniform = [0.5, 1.5] }
 //! inertia = { normal = [1.0, 0.1] }
 //! [montecarlo.initial]    # offsets added to the initial state
@@ -25,6 +25,7 @@
 use crate::disturbance::{Disturbance, Variation};
 use crate::error::{finite, positive, ConfigError, Field, Shown};
 use crate::plant::Plant;
+use crate::sensing::Sensor;
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, StandardNormal};
@@ -330,6 +331,7 @@ impl MonteCarlo {
         &self,
         t_end: f64,
         plant: &dyn Plant,
+        sensors: &[Box<dyn Sensor>],
         disturbances: &[Box<dyn Disturbance>],
     ) -> Result<(), ConfigError> {
         if self.runs == 0 {
@@ -352,13 +354,12 @@ impl MonteCarlo {
             ));
         }
         let mut plant = dyn_clone::clone_box(plant);
+        let mut sensors = sensors.to_vec();
         for (name, spread) in &self.parameters {
             let field = format!("parameters.{name}");
             spread.validate_factor(&field)?;
-            match plant.uncertain() {
-                Some(u) => u.scale(name, 1.0).map_err(|e| e.within("parameters"))?,
-                None => return Err(crate::plant::unknown_parameter(name, &[]).within("parameters")),
-            }
+            crate::uncertain::scale(&mut *plant, &mut sensors, name, 1.0)
+                .map_err(|e| e.within("parameters"))?;
         }
         self.initial.x.validate("initial.x")?;
         self.initial.y.validate("initial.y")?;

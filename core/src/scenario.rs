@@ -376,8 +376,13 @@ impl Scenario {
             }
         }
         if let Some(mc) = &self.montecarlo {
-            mc.validate(self.sim.t_end, &*self.plant, &self.disturbances)
-                .map_err(|e| e.within("montecarlo"))?;
+            mc.validate(
+                self.sim.t_end,
+                &*self.plant,
+                &self.sensors,
+                &self.disturbances,
+            )
+            .map_err(|e| e.within("montecarlo"))?;
         }
         if let Some(t) = &self.tune {
             t.validate(self.tree(), &self.windows)

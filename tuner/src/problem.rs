@@ -57,8 +57,13 @@ impl Problem {
         tune.validate(scenario.tree(), &scenario.windows)
             .map_err(|e| e.within("tune"))?;
         let spec = scenario.montecarlo.clone().unwrap_or_default();
-        spec.validate(scenario.sim.t_end, &*scenario.plant, &scenario.disturbances)
-            .map_err(|e| e.within("montecarlo"))?;
+        spec.validate(
+            scenario.sim.t_end,
+            &*scenario.plant,
+            &scenario.sensors,
+            &scenario.disturbances,
+        )
+        .map_err(|e| e.within("montecarlo"))?;
         let initial = tune.initial(scenario).map_err(|e| e.within("tune"))?;
         // Only the windows the problem reads, then the post-transient window of the success
         // test (always last, so a user window of the same name cannot shadow it).

@@ -23,6 +23,7 @@ pub fn plugin_section(text: &str, near: Option<Range<usize>>) -> Option<Located>
         Kind::Reference,
         Kind::KinematicLaw,
         Kind::DynamicLaw,
+        Kind::EstimatorSpec,
     ] {
         if let Some(v) = root.get(kind.section()) {
             if let Some(l) = section(v, kind) {
@@ -30,10 +31,12 @@ pub fn plugin_section(text: &str, near: Option<Range<usize>>) -> Option<Located>
             }
         }
     }
-    if let Some(DeValue::Array(list)) = root.get("disturbances").map(|v| v.get_ref()) {
-        for (i, v) in list.iter().enumerate() {
-            if let Some(l) = section(v, Kind::Disturbance) {
-                found.push((v, l.within(&format!("[{i}]")).within("disturbances")));
+    for kind in [Kind::Disturbance, Kind::Sensor] {
+        if let Some(DeValue::Array(list)) = root.get(kind.section()).map(|v| v.get_ref()) {
+            for (i, v) in list.iter().enumerate() {
+                if let Some(l) = section(v, kind) {
+                    found.push((v, l.within(&format!("[{i}]")).within(kind.section())));
+                }
             }
         }
     }

@@ -13,6 +13,7 @@ pub use run::{truth, Sensing, SensingRun, WithWheelAngles};
 pub use wmr_controllers::{Estimate, Estimator, Measurements, PoseFix};
 
 use crate::error::ConfigError;
+use crate::plant::UncertainParameters;
 use dyn_clone::DynClone;
 use std::fmt::Debug;
 use wmr_controllers::{Pose, Vec2};
@@ -32,6 +33,17 @@ pub enum SensorKind {
 }
 
 impl SensorKind {
+    /// The `type` tag of the built-in sensor of this kind; Monte Carlo names a sensor's
+    /// parameters `sensors.<tag>.<name>`.
+    pub fn tag(self) -> &'static str {
+        match self {
+            SensorKind::State => "gaussian",
+            SensorKind::WheelAngles => "encoders",
+            SensorKind::Gyro => "gyro",
+            SensorKind::PoseFix => "pose_fix",
+        }
+    }
+
     /// The name a message gives it, with the sensor `type` that provides it.
     pub fn describe(self) -> &'static str {
         match self {
@@ -80,6 +92,16 @@ pub trait Sensor: DynClone + Debug + Send + Sync {
 
     /// The running sensor for control period `h` (s), its noise seeded by its own seed.
     fn start(&self, h: f64) -> Box<dyn SensorRun>;
+
+    /// Sets the seed of its noise: each run of a Monte Carlo study gives every sensor its own.
+    fn reseed(&mut self, seed: u64);
+
+    /// Opt-in capability for uncertainty studies: the parameters (noise levels, biases...) a
+    /// Monte Carlo study may scale, named `sensors.<kind tag>.<name>` in
+    /// `[montecarlo.parameters]`. `None` by default.
+    fn uncertain(&mut self) -> Option<&mut dyn UncertainParameters> {
+        None
+    }
 }
 
 dyn_clone::clone_trait_object!(Sensor);
