@@ -84,7 +84,7 @@ impl EstimationAcc {
         self.position.add((p.x - q.x).hypot(p.y - q.y));
         self.heading
             .add(wmr_controllers::wrap_angle(p.phi - q.phi).abs());
-        if let Some(nees) = s.estimate.and_then(|e| crate::sensing::nees(&e, q)) {
+        if let Some(nees) = s.estimate.and_then(|e| crate::sensing::nees(e, q)) {
             self.nees_sum += nees;
             self.nees_n += 1;
         }
@@ -112,9 +112,11 @@ pub(super) struct SignalAcc {
 
 impl SignalAcc {
     /// Room for `n` signals (allocated at the start of a run, not per sample).
-    pub(super) fn reset(&mut self, n: usize) {
-        self.sum2 = vec![0.0; n];
-        self.peak = vec![0.0; n];
+    pub(super) fn new(n: usize) -> Self {
+        Self {
+            sum2: vec![0.0; n],
+            peak: vec![0.0; n],
+        }
     }
 
     #[inline]

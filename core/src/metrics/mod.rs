@@ -241,8 +241,6 @@ struct Acc {
     heading: ErrorAcc,
     commanded: InputAcc,
     applied: InputAcc,
-    estimation: EstimationAcc,
-    signals: SignalAcc,
 }
 
 /// An observer that accumulates [`WindowMetrics`] for the whole run (window `all`) and for
@@ -296,8 +294,10 @@ pub struct Metrics {
     windows: Vec<Window>,
     acc: Vec<Acc>,
     h: f64,
-    /// Whether the run's laws saw an estimate.
-    estimated: bool,
+    /// Per window, for a run whose laws saw an estimate (empty otherwise).
+    estimation: Vec<EstimationAcc>,
+    /// Per window, for a plant with internal states or outputs (empty otherwise).
+    plant: Vec<SignalAcc>,
     /// The plant's internal states and outputs, by name.
     signals: Vec<&'static str>,
 }
@@ -311,7 +311,8 @@ impl Metrics {
             acc: vec![Acc::default(); all.len()],
             windows: all,
             h: 0.0,
-            estimated: false,
+            estimation: Vec::new(),
+            plant: Vec::new(),
             signals: Vec::new(),
         }
     }
@@ -321,7 +322,8 @@ impl Metrics {
         self.windows
             .iter()
             .zip(&self.acc)
-            .map(|(w, a)| WindowMetrics {
+            .enumerate()
+            .map(|(i, (w, a))| WindowMetrics {
                 name: w.name.clone(),
                 start: w.start,
                 end: w.end,
@@ -330,8 +332,11 @@ impl Metrics {
                 heading: a.heading.stats(a.n, self.h),
                 commanded: a.commanded.stats(a.n),
                 applied: a.applied.stats(a.n),
-                estimation: self.estimated.then(|| a.estimation.stats(a.n, self.h)),
-                signals: a.signals.stats(&self.signals, a.n),
+                estimation: self.estimation.get(i).map(|e| e.stats(a.n, self.h)),
+                signals: self
+                    .plant
+                    .get(i)
+                    .map_or_else(Vec::new, |p| p.stats(&self.signals, a.n)),
             })
             .collect()
     }
@@ -342,16 +347,40 @@ impl Metrics {
     }
 }
 
+impl Metrics {
+    /// The estimation and plant-signal accumulators of the windows holding `s`.
+    #[cold]
+    fn observe_extra(&mut self, s: &Sample) {
+        for (i, w) in self.windows.iter().enumerate() {
+            if !w.contains(s.t) {
+                continue;
+            }
+            if let Some(e) = self.estimation.get_mut(i) {
+                e.add(s);
+            }
+            if let Some(p) = self.plant.get_mut(i) {
+                p.add(s);
+            }
+        }
+    }
+}
+
 impl Observer for Metrics {
     fn start(&mut self, info: &RunInfo) {
         self.h = info.control_period;
-        self.estimated = info.estimate.is_some();
+        self.acc.iter_mut().for_each(|a| *a = Acc::default());
+        let windows = self.windows.len();
+        self.estimation = if info.estimate.is_some() {
+            vec![EstimationAcc::default(); windows]
+        } else {
+            Vec::new()
+        };
         self.signals = info.internal.iter().chain(&info.outputs).copied().collect();
-        let n = self.signals.len();
-        self.acc.iter_mut().for_each(|a| {
-            *a = Acc::default();
-            a.signals.reset(n);
-        });
+        self.plant = if self.signals.is_empty() {
+            Vec::new()
+        } else {
+            vec![SignalAcc::new(self.signals.len()); windows]
+        };
     }
 
     fn observe(&mut self, s: &Sample) {
@@ -366,12 +395,9 @@ impl Observer for Metrics {
             a.heading.add(eh);
             a.commanded.add(&s.u, self.h);
             a.applied.add(&s.applied, self.h);
-            if self.estimated {
-                a.estimation.add(s);
-            }
-            if !self.signals.is_empty() {
-                a.signals.add(s);
-            }
+        }
+        if !(self.estimation.is_empty() && self.plant.is_empty()) {
+            self.observe_extra(s);
         }
     }
 }

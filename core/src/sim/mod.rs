@@ -281,7 +281,7 @@ where
                 t,
                 state: x,
                 seen,
-                estimate,
+                estimate: estimate.as_ref(),
                 internal: z,
                 outputs,
                 reference,

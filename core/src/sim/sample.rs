@@ -49,7 +49,7 @@ pub struct Sample<'a> {
     pub seen: PlantState,
     /// The estimator's output at `t_k` (its pose and velocity are `seen`), with its pose
     /// covariance where it keeps one; `None` without an estimator.
-    pub estimate: Option<Estimate>,
+    pub estimate: Option<&'a Estimate>,
     /// The plant's internal states at `t_k`, as named by [`RunInfo::internal`].
     pub internal: &'a [f64],
     /// The plant's derived outputs at `t_k`, as named by [`RunInfo::outputs`].
@@ -72,12 +72,14 @@ pub struct Sample<'a> {
 }
 
 impl Sample<'_> {
-    /// This sample without the plant's internal states and outputs: what a recording of the
-    /// rigid state, the reference and the commands keeps past the run.
+    /// This sample without the plant's internal states, outputs and estimator output (`seen`
+    /// stays): what a recording of the rigid state, the reference and the commands keeps past
+    /// the run.
     pub fn rigid(&self) -> Sample<'static> {
         Sample {
             internal: &[],
             outputs: &[],
+            estimate: None,
             ..*self
         }
     }

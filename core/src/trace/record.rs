@@ -26,6 +26,8 @@ pub struct Trace {
     applied: bool,
     /// Whether rows hold the estimate, and its NEES.
     estimate: Option<bool>,
+    /// Whether rows hold the plant's internal states or outputs.
+    plant_columns: bool,
 }
 
 impl Trace {
@@ -139,6 +141,7 @@ impl Trace {
             .collect();
         self.applied = info.actuators;
         self.estimate = info.estimate;
+        self.plant_columns = !(info.internal.is_empty() && info.outputs.is_empty());
         self.data.clear();
         self.data.reserve_exact(rows * self.columns.len());
     }
@@ -180,8 +183,10 @@ impl Observer for Trace {
         if self.applied {
             self.data.extend_from_slice(&[s.applied[0], s.applied[1]]);
         }
-        self.data.extend_from_slice(s.internal);
-        self.data.extend_from_slice(s.outputs);
+        if self.plant_columns {
+            self.data.extend_from_slice(s.internal);
+            self.data.extend_from_slice(s.outputs);
+        }
         if let Some(covariance) = self.estimate {
             let (p, nu) = (&s.seen.pose, &s.seen.nu);
             self.data
@@ -189,7 +194,7 @@ impl Observer for Trace {
             if covariance {
                 let nees = s
                     .estimate
-                    .and_then(|e| crate::sensing::nees(&e, &s.state.pose));
+                    .and_then(|e| crate::sensing::nees(e, &s.state.pose));
                 self.data.push(nees.unwrap_or(f64::NAN));
             }
         }
