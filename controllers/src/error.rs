@@ -196,6 +196,8 @@ pub enum PlantOffer {
     TorqueWithoutModel,
     /// Body velocity.
     Velocity,
+    /// Motor voltages (a DC motor driven without an inner current loop).
+    Voltage,
 }
 
 /// Why a law could not build its controller.
@@ -261,23 +263,36 @@ impl BuildError {
                 law,
                 needs: InputKind::Torque,
                 offers,
-            } => write!(
-                f,
-                "law `{law}` computes wheel torques from the plant's nominal model E0, but the \
-                 plant has {}; use a torque plant such as `differential_drive`",
-                match offers {
-                    PlantOffer::Velocity => "velocity input",
-                    _ => "no nominal model",
-                }
-            ),
+            } => match offers {
+                PlantOffer::Voltage => write!(
+                    f,
+                    "law `{law}` computes wheel torques, but the plant's motors take voltages; \
+                     give the actuator a current loop (`control = \"pi\"` or `\"ideal\"`) so \
+                     the plant takes torques"
+                ),
+                _ => write!(
+                    f,
+                    "law `{law}` computes wheel torques from the plant's nominal model E0, but \
+                     the plant has {}; use a torque plant such as `differential_drive`",
+                    match offers {
+                        PlantOffer::Velocity => "velocity input",
+                        _ => "no nominal model",
+                    }
+                ),
+            },
             BuildError::Plant {
                 law,
-                needs: InputKind::Velocity,
-                ..
+                needs: InputKind::Velocity | InputKind::Voltage,
+                offers,
             } => write!(
                 f,
-                "law `{law}` outputs a velocity, but the plant takes wheel torques; use a \
-                 torque law (`smdc`, `asmdc`) or a velocity-input plant (`unicycle`)"
+                "law `{law}` outputs a velocity, but the plant takes {}; use a torque law \
+                 (`smdc`, `asmdc`) or a velocity-input plant (`unicycle`)",
+                if *offers == PlantOffer::Voltage {
+                    "motor voltages"
+                } else {
+                    "wheel torques"
+                }
             ),
         }
     }

@@ -1,4 +1,4 @@
-//! What a plant's input means: wheel torques or body velocity.
+//! What a plant's input means: wheel torques, motor voltages or body velocity.
 
 /// What a plant's input `u` means.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -8,6 +8,9 @@ pub enum InputKind {
     Torque,
     /// Body velocity `(v, w)`, applied exactly (kinematic model, eq 1).
     Velocity,
+    /// Motor armature voltages `u = (u_r, u_l)` (V): a plant whose DC motors the law drives
+    /// directly (an `actuated` plant with `control = "voltage"`, docs/model.md "Actuators").
+    Voltage,
 }
 
 impl InputKind {
@@ -16,6 +19,7 @@ impl InputKind {
         match self {
             InputKind::Torque => ["tau_r", "tau_l"],
             InputKind::Velocity => ["u_v", "u_w"],
+            InputKind::Voltage => ["u_r", "u_l"],
         }
     }
 
@@ -24,6 +28,7 @@ impl InputKind {
         match self {
             InputKind::Torque => ["tau_applied_r", "tau_applied_l"],
             InputKind::Velocity => ["u_applied_v", "u_applied_w"],
+            InputKind::Voltage => ["u_applied_r", "u_applied_l"],
         }
     }
 }

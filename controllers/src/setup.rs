@@ -63,10 +63,10 @@ impl Setup {
             (input, _) => Err(BuildError::Plant {
                 law,
                 needs: InputKind::Torque,
-                offers: if input == InputKind::Velocity {
-                    PlantOffer::Velocity
-                } else {
-                    PlantOffer::TorqueWithoutModel
+                offers: match input {
+                    InputKind::Velocity => PlantOffer::Velocity,
+                    InputKind::Voltage => PlantOffer::Voltage,
+                    InputKind::Torque => PlantOffer::TorqueWithoutModel,
                 },
             }),
         }
@@ -76,6 +76,11 @@ impl Setup {
     pub fn velocity_input(&self, law: &'static str) -> Result<(), BuildError> {
         match self.input {
             InputKind::Velocity => Ok(()),
+            InputKind::Voltage => Err(BuildError::Plant {
+                law,
+                needs: InputKind::Velocity,
+                offers: PlantOffer::Voltage,
+            }),
             InputKind::Torque => Err(BuildError::Plant {
                 law,
                 needs: InputKind::Velocity,

@@ -18,6 +18,9 @@ pub enum Kind {
     DynamicLaw,
     /// A [`crate::Disturbance`]: an input disturbance (`[[disturbances]]`).
     Disturbance,
+    /// A [`crate::Actuator`]: the drive between the law and each wheel, inside an
+    /// `actuated` plant (`[plant.actuator]`).
+    Actuator,
 }
 
 impl Kind {
@@ -29,6 +32,7 @@ impl Kind {
             Kind::KinematicLaw => "kinematic",
             Kind::DynamicLaw => "dynamic",
             Kind::Disturbance => "disturbances",
+            Kind::Actuator => "plant.actuator",
         }
     }
 }

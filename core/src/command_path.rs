@@ -20,12 +20,43 @@ pub struct CommandPath {
     pub delay: u32,
     /// The most the delivered command may change per second (input units / s), per wheel.
     pub rate_limit: Option<f64>,
+    /// A transport delay given in seconds instead, added to `delay` once the control period
+    /// is known ([`CommandPath::resolve`]); it must be a whole number of periods.
+    pub delay_seconds: Option<f64>,
 }
 
 impl CommandPath {
     /// Whether the path passes every command through unchanged.
     pub fn is_identity(&self) -> bool {
-        self.delay == 0 && self.rate_limit.is_none()
+        self.delay == 0 && self.rate_limit.is_none() && self.delay_seconds.is_none()
+    }
+
+    /// The path for control period `h`: `delay_seconds` turned into whole periods (refused,
+    /// with the nearest whole delays, unless it is one to within a millionth of a period),
+    /// then checked by [`CommandPath::validate`].
+    pub fn resolve(&self, h: f64) -> Result<CommandPath, ConfigError> {
+        let mut path = *self;
+        if let Some(s) = self.delay_seconds {
+            let field = Field::key("delay_seconds");
+            crate::error::non_negative(field, s, "the transport delay (s)")?;
+            let n = s / h;
+            if (n - n.round()).abs() > 1e-6 || n.round() > MAX_COMMAND_DELAY as f64 {
+                return Err(ConfigError::at(
+                    "delay_seconds",
+                    format!(
+                        "{s:?} s is not a whole number of control periods ({h:?} s) up to \
+                         {MAX_COMMAND_DELAY}; make it {:?} or {:?} s, or give the delay in \
+                         periods",
+                        n.floor().min(MAX_COMMAND_DELAY as f64) * h,
+                        (n.floor() + 1.0).min(MAX_COMMAND_DELAY as f64) * h
+                    ),
+                ));
+            }
+            path.delay += n.round() as u32;
+            path.delay_seconds = None;
+        }
+        path.validate()?;
+        Ok(path)
     }
 
     /// Checks the delay bound and a positive rate limit; the error names `delay` or
@@ -122,7 +153,7 @@ mod tests {
         let u: Vec<f64> = (0..3000).map(|k| k as f64).collect();
         let path = CommandPath {
             delay: 20,
-            rate_limit: None,
+            ..CommandPath::default()
         };
         let out = run(path, 0.001, &u);
         assert!(out[..=20].iter().all(|&v| v == 0.0));
@@ -136,8 +167,8 @@ mod tests {
     fn rate_limit_ramps_at_its_slope() {
         // A unit step with a limit of 10 /s at h = 0.01: 0.1 per period, 10 periods to reach 1.
         let path = CommandPath {
-            delay: 0,
             rate_limit: Some(10.0),
+            ..CommandPath::default()
         };
         let mut u = vec![0.0];
         u.extend([1.0; 15]);
@@ -152,13 +183,26 @@ mod tests {
     fn refusals_name_the_field() {
         let long = CommandPath {
             delay: MAX_COMMAND_DELAY + 1,
-            rate_limit: None,
+            ..CommandPath::default()
         };
         assert_eq!(long.validate().unwrap_err().field(), "delay");
         let zero = CommandPath {
-            delay: 0,
             rate_limit: Some(0.0),
+            ..CommandPath::default()
         };
         assert_eq!(zero.validate().unwrap_err().field(), "rate_limit");
+    }
+
+    #[test]
+    fn a_delay_in_seconds_is_whole_periods_or_refused() {
+        let path = |s| CommandPath {
+            delay_seconds: Some(s),
+            ..CommandPath::default()
+        };
+        assert_eq!(path(0.02).resolve(1e-3).unwrap().delay, 20);
+        let e = path(0.0205).resolve(1e-3).unwrap_err();
+        assert_eq!(e.field(), "delay_seconds");
+        assert!(e.message().contains("0.02 or 0.021"), "{e}");
+        assert_eq!(path(-0.1).resolve(1e-3).unwrap_err().field(), "delay_seconds");
     }
 }

@@ -11,6 +11,7 @@
 //! Equation numbers refer to Koubaa, Boukattaya, Dammak, "Adaptive Sliding-Mode Dynamic
 //! Control for Path Tracking of Nonholonomic Wheeled Mobile Robot", JASE 9-2 (2015).
 
+pub mod actuator;
 pub mod cascade;
 pub mod catalog;
 pub mod command_path;
@@ -39,6 +40,7 @@ pub mod tunable;
 pub mod tune;
 pub mod unsigned;
 
+pub use actuator::Actuator;
 pub use cascade::{Cascade, CascadeController, CascadeOutput};
 pub use command_path::CommandPath;
 pub use disturbance::{Disturbance, Harmonic, Level, Perturbation, Variable, Variation};

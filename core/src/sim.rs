@@ -271,6 +271,9 @@ pub fn check<P: Plant + ?Sized, R: Reference + ?Sized>(
 ) -> Result<(), ConfigError> {
     settings.validate().map_err(|e| e.within("sim"))?;
     plant.validate().map_err(|e| e.within("plant"))?;
+    (plant.command_path())
+        .resolve(settings.control_period())
+        .map_err(|e| e.within("plant"))?;
     reference.validate().map_err(|e| e.within("reference"))?;
     let levels = plant.disturbance_levels();
     for (i, d) in disturbances.iter().enumerate() {
@@ -389,8 +392,9 @@ where
             .within("plant")
             .into());
         }
-        let path = self.plant.command_path();
-        path.validate().map_err(|e| e.within("plant"))?;
+        let path = (self.plant.command_path())
+            .resolve(settings.control_period())
+            .map_err(|e| e.within("plant"))?;
         let mut path = CommandPathState::new(&path, settings.control_period());
         let (mut n_dyn, mut n_kin) = (0, 0);
         check_state(0.0, initial)?;

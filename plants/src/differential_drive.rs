@@ -1,5 +1,5 @@
 use serde::{Deserialize, Serialize};
-use wmr_core::error::{positive, ConfigError, Field};
+use wmr_core::error::{non_negative, positive, ConfigError, Field};
 use wmr_core::plant::unknown_parameter;
 use wmr_core::{
     NominalModel, Perturbation, Plant, PlantState, Pose, Schedule, UncertainParameters, Vec2,
@@ -133,6 +133,19 @@ impl From<NominalParameters> for ActualParameters {
 /// With `torque_limit`, the motors saturate whatever the law asks: the applied torque is
 /// `clamp(u_i, -limit, limit) + tau_d` (the torque disturbance acts after the motor). The
 /// trace records the law's `u` and the applied `clamp(u_i, -limit, limit)`.
+///
+/// With a wheel inertia `J` about each axle (`wheel_inertia`, plus what an actuator's rotor
+/// adds, [`Plant::add_rotor_inertia`]), the general model's mass matrix (Sarkar, Yun, Kumar,
+/// "Control of mechanical systems with rolling constraints", IJRR 13(1) 1994; Fierro, Lewis,
+/// "Control of a nonholonomic mobile robot: backstepping kinematics into dynamics", JRS
+/// 14(3) 1997) adds the wheels' kinetic energy `J (omega_r^2 + omega_l^2) / 2` with
+/// `omega_{r,l} = (v +- b w) / r`:
+///
+/// ```text
+/// v' = (tau_r + tau_l) / (r m + 2 J / r),  w' = b (tau_r - tau_l) / (r I + 2 J b^2 / r)
+/// ```
+///
+/// With `J = 0` (the default) the formula above runs unchanged.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DifferentialDrive {
@@ -143,6 +156,15 @@ pub struct DifferentialDrive {
     /// Actuator saturation per wheel (N m), none by default.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub torque_limit: Option<f64>,
+    /// `J`, the inertia of each wheel and its drive train about the axle (kg m^2), 0 by
+    /// default (the paper's massless wheels).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub wheel_inertia: f64,
+}
+
+/// Whether `x` is zero (the default left out of a written table).
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl Default for DifferentialDrive {
@@ -152,6 +174,7 @@ impl Default for DifferentialDrive {
             nominal: NominalParameters::PAPER,
             actual: ActualParameters::PAPER,
             torque_limit: None,
+            wheel_inertia: 0.0,
         }
     }
 }
@@ -163,6 +186,7 @@ impl DifferentialDrive {
             nominal,
             actual: nominal.into(),
             torque_limit: None,
+            wheel_inertia: 0.0,
         }
     }
 }
@@ -189,10 +213,35 @@ impl Plant for DifferentialDrive {
         let tau = u + d.torque;
         let (s, c) = x.pose.phi.sin_cos();
         let v = x.nu[0];
+        let j = self.wheel_inertia;
+        let nu = if j == 0.0 {
+            Vec2::new((tau[0] + tau[1]) / (r * m), b * (tau[0] - tau[1]) / (r * i))
+        } else {
+            Vec2::new(
+                (tau[0] + tau[1]) / (r * m + 2.0 * j / r),
+                b * (tau[0] - tau[1]) / (r * i + 2.0 * j * b * b / r),
+            )
+        };
         PlantState {
             pose: Pose::new(v * c, v * s, x.nu[1]),
-            nu: Vec2::new((tau[0] + tau[1]) / (r * m), b * (tau[0] - tau[1]) / (r * i)) + d.accel,
+            nu: nu + d.accel,
         }
+    }
+
+    /// `((v + b w) / r, (v - b w) / r)` with the actual `r`, `b` at `t` (rolling without
+    /// slip).
+    fn wheel_speeds(&self, t: f64, x: &PlantState, _z: &[f64]) -> Option<Vec2> {
+        let (r, b) = (self.actual.wheel_radius.at(t), self.actual.half_track.at(t));
+        Some(Vec2::new(
+            (x.nu[0] + b * x.nu[1]) / r,
+            (x.nu[0] - b * x.nu[1]) / r,
+        ))
+    }
+
+    fn add_rotor_inertia(&mut self, j: f64) -> Result<(), ConfigError> {
+        non_negative(Field::key("rotor_inertia"), j, "the rotor inertia (kg m^2)")?;
+        self.wheel_inertia += j;
+        Ok(())
     }
 
     fn nominal_model(&self) -> Option<NominalModel> {
@@ -221,6 +270,11 @@ impl Plant for DifferentialDrive {
                 "the actuator torque limit (N m)",
             )?;
         }
+        non_negative(
+            Field::key("wheel_inertia"),
+            self.wheel_inertia,
+            "the wheel inertia (kg m^2)",
+        )?;
         self.actual.validate().map_err(|e| e.within("actual"))
     }
 

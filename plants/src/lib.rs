@@ -2,13 +2,17 @@
 //! # wmr-plants
 //!
 //! Plants for `wmr`: [`DifferentialDrive`], the dynamic model of eqs 1, 10, 11 and 19 with
-//! nominal (controller) and actual (possibly scheduled) parameters, and [`Unicycle`], the pure
-//! kinematic model of eq 1 for kinematic-only studies.
+//! nominal (controller) and actual (possibly scheduled) parameters; [`Unicycle`], the pure
+//! kinematic model of eq 1 for kinematic-only studies; and [`Actuated`], any torque plant
+//! with wheels driven through an [`actuator`] on each wheel (DC motor, lag, saturation).
 
+mod actuated;
+pub mod actuator;
 mod differential_drive;
 #[cfg(feature = "proptest")]
 pub mod proptest;
 mod unicycle;
 
+pub use actuated::{Actuated, ActuatedSpec, ACTUATOR_PREFIX};
 pub use differential_drive::{ActualParameters, DifferentialDrive, NominalParameters};
 pub use unicycle::Unicycle;

@@ -30,6 +30,7 @@ pub fn mismatched(max_relative: f64) -> impl Strategy<Value = DifferentialDrive>
             nominal,
             actual,
             torque_limit: None,
+            wheel_inertia: 0.0,
         }
     })
 }

@@ -45,6 +45,7 @@ impl PySetup {
             input: match s.input {
                 InputKind::Torque => "torque",
                 InputKind::Velocity => "velocity",
+                InputKind::Voltage => "voltage",
             },
             e0: s.nominal.map(|n| rows(&n.e)),
             e0_inv: s.nominal.map(|n| rows(&n.e_inv)),
