@@ -217,3 +217,59 @@ fn a_run_allocates_only_at_setup() {
         }
     }
 }
+
+/// An actuated plant (each catalog actuator on the differential drive) allocates nothing per
+/// RK4 step or per output, and a run with one allocates only at setup.
+#[test]
+fn actuated_plants_allocate_nothing_per_step() {
+    use wmr::core::Actuator;
+    use wmr::plants::Actuated;
+    let actuators = catalog_laws::<Box<dyn Actuator>>(Kind::Actuator);
+    assert!(actuators.len() >= 3, "dc_motor, lag, saturation");
+    let disturbances = builtin::builtin("paper-asmdc").unwrap().disturbances;
+    let state = PlantState {
+        pose: Pose::new(0.3, 0.4, 0.2),
+        nu: Vec2::new(0.2, 0.1),
+    };
+    for (name, actuator) in actuators {
+        let plant = Actuated::new(Box::new(DifferentialDrive::default()), actuator);
+        let mut z = [0.0; wmr::core::MAX_INTERNAL];
+        let z = &mut z[..plant.internal_names().len()];
+        let mut out = [0.0; wmr::core::MAX_OUTPUTS];
+        let out = &mut out[..plant.output_names().len()];
+        let n = allocations(|| {
+            let mut x = state;
+            for j in 0..100 {
+                let t = 10.0 + j as f64 * 1e-4;
+                let d = StagePerturbations {
+                    start: Perturbation::at(&disturbances, t),
+                    mid: Perturbation::at(&disturbances, t + 5e-5),
+                    end: Perturbation::at(&disturbances, t + 1e-4),
+                };
+                let u = plant.actuate(&Vec2::new(0.1, -0.1));
+                x = rk4_step(&plant, t, 1e-4, &x, z, &u, &d);
+                plant.outputs(t, &x, z, &u, out);
+            }
+            black_box((x, &out));
+        });
+        assert_eq!(n, 0, "actuator {name}: {n} allocations in 100 steps");
+    }
+    let count = |t_end: f64| {
+        let mut s = builtin::builtin("paper-asmdc").unwrap();
+        s.plant = Box::new(Actuated::new(
+            Box::new(DifferentialDrive::default()),
+            Box::new(wmr::plants::actuator::DcMotor {
+                control: wmr::plants::actuator::Control::Pi,
+                ..Default::default()
+            }),
+        ));
+        s.sim.t_end = t_end;
+        s.windows.clear();
+        let mut metrics = Metrics::new(&[]);
+        let mut t = Trace::new();
+        allocations(|| {
+            s.run(&mut (&mut metrics, &mut t)).unwrap();
+        })
+    };
+    assert_eq!(count(0.5), count(5.0), "a run with DC motors allocates only at setup");
+}

@@ -50,6 +50,13 @@ fn every_catalog_entry_loads_back_from_its_example() {
             let section = p.kind.section();
             if section == "disturbances" {
                 doc.insert(section.into(), toml::Value::Array(vec![example]));
+            } else if p.kind == wmr::core::catalog::Kind::Actuator {
+                // An actuator goes inside an `actuated` plant, on the paper's body.
+                let mut plant = toml::Table::new();
+                plant.insert("type".into(), "actuated".into());
+                plant.insert("body".into(), base["plant"].clone());
+                plant.insert("actuator".into(), example);
+                doc.insert("plant".into(), plant.into());
             } else {
                 doc.insert(section.into(), example);
             }
@@ -99,6 +106,7 @@ fn every_registered_type_is_in_the_catalog() {
         ),
         (Kind::DynamicLaw, registered::<Box<dyn wmr::DynamicLaw>>()),
         (Kind::Disturbance, registered::<Box<dyn wmr::Disturbance>>()),
+        (Kind::Actuator, registered::<Box<dyn wmr::core::Actuator>>()),
     ];
     for (kind, mut tags) in cases {
         tags.sort();
