@@ -271,5 +271,9 @@ fn actuated_plants_allocate_nothing_per_step() {
             s.run(&mut (&mut metrics, &mut t)).unwrap();
         })
     };
-    assert_eq!(count(0.5), count(5.0), "a run with DC motors allocates only at setup");
+    assert_eq!(
+        count(0.5),
+        count(5.0),
+        "a run with DC motors allocates only at setup"
+    );
 }

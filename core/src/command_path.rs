@@ -203,6 +203,9 @@ mod tests {
         let e = path(0.0205).resolve(1e-3).unwrap_err();
         assert_eq!(e.field(), "delay_seconds");
         assert!(e.message().contains("0.02 or 0.021"), "{e}");
-        assert_eq!(path(-0.1).resolve(1e-3).unwrap_err().field(), "delay_seconds");
+        assert_eq!(
+            path(-0.1).resolve(1e-3).unwrap_err().field(),
+            "delay_seconds"
+        );
     }
 }

@@ -101,7 +101,9 @@ impl Actuated {
     /// The wheel speeds, zero for a body that reports none (refused by validate).
     #[inline]
     fn omega(&self, t: f64, x: &PlantState, z_body: &[f64]) -> Vec2 {
-        self.body.wheel_speeds(t, x, z_body).unwrap_or_else(Vec2::zeros)
+        self.body
+            .wheel_speeds(t, x, z_body)
+            .unwrap_or_else(Vec2::zeros)
     }
 }
 
@@ -204,7 +206,12 @@ impl Plant for Actuated {
                  `differential_drive`",
             );
         }
-        if body.wheel_speeds(0.0, &PlantState::default(), &[0.0; MAX_INTERNAL][..self.n_body])
+        if body
+            .wheel_speeds(
+                0.0,
+                &PlantState::default(),
+                &[0.0; MAX_INTERNAL][..self.n_body],
+            )
             .is_none()
         {
             return refuse(
@@ -265,12 +272,12 @@ impl UncertainParameters for Actuated {
 }
 
 wmr_core::register_plugin!(Plant,
-    "a torque plant with wheels (body) driven through an actuator on each wheel (actuator): DC motor, lag, saturation",
-    "actuated" => Actuated::new(
-        Box::new(DifferentialDrive::default()),
-        Box::new(crate::actuator::DcMotor::default()),
-    ),
-    "actuated_saturation" => Actuated::new(
-        Box::new(DifferentialDrive::default()),
-        Box::new(Saturation { torque_limit: 2.0, motor: None, command: Default::default() }),
-    ));
+"a torque plant with wheels (body) driven through an actuator on each wheel (actuator): DC motor, lag, saturation",
+"actuated" => Actuated::new(
+    Box::new(DifferentialDrive::default()),
+    Box::new(crate::actuator::DcMotor::default()),
+),
+"actuated_saturation" => Actuated::new(
+    Box::new(DifferentialDrive::default()),
+    Box::new(Saturation { torque_limit: 2.0, motor: None, command: Default::default() }),
+));

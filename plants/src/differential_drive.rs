@@ -398,6 +398,39 @@ mod tests {
     }
 
     #[test]
+    fn wheel_inertia_adds_the_wheels_kinetic_energy() {
+        // With J on each axle, the torques' power tau . omega is the rate of
+        // (m v^2 + I w^2 + J (omega_r^2 + omega_l^2)) / 2, omega = ((v + b w)/r, (v - b w)/r).
+        let mut plant = DifferentialDrive::default();
+        let x = PlantState {
+            pose: Pose::new(0.0, 0.0, 0.4),
+            nu: Vec2::new(0.3, -0.7),
+        };
+        let (tau, none) = (Vec2::new(0.11, -0.04), Perturbation::default());
+        let old = plant.derivative(0.0, &x, &[], &tau, &none, &mut []);
+        plant.add_rotor_inertia(0.0).unwrap();
+        assert_eq!(plant.derivative(0.0, &x, &[], &tau, &none, &mut []), old);
+        let j = 2e-3;
+        plant.add_rotor_inertia(j).unwrap();
+        let f = plant.derivative(0.0, &x, &[], &tau, &none, &mut []);
+        let (m, i, r, b) = (6.0, 5.0, 0.03, 0.15);
+        let w = plant.wheel_speeds(0.0, &x, &[]).unwrap();
+        assert_relative_eq!(w[0], (0.3 - b * 0.7) / r, epsilon = 1e-12);
+        assert_relative_eq!(w[1], (0.3 + b * 0.7) / r, epsilon = 1e-12);
+        let (dwr, dwl) = ((f.nu[0] + b * f.nu[1]) / r, (f.nu[0] - b * f.nu[1]) / r);
+        let rate = m * x.nu[0] * f.nu[0] + i * x.nu[1] * f.nu[1] + j * (w[0] * dwr + w[1] * dwl);
+        assert_relative_eq!(rate, tau.dot(&w), epsilon = 1e-12);
+        assert!(
+            f.nu[0].abs() < old.nu[0].abs(),
+            "heavier wheels accelerate less"
+        );
+        assert_eq!(
+            plant.add_rotor_inertia(-1.0).unwrap_err().field(),
+            "rotor_inertia"
+        );
+    }
+
+    #[test]
     fn non_physical_parameters_are_refused_by_name() {
         let mut p = DifferentialDrive::default();
         p.nominal.mass = -4.0;

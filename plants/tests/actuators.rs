@@ -2,6 +2,7 @@
 //! energy balance of motor and robot, the zero-lag limit, a delay against a shifted command,
 //! the saturation actuator against `differential_drive`'s `torque_limit`, and refusals.
 
+use serde::{Deserialize, Serialize};
 use wmr_controllers::{
     Asmdc, Backstepping, Build, Cascade, CascadeController, CascadeOutput, DynamicOutput,
     KinematicInput, KinematicOutput, Motor,
@@ -9,7 +10,6 @@ use wmr_controllers::{
 use wmr_core::plant::{rk4_step, StagePerturbations};
 use wmr_core::reference::Sinusoid;
 use wmr_core::sim::{self, Observer, RunInfo, Sample};
-use serde::{Deserialize, Serialize};
 use wmr_core::{
     Actuator, Disturbance, Harmonic, Initial, Perturbation, Plant, PlantState, SimSettings,
     Simulator, Vec2,
@@ -53,7 +53,15 @@ fn integrate(
         let held = plant.actuate(&u(k as f64 * h));
         for j in 0..m {
             let t = (k * m + j) as f64 * dt;
-            x = rk4_step(plant, t, dt, &x, &mut z, &held, &StagePerturbations::default());
+            x = rk4_step(
+                plant,
+                t,
+                dt,
+                &x,
+                &mut z,
+                &held,
+                &StagePerturbations::default(),
+            );
             each(t + dt, &x, &z, &held);
         }
     }
@@ -72,14 +80,28 @@ fn constant_voltage_settles_where_torque_balances_viscous_friction() {
             motor.resistance,
         );
         let plant = Actuated::new(exact(), Box::new(motor));
-        let (x, z) = integrate(&plant, 1.0, 1e-3, 10, |_| Vec2::new(volts, volts), |_, _, _, _| {});
+        let (x, z) = integrate(
+            &plant,
+            1.0,
+            1e-3,
+            10,
+            |_| Vec2::new(volts, volts),
+            |_, _, _, _| {},
+        );
         // N k_t (V - k_e N omega) / R = b omega: omega = N k_t V / (R b + k_t k_e N^2); with
         // b = 0 the no-load speed V / (k_e N), at zero current.
         let omega = n * kt * volts / (r * viscous + kt * ke * n * n);
         let speed = x.nu[0] / PAPER.wheel_radius;
-        assert!((speed - omega).abs() < 1e-9 * omega, "b = {viscous}: {speed} vs {omega}");
+        assert!(
+            (speed - omega).abs() < 1e-9 * omega,
+            "b = {viscous}: {speed} vs {omega}"
+        );
         let current = (volts - ke * n * omega) / r;
-        assert!((z[0] - current).abs() < 1e-9, "b = {viscous}: i {} vs {current}", z[0]);
+        assert!(
+            (z[0] - current).abs() < 1e-9,
+            "b = {viscous}: i {} vs {current}",
+            z[0]
+        );
         assert!(x.nu[1].abs() < 1e-12, "equal voltages drive straight");
     }
 }
@@ -109,7 +131,10 @@ fn a_stalled_motor_draws_v_over_r_and_gives_the_stall_torque() {
     assert!((z[0] - stall_current).abs() < 1e-9 && (z[1] + stall_current).abs() < 1e-9);
     let tau = motor.torque(0.0, &u, &omega, &z, &mut [0.0; 2]);
     let stall = motor.gear_ratio * motor.torque_constant * stall_current;
-    assert!((tau[0] - stall).abs() < 1e-9 && (tau[1] + stall).abs() < 1e-9, "{tau}");
+    assert!(
+        (tau[0] - stall).abs() < 1e-9 && (tau[1] + stall).abs() < 1e-9,
+        "{tau}"
+    );
 }
 
 #[test]
@@ -134,7 +159,10 @@ fn ideal_current_control_gives_the_torque_within_the_voltage_limit() {
     assert!((out[2] - 0.5).abs() < 1e-12 && (out[0] - (r * i + ke * n * 5.0)).abs() < 1e-12);
     // A huge one saturates the voltage: i = (V - k_e N omega) / R.
     motor.outputs(0.0, &Vec2::new(100.0, 100.0), &omega, &[], &mut out);
-    assert!((out[0] - v).abs() < 1e-12 && (out[1] - v).abs() < 1e-12, "{out:?}");
+    assert!(
+        (out[0] - v).abs() < 1e-12 && (out[1] - v).abs() < 1e-12,
+        "{out:?}"
+    );
     assert!((out[4] - (v - ke * n * 5.0) / r).abs() < 1e-12);
     assert!((out[5] - (v + ke * n * 5.0) / r).abs() < 1e-12);
 }
@@ -213,8 +241,14 @@ fn electrical_power_is_kinetic_energy_rate_plus_dissipation() {
         let n = z.len() - 2;
         let (e_in, e_lost) = (z[n], z[n + 1]);
         let gap = (e_in - stored - e_lost).abs();
-        assert!(e_in > 1.0 && stored > 0.01 * e_in, "{control:?}: {e_in} J in, {stored} stored");
-        assert!(gap < 1e-7 * e_in, "{control:?}: in {e_in}, stored {stored}, lost {e_lost}, gap {gap}");
+        assert!(
+            e_in > 1.0 && stored > 0.01 * e_in,
+            "{control:?}: {e_in} J in, {stored} stored"
+        );
+        assert!(
+            gap < 1e-7 * e_in,
+            "{control:?}: in {e_in}, stored {stored}, lost {e_lost}, gap {gap}"
+        );
     }
 }
 
@@ -222,7 +256,13 @@ fn electrical_power_is_kinetic_energy_rate_plus_dissipation() {
 fn lag_error(tau_c: f64) -> f64 {
     let u = |t: f64| Vec2::new(0.2 * t.sin() + 0.1, 0.15 * (2.0 * t).cos());
     let bare = exact();
-    let lagged = Actuated::new(exact(), Box::new(Lag { tau_c, command: Command::default() }));
+    let lagged = Actuated::new(
+        exact(),
+        Box::new(Lag {
+            tau_c,
+            command: Command::default(),
+        }),
+    );
     let mut poses = Vec::new();
     integrate(&*bare, 3.0, 1e-3, 10, u, |_, x, _, _| poses.push(x.pose));
     let mut k = 0;
@@ -311,18 +351,36 @@ fn a_delay_of_whole_periods_is_the_command_shifted() {
         u((t - 0.007).max(0.0))
     }
     for command in [
-        Command { delay: 7, ..Command::default() },
-        Command { delay_seconds: Some(0.007), ..Command::default() },
+        Command {
+            delay: 7,
+            ..Command::default()
+        },
+        Command {
+            delay_seconds: Some(0.007),
+            ..Command::default()
+        },
     ] {
-        let lag = Lag { tau_c: 0.0, command };
+        let lag = Lag {
+            tau_c: 0.0,
+            command,
+        };
         let delayed = open_loop(&Actuated::new(exact(), Box::new(lag)), u);
         let bare = open_loop(&*exact(), shifted);
         assert_eq!(delayed.0.len(), bare.0.len());
         for (k, (a, b)) in delayed.0.iter().zip(&bare.0).enumerate() {
-            assert!((a.0.pose.x - b.0.pose.x).abs() < 1e-12 && (a.1 - b.1).norm() < 1e-12, "{k}");
+            assert!(
+                (a.0.pose.x - b.0.pose.x).abs() < 1e-12 && (a.1 - b.1).norm() < 1e-12,
+                "{k}"
+            );
         }
     }
-    let bad = Lag { tau_c: 0.0, command: Command { delay_seconds: Some(0.0075), ..Command::default() } };
+    let bad = Lag {
+        tau_c: 0.0,
+        command: Command {
+            delay_seconds: Some(0.0075),
+            ..Command::default()
+        },
+    };
     let plant = Actuated::new(exact(), Box::new(bad));
     let e = sim::check(&settings(1.0), &plant, &Sinusoid::default(), &[]).unwrap_err();
     assert_eq!(e.field(), "plant.delay_seconds", "{e}");
@@ -356,23 +414,43 @@ fn saturation_is_the_torque_limit_bit_for_bit() {
         torque_limit: Some(limit),
         ..DifferentialDrive::default()
     });
-    let sat = Saturation { torque_limit: limit, motor: None, command: Command::default() };
-    let new = paper_loop(&Actuated::new(Box::new(DifferentialDrive::default()), Box::new(sat)));
+    let sat = Saturation {
+        torque_limit: limit,
+        motor: None,
+        command: Command::default(),
+    };
+    let new = paper_loop(&Actuated::new(
+        Box::new(DifferentialDrive::default()),
+        Box::new(sat),
+    ));
     assert_eq!(new.1, ["wheel_torque_r", "wheel_torque_l"]);
     let clamped = old.0.iter().filter(|(_, a)| a[0].abs() == limit).count();
     assert!(clamped > 10, "the limit is active ({clamped} samples)");
-    assert!(old.0 == new.0, "the same states and applied torques, bit for bit");
+    assert!(
+        old.0 == new.0,
+        "the same states and applied torques, bit for bit"
+    );
 }
 
 #[test]
 fn the_motor_line_bounds_the_wheel_torque_at_the_wheel_speed() {
-    let motor = Motor { stall_torque: 0.3, free_speed: 20.0 };
-    let sat = Saturation { torque_limit: 0.2, motor: Some(motor), command: Command::default() };
+    let motor = Motor {
+        stall_torque: 0.3,
+        free_speed: 20.0,
+    };
+    let sat = Saturation {
+        torque_limit: 0.2,
+        motor: Some(motor),
+        command: Command::default(),
+    };
     for w in [0.0, 5.0, -12.0, 19.0, 25.0, f64::NAN] {
         let tau = sat.torque(0.0, &Vec2::new(1.0, -1.0), &Vec2::new(w, w), &[], &mut []);
         let line = (0.3 * (1.0 - w.abs() / 20.0)).clamp(0.0, 0.2);
         if w.is_nan() {
-            assert!(tau[0].is_nan() || tau[0].abs() <= 0.2, "no panic, no excess: {tau}");
+            assert!(
+                tau[0].is_nan() || tau[0].abs() <= 0.2,
+                "no panic, no excess: {tau}"
+            );
         } else {
             assert_eq!((tau[0], tau[1]), (line, -line), "omega = {w}");
         }
@@ -381,15 +459,52 @@ fn the_motor_line_bounds_the_wheel_torque_at_the_wheel_speed() {
 
 #[test]
 fn impossible_pairings_are_refused_by_field() {
-    let lag = || Box::new(Lag { tau_c: 0.01, command: Command::default() }) as Box<dyn Actuator>;
-    let e = Actuated::new(Box::new(wmr_plants::Unicycle {}), lag()).validate().unwrap_err();
+    let lag = || {
+        Box::new(Lag {
+            tau_c: 0.01,
+            command: Command::default(),
+        }) as Box<dyn Actuator>
+    };
+    let e = Actuated::new(Box::new(wmr_plants::Unicycle {}), lag())
+        .validate()
+        .unwrap_err();
     assert_eq!(e.field(), "body.type");
-    let limited = DifferentialDrive { torque_limit: Some(1.0), ..DifferentialDrive::default() };
-    let e = Actuated::new(Box::new(limited), lag()).validate().unwrap_err();
+    let limited = DifferentialDrive {
+        torque_limit: Some(1.0),
+        ..DifferentialDrive::default()
+    };
+    let e = Actuated::new(Box::new(limited), lag())
+        .validate()
+        .unwrap_err();
     assert!(e.message().contains("saturation"), "{e}");
-    let bad = DcMotor { resistance: 0.0, ..DcMotor::default() };
-    let e = Actuated::new(exact(), Box::new(bad)).validate().unwrap_err();
+    let bad = DcMotor {
+        resistance: 0.0,
+        ..DcMotor::default()
+    };
+    let e = Actuated::new(exact(), Box::new(bad))
+        .validate()
+        .unwrap_err();
     assert_eq!(e.field(), "actuator.resistance");
-    let gain = DcMotor { kp: Some(2.0), ..DcMotor::default() };
+    let gain = DcMotor {
+        kp: Some(2.0),
+        ..DcMotor::default()
+    };
     assert_eq!(gain.validate().unwrap_err().field(), "kp");
+}
+
+#[test]
+fn a_torque_law_refuses_a_voltage_plant_naming_the_fix() {
+    let motor = DcMotor {
+        control: Control::Voltage,
+        ..DcMotor::default()
+    };
+    let plant = Actuated::new(exact(), Box::new(motor));
+    let setup = sim::setup(&plant, &settings(1.0));
+    assert_eq!(setup.input, wmr_core::InputKind::Voltage);
+    assert_eq!(setup.input.columns(), ["u_r", "u_l"]);
+    let e = Asmdc::PAPER.build(&setup).unwrap_err().to_string();
+    assert!(
+        e.contains("voltages") && e.contains("control = \"pi\""),
+        "{e}"
+    );
 }

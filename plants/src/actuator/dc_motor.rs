@@ -234,16 +234,32 @@ impl Actuator for DcMotor {
 
     fn validate(&self) -> Result<(), ConfigError> {
         let k = Field::key;
-        positive(k("resistance"), self.resistance, "the armature resistance (ohm)")?;
-        positive(k("inductance"), self.inductance, "the armature inductance (H)")?;
-        positive(k("torque_constant"), self.torque_constant, "the torque constant (N m/A)")?;
+        positive(
+            k("resistance"),
+            self.resistance,
+            "the armature resistance (ohm)",
+        )?;
+        positive(
+            k("inductance"),
+            self.inductance,
+            "the armature inductance (H)",
+        )?;
+        positive(
+            k("torque_constant"),
+            self.torque_constant,
+            "the torque constant (N m/A)",
+        )?;
         positive(
             k("back_emf_constant"),
             self.back_emf_constant,
             "the back-EMF constant (V s/rad)",
         )?;
         positive(k("gear_ratio"), self.gear_ratio, "the gear ratio")?;
-        non_negative(k("rotor_inertia"), self.rotor_inertia, "the rotor inertia (kg m^2)")?;
+        non_negative(
+            k("rotor_inertia"),
+            self.rotor_inertia,
+            "the rotor inertia (kg m^2)",
+        )?;
         non_negative(
             k("viscous_friction"),
             self.viscous_friction,
@@ -259,7 +275,11 @@ impl Actuator for DcMotor {
             self.coulomb_speed,
             "the Coulomb friction's speed scale (rad/s)",
         )?;
-        positive(k("voltage_limit"), self.voltage_limit, "the voltage limit (V)")?;
+        positive(
+            k("voltage_limit"),
+            self.voltage_limit,
+            "the voltage limit (V)",
+        )?;
         for (name, gain) in [("kp", self.kp), ("ki", self.ki)] {
             let Some(g) = gain else { continue };
             if self.control != Control::Pi {

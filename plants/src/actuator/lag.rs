@@ -48,7 +48,11 @@ impl Actuator for Lag {
     }
 
     fn validate(&self) -> Result<(), ConfigError> {
-        non_negative(Field::key("tau_c"), self.tau_c, "the lag's time constant (s)")?;
+        non_negative(
+            Field::key("tau_c"),
+            self.tau_c,
+            "the lag's time constant (s)",
+        )?;
         self.command.validate().map_err(|e| e.within("command"))
     }
 
@@ -72,9 +76,9 @@ impl UncertainParameters for Lag {
 }
 
 wmr_core::register_plugin!(Actuator,
-    "a first-order lag tau_c tau' = u - tau on each wheel's torque, with an optional transport delay and rate limit",
-    "lag" => Lag { tau_c: 0.02, command: Command::default() },
-    "lag_delayed" => Lag {
-        tau_c: 0.02,
-        command: Command { delay: 20, ..Command::default() },
-    });
+"a first-order lag tau_c tau' = u - tau on each wheel's torque, with an optional transport delay and rate limit",
+"lag" => Lag { tau_c: 0.02, command: Command::default() },
+"lag_delayed" => Lag {
+    tau_c: 0.02,
+    command: Command { delay: 20, ..Command::default() },
+});

@@ -3,10 +3,10 @@
 
 use super::Command;
 use serde::{Deserialize, Serialize};
+use wmr_controllers::Motor;
 use wmr_core::error::{positive, ConfigError, Field};
 use wmr_core::plant::unknown_parameter;
 use wmr_core::{Actuator, CommandPath, UncertainParameters, Vec2};
-use wmr_controllers::Motor;
 
 /// A saturating torque source per wheel: each sample the commanded torque is clamped to
 /// `[-torque_limit, torque_limit]` (exactly `differential_drive`'s `torque_limit`: the trace's
@@ -72,7 +72,11 @@ impl Actuator for Saturation {
         if let Some(m) = &self.motor {
             let at = |k| Field::key(k).within("motor");
             positive(at("stall_torque"), m.stall_torque, "the stall torque (N m)")?;
-            positive(at("free_speed"), m.free_speed, "the no-load wheel speed (rad/s)")?;
+            positive(
+                at("free_speed"),
+                m.free_speed,
+                "the no-load wheel speed (rad/s)",
+            )?;
         }
         self.command.validate().map_err(|e| e.within("command"))
     }
@@ -97,10 +101,10 @@ impl UncertainParameters for Saturation {
 }
 
 wmr_core::register_plugin!(Actuator,
-    "a saturating torque source: clamp(tau, +-torque_limit), optionally under a motor's torque-speed line",
-    "saturation" => Saturation { torque_limit: 2.0, motor: None, command: Command::default() },
-    "saturation_motor" => Saturation {
-        torque_limit: 2.0,
-        motor: Some(Motor { stall_torque: 3.0, free_speed: 40.0 }),
-        command: Command::default(),
-    });
+"a saturating torque source: clamp(tau, +-torque_limit), optionally under a motor's torque-speed line",
+"saturation" => Saturation { torque_limit: 2.0, motor: None, command: Command::default() },
+"saturation_motor" => Saturation {
+    torque_limit: 2.0,
+    motor: Some(Motor { stall_torque: 3.0, free_speed: 40.0 }),
+    command: Command::default(),
+});
