@@ -22,8 +22,8 @@ pub enum Kind {
     Sensor,
     /// A [`crate::EstimatorSpec`]: what the laws see of the measurements (`[estimator]`).
     EstimatorSpec,
-    /// An actuator between a law and a plant's wheels (`[plant.actuator]` of an `actuated`
-    /// plant).
+    /// A [`crate::Actuator`]: the drive between the law and each wheel, inside an
+    /// `actuated` plant (`[plant.actuator]`).
     Actuator,
 }
 
