@@ -3,12 +3,20 @@
 //!
 //! Plants for `wmr`: [`DifferentialDrive`], the dynamic model of eqs 1, 10, 11 and 19 with
 //! nominal (controller) and actual (possibly scheduled) parameters, and [`Unicycle`], the pure
-//! kinematic model of eq 1 for kinematic-only studies.
+//! kinematic model of eq 1 for kinematic-only studies; [`SlipDrive`], the differential drive
+//! whose wheels slip by the [`traction`] model, and [`SkidSteer`], a four-wheel skid-steer
+//! robot.
 
 mod differential_drive;
 #[cfg(feature = "proptest")]
 pub mod proptest;
+mod skid_steer;
+mod slip_drive;
+pub mod traction;
 mod unicycle;
 
 pub use differential_drive::{ActualParameters, DifferentialDrive, NominalParameters};
+pub use skid_steer::SkidSteer;
+pub use slip_drive::SlipDrive;
+pub use traction::Traction;
 pub use unicycle::Unicycle;
