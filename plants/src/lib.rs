@@ -7,6 +7,7 @@
 //! whose wheels slip by the [`traction`] model, and [`SkidSteer`], a four-wheel skid-steer
 //! robot.
 
+mod chassis;
 mod differential_drive;
 #[cfg(feature = "proptest")]
 pub mod proptest;

@@ -2,16 +2,16 @@
 //! the traction model, so that it turns about instantaneous centres of rotation (ICRs) outside
 //! its wheel tracks (docs/model.md, "Skid steering").
 
+use crate::chassis;
 use crate::traction::{dissipation, Traction, GRAVITY};
-use crate::{ActualParameters, DifferentialDrive, NominalParameters};
+use crate::{ActualParameters, NominalParameters};
 use serde::{Deserialize, Serialize};
-use wmr_core::error::{non_negative, positive, ConfigError, Field};
-use wmr_core::plant::unknown_parameter;
-use wmr_core::{NominalModel, Perturbation, Plant, PlantState, Pose, UncertainParameters, Vec2};
+use wmr_core::error::{positive, ConfigError, Field};
+use wmr_core::{NominalModel, Perturbation, Plant, PlantState, UncertainParameters, Vec2};
 
 /// Below this yaw rate (rad/s) the robot is not turning: its ICRs are at infinity and the ICR
 /// outputs read 0.
-pub const NOT_TURNING: f64 = 1e-6;
+const NOT_TURNING: f64 = 1e-6;
 
 /// A four-wheel skid-steer robot (Kozlowski & Pazderski 2004): centre of mass at the
 /// geometric centre, wheels at `(+-a, +-c)` in the body frame (`x` forward, `y` left), the two
@@ -48,18 +48,29 @@ pub struct SkidSteer {
 }
 
 impl Default for SkidSteer {
-    /// A skid-steer of the paper's robot's size: m = 4 kg, I = 3.75 kg m^2, r = 0.03 m,
-    /// c = 0.15 m, a = 0.1 m, two 0.1 kg wheels per side (`J_s = 9e-5 kg m^2`), rubber on a
-    /// dry floor; actual parameters as nominal.
+    /// A skid-steer of the paper's robot's size: [`SkidSteer::NOMINAL`], a = 0.1 m, two 0.1 kg
+    /// wheels per side (`J_s = 9e-5 kg m^2`), rubber on a dry floor; actual parameters as
+    /// nominal.
     fn default() -> Self {
         Self {
-            nominal: NominalParameters::PAPER,
-            actual: NominalParameters::PAPER.into(),
+            nominal: Self::NOMINAL,
+            actual: Self::NOMINAL.into(),
             half_wheelbase: 0.1,
             side_inertia: 9e-5,
             traction: Traction::RUBBER_ON_FLOOR,
         }
     }
+}
+
+impl SkidSteer {
+    /// A 4 kg body of 0.3 m by 0.36 m, `I = m (L^2 + W^2) / 12 = 0.1 kg m^2`, on wheels of
+    /// r = 0.03 m at c = 0.15 m either side of the centre.
+    pub const NOMINAL: NominalParameters = NominalParameters {
+        mass: 4.0,
+        inertia: 0.1,
+        wheel_radius: 0.03,
+        half_track: 0.15,
+    };
 }
 
 /// The wheels' positions `(x_i / a, y_i / c)` and sides (0 right, 1 left): front right, rear
@@ -122,39 +133,24 @@ impl Plant for SkidSteer {
             self.half_wheelbase,
         );
         let f = self.contact(t, x, z).force;
-        let (v, w, v_y) = (x.nu[0], x.nu[1], z[2]);
-        let (mut fx, mut fy, mut moment, mut side) = (0.0, 0.0, 0.0, [0.0; 2]);
+        let (mut force, mut moment, mut rim) = (Vec2::zeros(), 0.0, [0.0; 2]);
         for (k, &(xi, yi, s)) in WHEELS.iter().enumerate() {
-            fx += f[k][0];
-            fy += f[k][1];
+            force += f[k];
             moment += a * xi * f[k][1] - c * yi * f[k][0];
-            side[s] += f[k][0];
+            rim[s] += f[k][0];
         }
-        let tau = u + d.torque;
-        dz[0] = (tau[0] - r * side[0]) / self.side_inertia;
-        dz[1] = (tau[1] - r * side[1]) / self.side_inertia;
-        dz[2] = fy / m - w * v;
-        let (s, co) = x.pose.phi.sin_cos();
-        PlantState {
-            pose: Pose::new(v * co - v_y * s, v * s + v_y * co, w),
-            nu: Vec2::new(fx / m + w * v_y, moment / i) + d.accel,
-        }
+        chassis::drive(u, d, rim, r, self.side_inertia, dz);
+        chassis::motion(x, z, (force, moment), (m, i), d, dz)
     }
 
     fn internal_names(&self) -> Vec<&'static str> {
-        vec!["omega_r", "omega_l", "v_lat"]
+        chassis::INTERNAL.to_vec()
     }
 
     /// The side speeds of a robot moving as a differential drive of half track `c`
     /// (`r omega = v +- c w`), no lateral velocity.
     fn initial_internal(&self, x: &PlantState, z: &mut [f64]) {
-        let (r, c) = (
-            self.actual.wheel_radius.at(0.0),
-            self.actual.half_track.at(0.0),
-        );
-        z[0] = (x.nu[0] + c * x.nu[1]) / r;
-        z[1] = (x.nu[0] - c * x.nu[1]) / r;
-        z[2] = 0.0;
+        chassis::rolling(&self.actual, x, z);
     }
 
     fn wheel_speeds(&self, _t: f64, _x: &PlantState, z: &[f64]) -> Option<Vec2> {
@@ -163,13 +159,7 @@ impl Plant for SkidSteer {
 
     /// `J_s += j`: one motor drives each side.
     fn add_rotor_inertia(&mut self, j: f64) -> Result<(), ConfigError> {
-        non_negative(
-            Field::key("rotor_inertia"),
-            j,
-            "the rotor inertia at the wheel",
-        )?;
-        self.side_inertia += j;
-        Ok(())
+        chassis::add_inertia(&mut self.side_inertia, j)
     }
 
     fn output_names(&self) -> Vec<&'static str> {
@@ -186,7 +176,7 @@ impl Plant for SkidSteer {
 
     /// The lateral slip velocities of the front and rear wheels (m/s); the ICR of the body
     /// `(x_icr, y_icr) = (-v_y / w, v / w)` and the `y` of the right and left treads' ICRs,
-    /// `(v - r omega) / w` (m, body frame; 0 while `|w| <` [`NOT_TURNING`]); the power the
+    /// `(v - r omega) / w` (m, body frame; 0 while `|w| < 1e-6 rad/s`); the power the
     /// slip dissipates (W).
     fn outputs(&self, t: f64, x: &PlantState, z: &[f64], _u: &Vec2, out: &mut [f64]) {
         let Contact { slip, force } = self.contact(t, x, z);
@@ -210,23 +200,17 @@ impl Plant for SkidSteer {
     }
 
     fn validate(&self) -> Result<(), ConfigError> {
-        DifferentialDrive {
-            nominal: self.nominal,
-            actual: self.actual,
-            ..DifferentialDrive::default()
-        }
-        .validate()?;
         positive(
             Field::key("half_wheelbase"),
             self.half_wheelbase,
             "half the distance between the axles a (m)",
         )?;
-        positive(
-            Field::key("side_inertia"),
+        let side = (
+            "side_inertia",
             self.side_inertia,
             "the inertia of one side's drive train (kg m^2)",
-        )?;
-        self.traction.validate().map_err(|e| e.within("traction"))
+        );
+        chassis::validate(&self.nominal, &self.actual, side, &self.traction)
     }
 
     fn uncertain(&mut self) -> Option<&mut dyn UncertainParameters> {
@@ -253,12 +237,9 @@ impl UncertainParameters for SkidSteer {
         match name {
             "half_wheelbase" => self.half_wheelbase *= factor,
             "side_inertia" => self.side_inertia *= factor,
-            _ if self.traction.scale(name, factor) => {}
             _ => {
-                return self
-                    .actual
-                    .scale(name, factor)
-                    .map_err(|_| unknown_parameter(name, self.names()))
+                let known = self.names();
+                return chassis::scale(&mut self.actual, &mut self.traction, (name, factor), known);
             }
         }
         Ok(())

@@ -2,12 +2,12 @@
 //! states, the ground acts through the traction model at each wheel (docs/model.md, "Wheel
 //! slip").
 
+use crate::chassis;
 use crate::traction::{dissipation, Traction, GRAVITY};
-use crate::{ActualParameters, DifferentialDrive, NominalParameters};
+use crate::{ActualParameters, NominalParameters};
 use serde::{Deserialize, Serialize};
-use wmr_core::error::{non_negative, positive, ConfigError, Field};
-use wmr_core::plant::unknown_parameter;
-use wmr_core::{NominalModel, Perturbation, Plant, PlantState, Pose, UncertainParameters, Vec2};
+use wmr_core::error::ConfigError;
+use wmr_core::{NominalModel, Perturbation, Plant, PlantState, UncertainParameters, Vec2};
 
 /// A differential-drive robot with wheel inertia and wheel-ground slip:
 ///
@@ -22,7 +22,7 @@ use wmr_core::{NominalModel, Perturbation, Plant, PlantState, Pose, UncertainPar
 /// mass); the lateral velocity `v_y`, zero for the no-slip robot, is an internal state beside
 /// the wheel speeds `omega_r, omega_l`. The acceleration disturbance adds to `nu'`, the torque
 /// disturbance to the wheel torques. As the slip stiffnesses grow and `J` shrinks this tends
-/// to [`DifferentialDrive`] with the same actual parameters.
+/// to [`DifferentialDrive`](crate::DifferentialDrive) with the same actual parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SlipDrive {
@@ -97,31 +97,18 @@ impl Plant for SlipDrive {
         let Contact {
             force: [fr, fl], ..
         } = self.contact(t, x, z);
-        let (v, w, v_y) = (x.nu[0], x.nu[1], z[2]);
-        let tau = u + d.torque;
-        dz[0] = (tau[0] - r * fr[0]) / self.wheel_inertia;
-        dz[1] = (tau[1] - r * fl[0]) / self.wheel_inertia;
-        dz[2] = (fr[1] + fl[1]) / m - w * v;
-        let (s, c) = x.pose.phi.sin_cos();
-        PlantState {
-            pose: Pose::new(v * c - v_y * s, v * s + v_y * c, w),
-            nu: Vec2::new((fr[0] + fl[0]) / m + w * v_y, b * (fr[0] - fl[0]) / i) + d.accel,
-        }
+        chassis::drive(u, d, [fr[0], fl[0]], r, self.wheel_inertia, dz);
+        let total = (fr + fl, b * (fr[0] - fl[0]));
+        chassis::motion(x, z, total, (m, i), d, dz)
     }
 
     fn internal_names(&self) -> Vec<&'static str> {
-        vec!["omega_r", "omega_l", "v_lat"]
+        chassis::INTERNAL.to_vec()
     }
 
     /// Rolling without slip: `r omega = v +- b w`, no lateral velocity.
     fn initial_internal(&self, x: &PlantState, z: &mut [f64]) {
-        let (r, b) = (
-            self.actual.wheel_radius.at(0.0),
-            self.actual.half_track.at(0.0),
-        );
-        z[0] = (x.nu[0] + b * x.nu[1]) / r;
-        z[1] = (x.nu[0] - b * x.nu[1]) / r;
-        z[2] = 0.0;
+        chassis::rolling(&self.actual, x, z);
     }
 
     fn wheel_speeds(&self, _t: f64, _x: &PlantState, z: &[f64]) -> Option<Vec2> {
@@ -130,13 +117,7 @@ impl Plant for SlipDrive {
 
     /// `J += j`: the drive train turns with the wheel.
     fn add_rotor_inertia(&mut self, j: f64) -> Result<(), ConfigError> {
-        non_negative(
-            Field::key("rotor_inertia"),
-            j,
-            "the rotor inertia at the wheel",
-        )?;
-        self.wheel_inertia += j;
-        Ok(())
+        chassis::add_inertia(&mut self.wheel_inertia, j)
     }
 
     fn output_names(&self) -> Vec<&'static str> {
@@ -171,18 +152,12 @@ impl Plant for SlipDrive {
     }
 
     fn validate(&self) -> Result<(), ConfigError> {
-        DifferentialDrive {
-            nominal: self.nominal,
-            actual: self.actual,
-            ..DifferentialDrive::default()
-        }
-        .validate()?;
-        positive(
-            Field::key("wheel_inertia"),
+        let wheel = (
+            "wheel_inertia",
             self.wheel_inertia,
             "the wheel inertia (kg m^2)",
-        )?;
-        self.traction.validate().map_err(|e| e.within("traction"))
+        );
+        chassis::validate(&self.nominal, &self.actual, wheel, &self.traction)
     }
 
     fn uncertain(&mut self) -> Option<&mut dyn UncertainParameters> {
@@ -207,12 +182,9 @@ impl UncertainParameters for SlipDrive {
     fn scale(&mut self, name: &str, factor: f64) -> Result<(), ConfigError> {
         match name {
             "wheel_inertia" => self.wheel_inertia *= factor,
-            _ if self.traction.scale(name, factor) => {}
             _ => {
-                return self
-                    .actual
-                    .scale(name, factor)
-                    .map_err(|_| unknown_parameter(name, self.names()))
+                let known = self.names();
+                return chassis::scale(&mut self.actual, &mut self.traction, (name, factor), known);
             }
         }
         Ok(())

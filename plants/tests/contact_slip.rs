@@ -3,7 +3,7 @@
 
 mod contact_common;
 
-use contact_common::{output, simulate, Balance, Run};
+use contact_common::{assert_refused, assert_straight, balance_of, output, simulate, Run};
 use wmr_core::plant::{rk4_step, StagePerturbations};
 use wmr_core::{Plant, PlantState, Pose, Schedule, Vec2};
 use wmr_plants::{DifferentialDrive, SlipDrive, Traction};
@@ -13,15 +13,6 @@ use wmr_plants::{DifferentialDrive, SlipDrive, Traction};
 fn torques(t: f64) -> Vec2 {
     let k = (t * 1e3).floor() * 1e-3;
     Vec2::new(0.08 + 0.05 * (2.0 * k).sin(), 0.08 - 0.04 * (3.0 * k).cos())
-}
-
-/// The kinetic energy of body and wheels (J).
-fn kinetic(p: &SlipDrive, run: &Run) -> f64 {
-    let a = &p.actual;
-    let (v, w, v_y) = (run.x.nu[0], run.x.nu[1], run.z[2]);
-    0.5 * a.mass.at(0.0) * (v * v + v_y * v_y)
-        + 0.5 * a.inertia.at(0.0) * w * w
-        + 0.5 * p.wheel_inertia * (run.z[0].powi(2) + run.z[1].powi(2))
 }
 
 #[test]
@@ -70,28 +61,11 @@ fn stiff_contact_and_light_wheels_approach_the_no_slip_plant() {
 }
 
 #[test]
-fn equal_torques_drive_straight_and_conserve_momentum() {
+fn equal_torques_drive_straight_and_slip_by_force_over_stiffness() {
     let plant = SlipDrive::default();
     let tau = 0.5; // N m per wheel, 16.7 N of a 23.5 N friction circle
-    let run = simulate(
-        &plant,
-        PlantState::default(),
-        1e-5,
-        100_000,
-        |_| Vec2::new(tau, tau),
-        |_, _, _, _| {},
-    );
     let (m, r) = (6.0, 0.03);
-    // The floor's forces are internal to robot + wheels: m v + J (omega_r + omega_l) / r = 2 tau t / r.
-    let momentum = m * run.x.nu[0] + plant.wheel_inertia * (run.z[0] + run.z[1]) / r;
-    assert!(
-        (momentum - 2.0 * tau * 1.0 / r).abs() < 1e-9 * momentum,
-        "{momentum}"
-    );
-    assert_eq!(
-        (run.x.nu[1], run.z[2], run.x.pose.y, run.x.pose.phi),
-        (0.0, 0.0, 0.0, 0.0)
-    );
+    let run = assert_straight(&plant, tau, (m, plant.wheel_inertia, r));
     // Each wheel pushes F = (tau / r) m / (m + 2 J / r^2) and slips by F / C backwards.
     let slip = output(&plant, "slip_r", 1.0, &run, &Vec2::new(tau, tau));
     let force = m * 2.0 * tau / r / (m + 2.0 * plant.wheel_inertia / (r * r)) / 2.0;
@@ -120,31 +94,18 @@ fn wheel_work_is_kinetic_energy_plus_slip_loss() {
             Vec2::new(-0.2, 0.4)
         }
     };
-    let mut balance = Balance::default();
-    let mut peak = 0.0f64;
     let x0 = PlantState {
         pose: Pose::new(0.0, 0.0, 0.5),
         nu: Vec2::new(0.3, 0.2),
     };
-    simulate(&plant, x0, 1e-5, 100_000, u, |t, run, before, after| {
-        let p_slip = output(&plant, "slip_power", t, run, after);
-        peak = peak.max(p_slip);
-        balance.add(
-            t,
-            Vec2::new(run.z[0], run.z[1]),
-            before,
-            after,
-            p_slip,
-            kinetic(&plant, run),
-        );
-    });
-    assert!(balance.min_slip_power() >= 0.0);
-    assert!(peak > 1.0, "the wheel spins: {peak} W"); // saturated slip dissipates watts
-    let residual = balance.residual();
+    let (m, i) = (6.0, 0.3); // kg, kg m^2
+    let balance = balance_of(&plant, x0, u, (m, i, plant.wheel_inertia));
+    balance.assert_closes();
+    // Saturated slip dissipates watts: the wheel spins.
     assert!(
-        residual.abs() < 1e-6 * balance.input.abs(),
-        "{residual} J of {} J",
-        balance.input
+        balance.max_slip_power() > 1.0,
+        "{} W",
+        balance.max_slip_power()
     );
 }
 
@@ -183,19 +144,12 @@ fn starts_rolling_without_slip_and_reports_it() {
 
 #[test]
 fn parameters_are_checked_scaled_and_take_rotor_inertia_by_name() {
-    let mut p = SlipDrive::default();
-    p.wheel_inertia = 0.0;
-    assert_eq!(p.validate().unwrap_err().field(), "wheel_inertia");
-    let mut p = SlipDrive::default();
-    p.traction.friction = -1.0;
-    assert_eq!(p.validate().unwrap_err().field(), "traction.friction");
-    let mut p = SlipDrive::default();
-    p.nominal.half_track = 0.0;
-    assert_eq!(p.validate().unwrap_err().field(), "nominal.half_track");
-    let mut p = SlipDrive::default();
-    p.actual.mass = Schedule::Constant(-1.0);
-    assert_eq!(p.validate().unwrap_err().field(), "actual.mass");
-    assert!(SlipDrive::default().validate().is_ok());
+    assert_refused::<SlipDrive>(&[
+        (|p| p.wheel_inertia = 0.0, "wheel_inertia"),
+        (|p| p.traction.friction = -1.0, "traction.friction"),
+        (|p| p.nominal.half_track = 0.0, "nominal.half_track"),
+        (|p| p.actual.mass = Schedule::Constant(-1.0), "actual.mass"),
+    ]);
 
     let mut p = SlipDrive::default();
     p.add_rotor_inertia(1e-3).unwrap();

@@ -17,7 +17,7 @@ pub struct Run {
 /// `each(t, run, before, after)` at every step's start and once at the end, with the inputs
 /// held over the step that ends there (`before`) and the one that starts (`after`; the last
 /// input at both ends of the run).
-pub fn simulate<P: Plant>(
+pub fn simulate<P: Plant + ?Sized>(
     plant: &P,
     x0: PlantState,
     dt: f64,
@@ -57,6 +57,7 @@ pub struct Balance {
     pub end: f64,
     last: Option<(f64, f64, f64)>,
     min_power: f64,
+    max_power: f64,
 }
 
 impl Balance {
@@ -81,23 +82,55 @@ impl Balance {
             }
         }
         self.min_power = self.min_power.min(p_slip);
+        self.max_power = self.max_power.max(p_slip);
         self.end = kinetic;
         self.last = Some((t, p_in, p_slip));
     }
 
-    /// The smallest slip power seen (W): never negative, since friction only removes energy.
-    pub fn min_slip_power(&self) -> f64 {
-        self.min_power
+    /// The largest slip power seen (W).
+    pub fn max_slip_power(&self) -> f64 {
+        self.max_power
     }
 
-    /// `input - (end - start) - dissipated` (J): zero to integration accuracy.
-    pub fn residual(&self) -> f64 {
-        self.input - (self.end - self.start) - self.dissipated
+    /// Asserts that slip never fed energy in and that `input - (end - start) - dissipated`
+    /// is zero to 1e-6 of the input work.
+    pub fn assert_closes(&self) {
+        assert!(self.min_power >= 0.0, "slip power {} W", self.min_power);
+        let residual = self.input - (self.end - self.start) - self.dissipated;
+        assert!(
+            residual.abs() < 1e-6 * self.input.abs(),
+            "{residual} J of {} J",
+            self.input
+        );
     }
 }
 
+/// The energy balance of 1 s of `plant` from `x0` under the torques `u(t)`, by steps of
+/// 10 us, for a body of mass `m` and inertia `i` on drive trains of inertia `j` each:
+/// `T = m (v^2 + v_y^2) / 2 + i w^2 / 2 + j (omega_r^2 + omega_l^2) / 2`.
+pub fn balance_of<P: Plant + ?Sized>(
+    plant: &P,
+    x0: PlantState,
+    u: impl Fn(f64) -> Vec2,
+    (m, i, j): (f64, f64, f64),
+) -> Balance {
+    let kinetic = |run: &Run| {
+        let (v, w, v_y) = (run.x.nu[0], run.x.nu[1], run.z[2]);
+        0.5 * m * (v * v + v_y * v_y)
+            + 0.5 * i * w * w
+            + 0.5 * j * (run.z[0].powi(2) + run.z[1].powi(2))
+    };
+    let mut balance = Balance::default();
+    simulate(plant, x0, 1e-5, 100_000, u, |t, run, before, after| {
+        let p_slip = output(plant, "slip_power", t, run, after);
+        let omega = Vec2::new(run.z[0], run.z[1]);
+        balance.add(t, omega, before, after, p_slip, kinetic(run));
+    });
+    balance
+}
+
 /// The value of the output `name` of `plant` at `(t, x, z)` with input `u`.
-pub fn output<P: Plant>(plant: &P, name: &str, t: f64, run: &Run, u: &Vec2) -> f64 {
+pub fn output<P: Plant + ?Sized>(plant: &P, name: &str, t: f64, run: &Run, u: &Vec2) -> f64 {
     let names = plant.output_names();
     let mut out = vec![0.0; names.len()];
     plant.outputs(t, &run.x, &run.z, u, &mut out);
@@ -105,4 +138,44 @@ pub fn output<P: Plant>(plant: &P, name: &str, t: f64, run: &Run, u: &Vec2) -> f
         .iter()
         .position(|n| *n == name)
         .expect("an output of the plant")]
+}
+
+/// A way to spoil a valid plant, and the field its validation must then name.
+pub type Spoil<P> = (fn(&mut P), &'static str);
+
+/// Checks that the default plant validates and that each spoiled one is refused by the
+/// field named.
+pub fn assert_refused<P: Plant + Default>(spoils: &[Spoil<P>]) {
+    assert!(P::default().validate().is_ok());
+    for (spoil, field) in spoils {
+        let mut p = P::default();
+        spoil(&mut p);
+        assert_eq!(p.validate().unwrap_err().field(), *field);
+    }
+}
+
+/// Drives `plant` from rest for 1 s with the torque `tau` (N m) on both sides and checks the
+/// straight line: no yaw, no lateral velocity, and the momentum of body (mass `m`) and drive
+/// trains (inertia `j` per side, rims of radius `r`), on which the floor's forces are
+/// internal: `m v + j (omega_r + omega_l) / r = 2 tau t / r`. Returns the final state.
+pub fn assert_straight<P: Plant + ?Sized>(plant: &P, tau: f64, (m, j, r): (f64, f64, f64)) -> Run {
+    let u = Vec2::new(tau, tau);
+    let run = simulate(
+        plant,
+        PlantState::default(),
+        1e-5,
+        100_000,
+        |_| u,
+        |_, _, _, _| {},
+    );
+    let momentum = m * run.x.nu[0] + j * (run.z[0] + run.z[1]) / r;
+    assert!(
+        (momentum - 2.0 * tau / r).abs() < 1e-9 * momentum,
+        "{momentum}"
+    );
+    assert_eq!(
+        (run.x.nu[1], run.z[2], run.x.pose.y, run.x.pose.phi),
+        (0.0, 0.0, 0.0, 0.0)
+    );
+    run
 }
