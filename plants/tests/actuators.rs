@@ -336,6 +336,7 @@ fn open_loop(plant: &dyn Plant, u: fn(f64) -> Vec2) -> Record {
         reference: &Sinusoid::default(),
         controller: &mut OpenLoop(u),
         disturbances: &[],
+        sensing: Default::default(),
     }
     .run(&settings(2.0), &Initial::default().state(), &mut record)
     .unwrap();
@@ -401,6 +402,7 @@ fn paper_loop(plant: &dyn Plant) -> Record {
         reference: &Sinusoid::default(),
         controller: &mut controller,
         disturbances: &disturbances,
+        sensing: Default::default(),
     }
     .run(&s, &Initial::default().state(), &mut record)
     .unwrap();
