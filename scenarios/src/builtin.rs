@@ -1,17 +1,22 @@
-//! The built-in scenarios: the paper's experiments, exactly as docs/model.md pins them.
+//! The built-in scenarios: the paper's experiments, exactly as docs/model.md pins them, and
+//! the same on robots as they are built ([`crate::realistic`]).
 
 use wmr_core::reference::Sinusoid;
 use wmr_core::{DynamicLaw, GaussianSensor, Harmonic, Initial, Scenario, SimSettings, Window};
 use wmr_laws::{Asmdc, Backstepping, Law, Smdc};
 use wmr_plants::DifferentialDrive;
+use crate::realistic;
 
 /// Names of the built-in scenarios, in the order `wmr list` shows them.
-pub const NAMES: [&str; 5] = [
+pub const NAMES: [&str; 8] = [
     "paper-smdc",
     "paper-smdc-atan",
     "paper-asmdc",
     "tune-smdc",
     "tune-asmdc-100hz",
+    "realistic-asmdc",
+    "realistic-smdc",
+    "skid-steer-asmdc",
 ];
 
 /// The `[tune]` table of `tune-smdc`: the switching gain K (both channels tied) and the
@@ -148,6 +153,17 @@ pub fn builtin(name: &str) -> Option<Scenario> {
             s.tune = Some(toml::from_str(TUNE_ASMDC_100HZ).expect("the built-in [tune] table parses"));
             s
         }
+        "realistic-asmdc" => realistic::realistic(
+            name,
+            "The paper's ASMDC on a realistic robot: DC motors (12 V, 20 ms delay), slip (mu = 0.3), encoders + gyro + 10 Hz pose fixes through an EKF",
+            None,
+        ),
+        "realistic-smdc" => realistic::realistic(
+            name,
+            "The paper's SMDC (sgn) on the realistic robot of realistic-asmdc",
+            Some(Box::new(Law(Smdc::PAPER))),
+        ),
+        "skid-steer-asmdc" => realistic::skid_steer(),
         _ => return None,
     })
 }

@@ -16,6 +16,7 @@
 #![warn(missing_docs)]
 
 mod builtin;
+pub mod realistic;
 mod load;
 
 pub use builtin::{builtin, paper, paper_windows, with_exact_plant, NAMES};

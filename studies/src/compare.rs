@@ -43,7 +43,8 @@ pub struct Case {
 /// 0.5 m wide, and the initial error is 0.58 m.
 pub const DIVERGED_BEYOND: f64 = 2.0;
 
-/// The five scenarios, each built from `paper-asmdc` (whose laws each pair replaces).
+/// The six scenarios: five built from `paper-asmdc`, and the realistic robot of
+/// `realistic-asmdc` (each pair replaces the laws).
 pub fn cases() -> Vec<Case> {
     let paper = || {
         let mut s = wmr_scenarios::builtin("paper-asmdc").expect("a built-in");
@@ -68,6 +69,9 @@ pub fn cases() -> Vec<Case> {
     };
     let mut slow = paper();
     slow.sim.control_every = 10;
+    let mut realistic = wmr_scenarios::builtin("realistic-asmdc").expect("a built-in");
+    realistic.windows = vec![Window::new("after", AFTER, realistic.sim.t_end)];
+    realistic.sim.max_position_error = Some(DIVERGED_BEYOND);
     vec![
         Case {
             name: "nominal",
@@ -93,6 +97,11 @@ pub fn cases() -> Vec<Case> {
             name: "100Hz",
             what: "paper with the controller at 100 Hz (plant at 1 kHz)",
             scenario: slow,
+        },
+        Case {
+            name: "realistic",
+            what: "DC motors (12 V, 20 ms delay), slip (mu 0.3), encoders + gyro + 10 Hz fixes via an EKF; start on the path, disturbance / 10",
+            scenario: realistic,
         },
     ]
 }
@@ -144,7 +153,17 @@ pub struct Row {
     pub step_ns: f64,
     /// `(t, position error)` from 5 s on, for the plots.
     pub error: (Vec<f64>, Vec<f64>),
+    /// The plant's signals of [`PANELS`] it has (motor current, wheel slip) at the times of
+    /// `error`, for the plots.
+    pub signals: Vec<(&'static str, Vec<f64>)>,
 }
+
+/// The plant signals the study plots where a plant has them, with their axis labels: the
+/// right motor's current and the right wheel's longitudinal slip velocity.
+pub const PANELS: [(&str, &str); 2] = [
+    ("i_r", "right motor current (A)"),
+    ("slip_r", "right wheel slip velocity (m/s)"),
+];
 
 /// What the cascade saw at one sample, to replay it for timing.
 struct Seen {
@@ -228,6 +247,13 @@ fn run_one(
             keep.iter().map(|&i| t[i]).collect(),
             keep.iter().map(|&i| e1[i].hypot(e2[i])).collect(),
         ),
+        signals: PANELS
+            .iter()
+            .filter_map(|&(name, _)| {
+                let v = trace.column(name)?;
+                Some((name, keep.iter().map(|&i| v[i]).collect()))
+            })
+            .collect(),
     }
 }
 
@@ -394,6 +420,33 @@ pub fn plots(cases: &[Case], rows: &[Row], dir: &ResultDir) -> Result<Vec<String
                 (1000, 560),
             )?;
             files.push(file);
+            for (name, label) in PANELS {
+                let series: Vec<Series> = picked
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, r)| {
+                        let (_, y) = r.signals.iter().find(|(n, _)| *n == name)?;
+                        Some(Series::solid(r.dynamic, &r.error.0, y, PALETTE[i % PALETTE.len()]))
+                    })
+                    .collect();
+                if series.is_empty() {
+                    continue;
+                }
+                let file = format!("{}-{kname}-{name}.svg", case.name);
+                plot::render(
+                    &Panel {
+                        title: format!("{}: {kname} + each torque law, {label}", case.name),
+                        x_label: "t (s)".to_string(),
+                        y_label: label.to_string(),
+                        series,
+                        markers: vec![(10.0, "disturbance onset".to_string())],
+                    },
+                    dir,
+                    &file,
+                    (1000, 560),
+                )?;
+                files.push(file);
+            }
         }
     }
     Ok(files)

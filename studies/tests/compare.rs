@@ -10,7 +10,7 @@ use wmr_studies::compare::{self, TAU_LIMIT};
 #[test]
 fn the_study_flags_the_wound_up_asmdc_and_not_the_limited_one() {
     let cases = compare::cases();
-    assert_eq!(cases.len(), 5);
+    assert_eq!(cases.len(), 6);
     let kin: Vec<(&'static str, Box<dyn KinematicLaw>)> =
         vec![("backstepping", Box::new(Law(Backstepping::PAPER)))];
     let dynamic: Vec<(&'static str, Box<dyn DynamicLaw>)> = vec![
@@ -21,7 +21,7 @@ fn the_study_flags_the_wound_up_asmdc_and_not_the_limited_one() {
         ),
     ];
     let rows = compare::run_pairs(&cases, &kin, &dynamic);
-    assert_eq!(rows.len(), 10);
+    assert_eq!(rows.len(), 12);
     let row = |case: &str, law: &str| {
         rows.iter()
             .find(|r| r.case == case && r.dynamic == law)

@@ -1,7 +1,7 @@
 //! The comparison study: `cargo run --release --bin compare [-- --out DIR] [--quiet]`.
 //!
-//! Runs every kinematic x torque law pair of the catalog on five scenarios (nominal; the
-//! paper's; 5 N m actuators; noisy sensors; 100 Hz control), prints a markdown table per
+//! Runs every kinematic x torque law pair of the catalog on six scenarios (nominal; the
+//! paper's; 5 N m actuators; noisy sensors; 100 Hz control; the realistic robot), prints a markdown table per
 //! scenario, and writes `DIR/compare.csv` and one SVG per scenario and kinematic law
 //! (default `out/compare`). README.md explains how to read it.
 //!
