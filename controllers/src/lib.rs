@@ -28,6 +28,14 @@
 //!   limits, with anti-windup;
 //! - [`Passthrough`]: `u = nu_c`, for a velocity-input plant (kinematic studies).
 //!
+//! Estimators ([`Estimator`]: the sensors' [`Measurements`] -> the [`Estimate`] of the pose and
+//! `nu` the laws see), in [`estimate`]:
+//! - [`Perfect`]: the full-state measurement passed through;
+//! - [`Odometry`]: dead reckoning from encoder increments (exact arcs), heading optionally from
+//!   the gyro;
+//! - [`Ekf`]: an extended Kalman filter over pose, velocity and gyro bias fusing encoders, gyro
+//!   and late pose fixes (re-propagated from a fixed history).
+//!
 //! A [`Cascade`] of one of each is one [`CascadeController`]: the command feeds the torque law
 //! at the same sample, both in one call (what the simulator steps, and a firmware loop too).
 //!
@@ -85,7 +93,10 @@ pub use controller::{
     KinematicController, KinematicInput, KinematicOutput, Stateful, MAX_CHANNELS,
 };
 pub use error::{BuildError, Field, PlantOffer, Rule};
-pub use estimate::{Estimate, Estimator, Measurements, PoseFix};
+pub use estimate::{
+    Ekf, EkfEstimator, Estimate, Estimator, Geometry, Measurements, Odometry, OdometryEstimator,
+    Perfect, PerfectEstimator, PoseFix,
+};
 pub use input_kind::InputKind;
 pub use passthrough::{Passthrough, PassthroughController};
 pub use pure_pursuit::{PurePursuit, PurePursuitController};

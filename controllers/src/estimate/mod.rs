@@ -3,6 +3,19 @@
 //! controllers, an estimator is plain validated parameters that build a fixed-size runtime
 //! value owning every state (the pose, its covariance); a step neither allocates nor locks.
 
+mod ekf;
+mod history;
+mod odometry;
+mod perfect;
+
+pub use ekf::{Ekf, EkfEstimator, STATES};
+pub use history::HISTORY;
+pub use odometry::{Odometry, OdometryEstimator};
+pub use perfect::{Perfect, PerfectEstimator};
+
+use crate::error::{positive, BuildError, Field};
+use crate::math;
+use crate::setup::NominalModel;
 use crate::signal::{Pose, Vec2};
 
 /// An absolute pose measurement (motion capture, GNSS, a map match) that arrives late.
@@ -51,4 +64,76 @@ pub trait Estimator {
 
     /// Forgets every state: the estimator as it was built.
     fn reset(&mut self);
+}
+
+/// The pose after moving `ds` (m) along an arc that turns the heading by `dphi` (rad),
+/// exactly (a circular arc of constant curvature, Thrun et al. 2005, sec 5.3):
+/// `x += ds sinc(dphi / 2) cos(phi + dphi / 2)`, likewise `y` with `sin`, `phi += dphi`.
+/// The chord form `sinc` (`sin u / u`, its series below `|u| = 1e-4`) stays exact as
+/// `dphi -> 0`, where the arc is a straight segment.
+#[inline]
+pub fn arc(pose: &Pose, ds: f64, dphi: f64) -> Pose {
+    let u = 0.5 * dphi;
+    let chord = ds * sinc(u);
+    let (s, c) = math::sin_cos(pose.phi + u);
+    Pose::new(pose.x + chord * c, pose.y + chord * s, pose.phi + dphi)
+}
+
+/// `sin u / u`, and `1 - u^2 / 6` below `|u| = 1e-4` (where the next term, `u^4 / 120`, is
+/// under 1e-18).
+#[inline]
+fn sinc(u: f64) -> f64 {
+    if u.abs() < 1e-4 {
+        1.0 - u * u / 6.0
+    } else {
+        math::sin_cos(u).0 / u
+    }
+}
+
+/// The wheels' geometry for dead reckoning: the nominal wheel radius `r` and half-track `b`
+/// (m) that turn wheel-angle increments into the arc the robot drove:
+/// `ds = r (d theta_r + d theta_l) / 2`, `dphi = r (d theta_r - d theta_l) / (2 b)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Geometry {
+    /// Wheel radius `r` (m), > 0.
+    pub wheel_radius: f64,
+    /// Half-track `b` (m): half the wheel separation, > 0.
+    pub half_track: f64,
+}
+
+impl Geometry {
+    /// The geometry of a nominal model.
+    pub fn of(nominal: &NominalModel) -> Self {
+        Self {
+            wheel_radius: nominal.wheel_radius,
+            half_track: nominal.half_track,
+        }
+    }
+
+    /// Checks both lengths; the error names the field.
+    pub fn check(&self) -> Result<(), BuildError> {
+        positive(
+            Field::key("wheel_radius"),
+            self.wheel_radius,
+            "the wheel radius r (m)",
+        )?;
+        positive(
+            Field::key("half_track"),
+            self.half_track,
+            "the half-track b (m)",
+        )?;
+        Ok(())
+    }
+
+    /// `(ds, dphi)` (m, rad) of the wheel-angle increments `d = (d theta_r, d theta_l)`.
+    #[inline]
+    pub fn increment(&self, d: &Vec2) -> (f64, f64) {
+        let (r, b) = (self.wheel_radius, self.half_track);
+        (0.5 * r * (d[0] + d[1]), 0.5 * r * (d[0] - d[1]) / b)
+    }
+}
+
+/// Refuses a control period that is not finite and positive.
+fn check_period(h: f64) -> Result<(), BuildError> {
+    positive(Field::key("control_period"), h, "the control period h (s)").map(|_| ())
 }

@@ -1,0 +1,355 @@
+//! The `ekf` estimator: an extended Kalman filter over the pose, the body velocity and the
+//! gyro's bias, fusing encoders, gyro and late pose fixes (Thrun et al. 2005, ch 3.3; the
+//! measurement set of robot_localization's `ekf_node`; latency by re-propagation).
+
+use super::history::{Ring, HISTORY};
+use super::{arc, check_period, Estimate, Estimator, Geometry, Measurements, PoseFix};
+use crate::error::{non_negative, non_negative_each, positive, positive_each, BuildError, Field};
+use crate::signal::{wrap_angle, Pose, Vec2};
+#[cfg(feature = "serde")]
+use serde::{Deserialize, Serialize};
+
+/// The filter's state length: `s = (x, y, phi, v, w, b_g)`.
+pub const STATES: usize = 6;
+const X: usize = 0;
+const Y: usize = 1;
+const PHI: usize = 2;
+const V: usize = 3;
+const W: usize = 4;
+const B: usize = 5;
+
+type Vector = [f64; STATES];
+type Matrix = [[f64; STATES]; STATES];
+
+/// Parameters of the EKF over `s = (x, y, phi, v, w, b_g)` (pose, body velocity, gyro bias).
+///
+/// ```text
+/// predict:  pose_k = arc(pose_{k-1}, v h, w h),  v, w, b_g random walks
+///           P = F P F^T + diag(0, 0, 0, a_v^2 h, a_w^2 h, q_b^2 h)
+/// encoders: z = (ds / h, dphi / h) = (v, w) + n,  R = diag((r e / h)^2, (r e / (b h))^2) + Q_vw
+/// gyro:     z = w + b_g + n,  R = g^2
+/// pose fix: z = (x, y, phi) + n at the sample it was taken,  R = diag(p^2),
+///           the heading innovation wrapped to (-pi, pi]
+/// ```
+///
+/// Each update is a sequence of scalar updates (exact, the noises being independent) with
+/// the symmetric form `P - u u^T / s`, `u = P h^T`, evaluated on one triangle and mirrored.
+/// A fix `age` seconds old is fused into the state of the sample `round(age / h)` periods
+/// back, kept in a ring of the last [`HISTORY`] samples, which are then re-propagated with
+/// their own measurements; an older fix is dropped (and counted).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(deny_unknown_fields)
+)]
+pub struct Ekf {
+    /// Standard deviation `e` of a wheel-angle reading's error (rad), > 0: `q / sqrt(12)` for
+    /// the quantization step `q = 2 pi / counts_per_revolution`.
+    pub encoder_std: f64,
+    /// Standard deviation `g` of the gyro's white noise per sample (rad/s), > 0.
+    pub gyro_std: f64,
+    /// The gyro bias's random walk `q_b` (rad/s per sqrt(s)), >= 0.
+    pub gyro_bias_walk: f64,
+    /// Standard deviation `p` of a pose fix's noise: x, y (m), phi (rad), each > 0.
+    pub pose_std: [f64; 3],
+    /// White-noise accelerations `a_v` (m/s^2 per sqrt(Hz)) and `a_w` (rad/s^2 per
+    /// sqrt(Hz)) driving the velocity random walk, each > 0.
+    pub acceleration_std: [f64; 2],
+    /// Initial standard deviations of `x, y` (m), `phi` (rad), `v` (m/s), `w` (rad/s) and
+    /// `b_g` (rad/s), each >= 0.
+    pub initial_std: [f64; STATES],
+}
+
+impl Default for Ekf {
+    /// A 1024-count encoder, a consumer MEMS gyro, centimetre pose fixes, a start known to a
+    /// centimetre.
+    fn default() -> Self {
+        Self {
+            encoder_std: core::f64::consts::TAU / 1024.0 / 12f64.sqrt(),
+            gyro_std: 0.01,
+            gyro_bias_walk: 1e-3,
+            pose_std: [0.01, 0.01, 0.02],
+            acceleration_std: [1.0, 2.0],
+            initial_std: [0.01, 0.01, 0.01, 0.05, 0.05, 0.01],
+        }
+    }
+}
+
+impl Ekf {
+    /// Checks every parameter; the error names the field.
+    pub fn check(&self) -> Result<(), BuildError> {
+        positive(
+            Field::key("encoder_std"),
+            self.encoder_std,
+            "a noise standard deviation",
+        )?;
+        positive(
+            Field::key("gyro_std"),
+            self.gyro_std,
+            "a noise standard deviation",
+        )?;
+        non_negative(
+            Field::key("gyro_bias_walk"),
+            self.gyro_bias_walk,
+            "a random walk (rad/s per sqrt(s))",
+        )?;
+        positive_each("pose_std", &self.pose_std, "a noise standard deviation")?;
+        positive_each(
+            "acceleration_std",
+            &self.acceleration_std,
+            "a white-noise acceleration",
+        )?;
+        non_negative_each(
+            "initial_std",
+            &self.initial_std,
+            "an initial standard deviation",
+        )
+    }
+
+    /// The filter for control period `h` (s) and the nominal `geometry`, starting at `pose`
+    /// and `nu` with zero bias and covariance `diag(initial_std^2)`.
+    pub fn build(
+        &self,
+        h: f64,
+        geometry: Geometry,
+        pose: Pose,
+        nu: Vec2,
+    ) -> Result<EkfEstimator, BuildError> {
+        self.check()?;
+        check_period(h)?;
+        geometry.check()?;
+        let mut covariance = [[0.0; STATES]; STATES];
+        for (i, s) in self.initial_std.iter().enumerate() {
+            covariance[i][i] = s * s;
+        }
+        let (r, b, e) = (geometry.wheel_radius, geometry.half_track, self.encoder_std);
+        let [a_v, a_w] = self.acceleration_std;
+        let initial = Belief {
+            state: [pose.x, pose.y, pose.phi, nu[0], nu[1], 0.0],
+            covariance,
+        };
+        Ok(EkfEstimator {
+            h,
+            geometry,
+            q: [
+                a_v * a_v * h,
+                a_w * a_w * h,
+                self.gyro_bias_walk.powi(2) * h,
+            ],
+            r_encoders: [
+                (r * e / h).powi(2) + a_v * a_v * h,
+                (r * e / (b * h)).powi(2) + a_w * a_w * h,
+            ],
+            r_gyro: self.gyro_std.powi(2),
+            r_pose: [
+                self.pose_std[0].powi(2),
+                self.pose_std[1].powi(2),
+                self.pose_std[2].powi(2),
+            ],
+            initial,
+            now: initial,
+            angles: None,
+            history: Ring::new(),
+            dropped: 0,
+        })
+    }
+}
+
+/// A state estimate and its covariance.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Belief {
+    state: Vector,
+    covariance: Matrix,
+}
+
+/// What a sample's correction used, kept to replay it after a late fix.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Sample {
+    /// The belief after the sample's corrections.
+    belief: Belief,
+    /// The encoders' `(v, w)`, if they gave an increment.
+    encoders: Option<Vec2>,
+    /// The gyro's reading.
+    gyro: Option<f64>,
+}
+
+/// The running EKF: the belief, the last wheel angles and the history of samples.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EkfEstimator {
+    h: f64,
+    geometry: Geometry,
+    /// Process noise added per period to `v`, `w`, `b_g`.
+    q: [f64; 3],
+    r_encoders: [f64; 2],
+    r_gyro: f64,
+    r_pose: [f64; 3],
+    initial: Belief,
+    now: Belief,
+    angles: Option<Vec2>,
+    history: Ring<Sample>,
+    dropped: u64,
+}
+
+impl EkfEstimator {
+    /// The gyro bias estimate `b_g` (rad/s).
+    pub fn gyro_bias(&self) -> f64 {
+        self.now.state[B]
+    }
+
+    /// The full covariance of `(x, y, phi, v, w, b_g)`.
+    pub fn covariance(&self) -> [[f64; STATES]; STATES] {
+        self.now.covariance
+    }
+
+    /// How many pose fixes were older than the history ([`HISTORY`] samples) and dropped.
+    pub fn dropped_fixes(&self) -> u64 {
+        self.dropped
+    }
+
+    /// `P = F P F^T + Q` and the state moved along its arc over one period. `F` is the
+    /// Jacobian of the midpoint form `x += v h cos(phi + w h / 2)` (the arc's chord factor
+    /// `sinc(w h / 2)` differs from 1 by `O(h^2)`), applied by its few non-zero entries.
+    #[inline]
+    fn predict(&self, b: &mut Belief) {
+        let h = self.h;
+        let s = &mut b.state;
+        let (v, w) = (s[V], s[W]);
+        let (sn, cs) = crate::math::sin_cos(s[PHI] + 0.5 * w * h);
+        let moved = arc(&Pose::new(s[X], s[Y], s[PHI]), v * h, w * h);
+        (s[X], s[Y], s[PHI]) = (moved.x, moved.y, moved.phi);
+        let vh = v * h;
+        let fx = [-vh * sn, h * cs, -0.5 * vh * h * sn];
+        let fy = [vh * cs, h * sn, 0.5 * vh * h * cs];
+        let p = &mut b.covariance;
+        // A = F P: rows x, y, phi (phi's from the old rows).
+        for j in 0..STATES {
+            let (p2, p3, p4) = (p[PHI][j], p[V][j], p[W][j]);
+            p[X][j] += fx[0] * p2 + fx[1] * p3 + fx[2] * p4;
+            p[Y][j] += fy[0] * p2 + fy[1] * p3 + fy[2] * p4;
+            p[PHI][j] += h * p4;
+        }
+        // P = A F^T: columns x, y, phi likewise.
+        for row in p.iter_mut() {
+            let (a2, a3, a4) = (row[PHI], row[V], row[W]);
+            row[X] += fx[0] * a2 + fx[1] * a3 + fx[2] * a4;
+            row[Y] += fy[0] * a2 + fy[1] * a3 + fy[2] * a4;
+            row[PHI] += h * a4;
+        }
+        p[V][V] += self.q[0];
+        p[W][W] += self.q[1];
+        p[B][B] += self.q[2];
+    }
+
+    /// The sample's encoder and gyro updates.
+    #[inline]
+    fn correct(&self, b: &mut Belief, encoders: Option<Vec2>, gyro: Option<f64>) {
+        if let Some(z) = encoders {
+            scalar_update(b, &[V], z[0] - b.state[V], self.r_encoders[0]);
+            scalar_update(b, &[W], z[1] - b.state[W], self.r_encoders[1]);
+        }
+        if let Some(g) = gyro {
+            scalar_update(b, &[W, B], g - b.state[W] - b.state[B], self.r_gyro);
+        }
+    }
+
+    /// Fuses `fix` into the sample it was taken at and re-propagates to the newest.
+    fn fuse_late(&mut self, fix: &PoseFix) {
+        let back = (fix.age / self.h).round();
+        let r = self.r_pose;
+        let back = if (0.0..HISTORY as f64).contains(&back) {
+            back as usize
+        } else {
+            HISTORY
+        };
+        let Some(sample) = self.history.back(back) else {
+            self.dropped += 1;
+            return;
+        };
+        let b = &mut sample.belief;
+        scalar_update(b, &[X], fix.pose.x - b.state[X], r[0]);
+        scalar_update(b, &[Y], fix.pose.y - b.state[Y], r[1]);
+        scalar_update(b, &[PHI], wrap_angle(fix.pose.phi - b.state[PHI]), r[2]);
+        let mut belief = *b;
+        for d in (0..back).rev() {
+            let Some(sample) = self.history.back(d) else {
+                break;
+            };
+            let (encoders, gyro) = (sample.encoders, sample.gyro);
+            self.predict(&mut belief);
+            self.correct(&mut belief, encoders, gyro);
+            if let Some(sample) = self.history.back(d) {
+                sample.belief = belief;
+            }
+        }
+        self.now = belief;
+    }
+
+    fn estimate_of(&self) -> Estimate {
+        let (s, p) = (&self.now.state, &self.now.covariance);
+        Estimate {
+            pose: Pose::new(s[X], s[Y], s[PHI]),
+            nu: Vec2::new(s[V], s[W]),
+            pose_covariance: Some([
+                [p[0][0], p[0][1], p[0][2]],
+                [p[1][0], p[1][1], p[1][2]],
+                [p[2][0], p[2][1], p[2][2]],
+            ]),
+        }
+    }
+}
+
+/// A scalar update with `h = sum of the unit vectors at idx`, innovation `y` and noise
+/// variance `r`: `u = P h^T`, `s = h u + r`, `x += u y / s`, `P -= u u^T / s` (one triangle
+/// computed, mirrored: `P` stays exactly symmetric).
+#[inline]
+fn scalar_update(b: &mut Belief, idx: &[usize], y: f64, r: f64) {
+    let p = &mut b.covariance;
+    let mut u = [0.0; STATES];
+    for (i, ui) in u.iter_mut().enumerate() {
+        *ui = idx.iter().map(|&j| p[i][j]).sum();
+    }
+    let s = idx.iter().map(|&j| u[j]).sum::<f64>() + r;
+    let inv = 1.0 / s;
+    for i in 0..STATES {
+        b.state[i] += u[i] * inv * y;
+        for j in i..STATES {
+            let pij = p[i][j] - u[i] * u[j] * inv;
+            p[i][j] = pij;
+            p[j][i] = pij;
+        }
+    }
+}
+
+impl Estimator for EkfEstimator {
+    #[inline]
+    fn estimate(&mut self, _t: f64, measured: &Measurements) -> Estimate {
+        let mut belief = self.now;
+        if self.history.len() > 0 {
+            self.predict(&mut belief);
+        }
+        let encoders = measured.wheel_angles.and_then(|theta| {
+            let before = self.angles.replace(theta)?;
+            let (ds, dphi) = self.geometry.increment(&(theta - before));
+            Some(Vec2::new(ds, dphi) / self.h)
+        });
+        self.correct(&mut belief, encoders, measured.gyro);
+        self.now = belief;
+        self.history.push(Sample {
+            belief,
+            encoders,
+            gyro: measured.gyro,
+        });
+        if let Some(fix) = &measured.pose_fix {
+            self.fuse_late(fix);
+        }
+        self.estimate_of()
+    }
+
+    fn reset(&mut self) {
+        self.now = self.initial;
+        self.angles = None;
+        self.history.clear();
+        self.dropped = 0;
+    }
+}
