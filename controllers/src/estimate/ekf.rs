@@ -66,7 +66,7 @@ impl Default for Ekf {
     /// centimetre.
     fn default() -> Self {
         Self {
-            encoder_std: core::f64::consts::TAU / 1024.0 / 12f64.sqrt(),
+            encoder_std: core::f64::consts::TAU / 1024.0 / crate::math::sqrt(12.0),
             gyro_std: 0.01,
             gyro_bias_walk: 1e-3,
             pose_std: [0.01, 0.01, 0.02],
@@ -132,20 +132,16 @@ impl Ekf {
         Ok(EkfEstimator {
             h,
             geometry,
-            q: [
-                a_v * a_v * h,
-                a_w * a_w * h,
-                self.gyro_bias_walk.powi(2) * h,
-            ],
+            q: [a_v * a_v * h, a_w * a_w * h, sq(self.gyro_bias_walk) * h],
             r_encoders: [
-                (r * e / h).powi(2) + a_v * a_v * h,
-                (r * e / (b * h)).powi(2) + a_w * a_w * h,
+                sq(r * e / h) + a_v * a_v * h,
+                sq(r * e / (b * h)) + a_w * a_w * h,
             ],
-            r_gyro: self.gyro_std.powi(2),
+            r_gyro: sq(self.gyro_std),
             r_pose: [
-                self.pose_std[0].powi(2),
-                self.pose_std[1].powi(2),
-                self.pose_std[2].powi(2),
+                sq(self.pose_std[0]),
+                sq(self.pose_std[1]),
+                sq(self.pose_std[2]),
             ],
             initial,
             now: initial,
@@ -154,6 +150,12 @@ impl Ekf {
             dropped: 0,
         })
     }
+}
+
+/// `x^2`.
+#[inline]
+fn sq(x: f64) -> f64 {
+    x * x
 }
 
 /// A state estimate and its covariance.
@@ -222,7 +224,8 @@ impl EkfEstimator {
         let fx = [-vh * sn, h * cs, -0.5 * vh * h * sn];
         let fy = [vh * cs, h * sn, 0.5 * vh * h * cs];
         let p = &mut b.covariance;
-        // A = F P: rows x, y, phi (phi's from the old rows).
+        // A = F P: rows x, y, phi (phi's from the old rows); column j is read across rows.
+        #[allow(clippy::needless_range_loop)]
         for j in 0..STATES {
             let (p2, p3, p4) = (p[PHI][j], p[V][j], p[W][j]);
             p[X][j] += fx[0] * p2 + fx[1] * p3 + fx[2] * p4;
@@ -255,7 +258,8 @@ impl EkfEstimator {
 
     /// Fuses `fix` into the sample it was taken at and re-propagates to the newest.
     fn fuse_late(&mut self, fix: &PoseFix) {
-        let back = (fix.age / self.h).round();
+        // The nearest whole number of periods (ages are whole periods, up to rounding).
+        let back = crate::math::ceil(fix.age / self.h - 0.5);
         let r = self.r_pose;
         let back = if (0.0..HISTORY as f64).contains(&back) {
             back as usize
