@@ -31,6 +31,7 @@ pub use wmr_laws as laws;
 pub use wmr_plants as plants;
 pub use wmr_report as report;
 pub use wmr_scenarios as scenarios;
+pub use wmr_sensing as sensing;
 pub use wmr_studies as studies;
 pub use wmr_tuner as tuner;
 

@@ -18,6 +18,10 @@ pub enum Kind {
     DynamicLaw,
     /// A [`crate::Disturbance`]: an input disturbance (`[[disturbances]]`).
     Disturbance,
+    /// A [`crate::Sensor`]: what the robot measures (`[[sensors]]`).
+    Sensor,
+    /// A [`crate::EstimatorSpec`]: measurements -> the state the laws see (`[estimator]`).
+    EstimatorSpec,
 }
 
 impl Kind {
@@ -29,6 +33,8 @@ impl Kind {
             Kind::KinematicLaw => "kinematic",
             Kind::DynamicLaw => "dynamic",
             Kind::Disturbance => "disturbances",
+            Kind::Sensor => "sensors",
+            Kind::EstimatorSpec => "estimator",
         }
     }
 }

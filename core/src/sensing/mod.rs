@@ -76,6 +76,14 @@ pub trait Sensor: DynClone + Debug + Send + Sync {
     /// Checks every parameter; the error names the field.
     fn validate(&self) -> Result<(), ConfigError>;
 
+    /// Checks that it can run at control period `h` (s) (a rate that must divide the control
+    /// rate, a latency in whole periods); the error names the field and the fix. Called once
+    /// at load, before [`Sensor::start`].
+    fn check_period(&self, h: f64) -> Result<(), ConfigError> {
+        let _ = h;
+        Ok(())
+    }
+
     /// The running sensor for control period `h` (s), its noise seeded by its own seed.
     fn start(&self, h: f64) -> Box<dyn SensorRun>;
 }
