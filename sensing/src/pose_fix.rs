@@ -234,7 +234,7 @@ mod tests {
         }
         .check_period(1e-3)
         .unwrap_err();
-        assert!(e.message().contains("beyond the 255"), "{e}");
+        assert!(e.message().contains("beyond the 127"), "{e}");
         assert!(PoseFixes { rate: 10.0, ..s }.check_period(1e-3).is_ok());
         assert_eq!(
             PoseFixes { rate: 0.0, ..s }.validate().unwrap_err().field(),

@@ -1,6 +1,7 @@
-//! The `ekf` estimator: an extended Kalman filter over the pose, the body velocity and the
-//! gyro's bias, fusing encoders, gyro and late pose fixes (Thrun et al. 2005, ch 3.3; the
-//! measurement set of robot_localization's `ekf_node`; latency by re-propagation).
+//! The `ekf` estimator: an extended Kalman filter over the pose, the body velocity, the
+//! gyro's bias and the wheels' odometer, fusing encoders, gyro and late pose fixes (Thrun et
+//! al. 2005, ch 3.3; the measurement set of robot_localization's `ekf_node`; latency by
+//! re-propagation from a fixed history).
 
 use super::history::{Ring, HISTORY};
 use super::{arc, check_period, Estimate, Estimator, Geometry, Measurements, PoseFix};
@@ -9,34 +10,45 @@ use crate::signal::{wrap_angle, Pose, Vec2};
 #[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
-/// The filter's state length: `s = (x, y, phi, v, w, b_g)`.
-pub const STATES: usize = 6;
+/// The filter's state length: `s = (x, y, phi, v, w, b_g, s_o, psi_o)`.
+pub const STATES: usize = 8;
 const X: usize = 0;
 const Y: usize = 1;
 const PHI: usize = 2;
 const V: usize = 3;
 const W: usize = 4;
 const B: usize = 5;
+/// The odometer: the distance `s_o` and the turn `psi_o` the wheels report.
+const S: usize = 6;
+const PSI: usize = 7;
 
 type Vector = [f64; STATES];
 type Matrix = [[f64; STATES]; STATES];
 
-/// Parameters of the EKF over `s = (x, y, phi, v, w, b_g)` (pose, body velocity, gyro bias).
+/// Parameters of the EKF over `s = (x, y, phi, v, w, b_g, s_o, psi_o)`: pose, body velocity,
+/// gyro bias, and the odometer's distance and turn.
 ///
 /// ```text
-/// predict:  pose_k = arc(pose_{k-1}, v h, w h),  v, w, b_g random walks
-///           P = F P F^T + diag(0, 0, 0, a_v^2 h, a_w^2 h, q_b^2 h)
-/// encoders: z = (ds / h, dphi / h) = (v, w) + n,  R = diag((r e / h)^2, (r e / (b h))^2) + Q_vw
+/// predict:  pose_k = arc(pose_{k-1}, v h, w h),  s_o += v h,  psi_o += w h,
+///           v, w, b_g random walks:  P = F P F^T + diag(.., a_v^2 h, a_w^2 h, q_b^2 h, ..)
+/// encoders: z = (r (th_r + th_l) / 2, r (th_r - th_l) / (2 b)) = (s_o, psi_o) + n,
+///           R = diag(r^2 e^2 / 2, r^2 e^2 / (2 b^2))
 /// gyro:     z = w + b_g + n,  R = g^2
 /// pose fix: z = (x, y, phi) + n at the sample it was taken,  R = diag(p^2),
 ///           the heading innovation wrapped to (-pi, pi]
 /// ```
 ///
+/// The encoders' absolute readings are fused, not their increments: a reading's error is
+/// (nearly) white from sample to sample, while the velocity of two readings' difference has
+/// errors that cancel along the run, which a white-noise model would overstate. The odometer
+/// starts at the first reading, with the reading's variance.
+///
 /// Each update is a sequence of scalar updates (exact, the noises being independent) with
 /// the symmetric form `P - u u^T / s`, `u = P h^T`, evaluated on one triangle and mirrored.
 /// A fix `age` seconds old is fused into the state of the sample `round(age / h)` periods
 /// back, kept in a ring of the last [`HISTORY`] samples, which are then re-propagated with
-/// their own measurements; an older fix is dropped (and counted).
+/// their own measurements; an older fix is dropped (and counted). Fixes arrive in the order
+/// they were taken (a later one never reaches back past an earlier one).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -58,7 +70,7 @@ pub struct Ekf {
     pub acceleration_std: [f64; 2],
     /// Initial standard deviations of `x, y` (m), `phi` (rad), `v` (m/s), `w` (rad/s) and
     /// `b_g` (rad/s), each >= 0.
-    pub initial_std: [f64; STATES],
+    pub initial_std: [f64; 6],
 }
 
 impl Default for Ekf {
@@ -79,22 +91,15 @@ impl Default for Ekf {
 impl Ekf {
     /// Checks every parameter; the error names the field.
     pub fn check(&self) -> Result<(), BuildError> {
-        positive(
-            Field::key("encoder_std"),
-            self.encoder_std,
-            "a noise standard deviation",
-        )?;
-        positive(
-            Field::key("gyro_std"),
-            self.gyro_std,
-            "a noise standard deviation",
-        )?;
+        let noise = "a noise standard deviation";
+        positive(Field::key("encoder_std"), self.encoder_std, noise)?;
+        positive(Field::key("gyro_std"), self.gyro_std, noise)?;
         non_negative(
             Field::key("gyro_bias_walk"),
             self.gyro_bias_walk,
             "a random walk (rad/s per sqrt(s))",
         )?;
-        positive_each("pose_std", &self.pose_std, "a noise standard deviation")?;
+        positive_each("pose_std", &self.pose_std, noise)?;
         positive_each(
             "acceleration_std",
             &self.acceleration_std,
@@ -126,26 +131,20 @@ impl Ekf {
         let (r, b, e) = (geometry.wheel_radius, geometry.half_track, self.encoder_std);
         let [a_v, a_w] = self.acceleration_std;
         let initial = Belief {
-            state: [pose.x, pose.y, pose.phi, nu[0], nu[1], 0.0],
+            state: [pose.x, pose.y, pose.phi, nu[0], nu[1], 0.0, 0.0, 0.0],
             covariance,
+            odometer: false,
         };
+        let [p_x, p_y, p_phi] = self.pose_std;
         Ok(EkfEstimator {
             h,
             geometry,
-            q: [a_v * a_v * h, a_w * a_w * h, sq(self.gyro_bias_walk) * h],
-            r_encoders: [
-                sq(r * e / h) + a_v * a_v * h,
-                sq(r * e / (b * h)) + a_w * a_w * h,
-            ],
+            q: [sq(a_v) * h, sq(a_w) * h, sq(self.gyro_bias_walk) * h],
+            r_odometer: [0.5 * sq(r * e), 0.5 * sq(r * e / b)],
             r_gyro: sq(self.gyro_std),
-            r_pose: [
-                sq(self.pose_std[0]),
-                sq(self.pose_std[1]),
-                sq(self.pose_std[2]),
-            ],
+            r_pose: [sq(p_x), sq(p_y), sq(p_phi)],
             initial,
             now: initial,
-            angles: None,
             history: Ring::new(),
             dropped: 0,
         })
@@ -163,32 +162,33 @@ fn sq(x: f64) -> f64 {
 struct Belief {
     state: Vector,
     covariance: Matrix,
+    /// Whether the odometer states hold a reading yet.
+    odometer: bool,
 }
 
-/// What a sample's correction used, kept to replay it after a late fix.
+/// A sample as the history keeps it, to replay it after a late fix.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Sample {
     /// The belief after the sample's corrections.
     belief: Belief,
-    /// The encoders' `(v, w)`, if they gave an increment.
-    encoders: Option<Vec2>,
+    /// The encoders' odometer reading `(s_o, psi_o)`.
+    odometer: Option<Vec2>,
     /// The gyro's reading.
     gyro: Option<f64>,
 }
 
-/// The running EKF: the belief, the last wheel angles and the history of samples.
+/// The running EKF: the belief and the history of samples.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EkfEstimator {
     h: f64,
     geometry: Geometry,
     /// Process noise added per period to `v`, `w`, `b_g`.
     q: [f64; 3],
-    r_encoders: [f64; 2],
+    r_odometer: [f64; 2],
     r_gyro: f64,
     r_pose: [f64; 3],
     initial: Belief,
     now: Belief,
-    angles: Option<Vec2>,
     history: Ring<Sample>,
     dropped: u64,
 }
@@ -199,7 +199,7 @@ impl EkfEstimator {
         self.now.state[B]
     }
 
-    /// The full covariance of `(x, y, phi, v, w, b_g)`.
+    /// The full covariance of `(x, y, phi, v, w, b_g, s_o, psi_o)`.
     pub fn covariance(&self) -> [[f64; STATES]; STATES] {
         self.now.covariance
     }
@@ -220,36 +220,53 @@ impl EkfEstimator {
         let (sn, cs) = crate::math::sin_cos(s[PHI] + 0.5 * w * h);
         let moved = arc(&Pose::new(s[X], s[Y], s[PHI]), v * h, w * h);
         (s[X], s[Y], s[PHI]) = (moved.x, moved.y, moved.phi);
+        s[S] += v * h;
+        s[PSI] += w * h;
         let vh = v * h;
         let fx = [-vh * sn, h * cs, -0.5 * vh * h * sn];
         let fy = [vh * cs, h * sn, 0.5 * vh * h * cs];
         let p = &mut b.covariance;
-        // A = F P: rows x, y, phi (phi's from the old rows); column j is read across rows.
+        // A = F P on rows x, y, phi, s_o, psi_o; column j is read across rows.
         #[allow(clippy::needless_range_loop)]
         for j in 0..STATES {
             let (p2, p3, p4) = (p[PHI][j], p[V][j], p[W][j]);
             p[X][j] += fx[0] * p2 + fx[1] * p3 + fx[2] * p4;
             p[Y][j] += fy[0] * p2 + fy[1] * p3 + fy[2] * p4;
             p[PHI][j] += h * p4;
+            p[S][j] += h * p3;
+            p[PSI][j] += h * p4;
         }
-        // P = A F^T: columns x, y, phi likewise.
+        // P = A F^T on the same columns.
         for row in p.iter_mut() {
             let (a2, a3, a4) = (row[PHI], row[V], row[W]);
             row[X] += fx[0] * a2 + fx[1] * a3 + fx[2] * a4;
             row[Y] += fy[0] * a2 + fy[1] * a3 + fy[2] * a4;
             row[PHI] += h * a4;
+            row[S] += h * a3;
+            row[PSI] += h * a4;
         }
         p[V][V] += self.q[0];
         p[W][W] += self.q[1];
         p[B][B] += self.q[2];
     }
 
-    /// The sample's encoder and gyro updates.
+    /// The sample's encoder and gyro updates; the first reading starts the odometer.
     #[inline]
-    fn correct(&self, b: &mut Belief, encoders: Option<Vec2>, gyro: Option<f64>) {
-        if let Some(z) = encoders {
-            scalar_update(b, &[V], z[0] - b.state[V], self.r_encoders[0]);
-            scalar_update(b, &[W], z[1] - b.state[W], self.r_encoders[1]);
+    fn correct(&self, b: &mut Belief, odometer: Option<Vec2>, gyro: Option<f64>) {
+        if let Some(z) = odometer {
+            if b.odometer {
+                scalar_update(b, &[S], z[0] - b.state[S], self.r_odometer[0]);
+                scalar_update(b, &[PSI], z[1] - b.state[PSI], self.r_odometer[1]);
+            } else {
+                for (i, r) in [(S, self.r_odometer[0]), (PSI, self.r_odometer[1])] {
+                    b.covariance[i] = [0.0; STATES];
+                    for row in b.covariance.iter_mut() {
+                        row[i] = 0.0;
+                    }
+                    b.covariance[i][i] = r;
+                }
+                (b.state[S], b.state[PSI], b.odometer) = (z[0], z[1], true);
+            }
         }
         if let Some(g) = gyro {
             scalar_update(b, &[W, B], g - b.state[W] - b.state[B], self.r_gyro);
@@ -260,7 +277,6 @@ impl EkfEstimator {
     fn fuse_late(&mut self, fix: &PoseFix) {
         // The nearest whole number of periods (ages are whole periods, up to rounding).
         let back = crate::math::ceil(fix.age / self.h - 0.5);
-        let r = self.r_pose;
         let back = if (0.0..HISTORY as f64).contains(&back) {
             back as usize
         } else {
@@ -270,18 +286,17 @@ impl EkfEstimator {
             self.dropped += 1;
             return;
         };
-        let b = &mut sample.belief;
+        let (b, r) = (&mut sample.belief, self.r_pose);
         scalar_update(b, &[X], fix.pose.x - b.state[X], r[0]);
         scalar_update(b, &[Y], fix.pose.y - b.state[Y], r[1]);
         scalar_update(b, &[PHI], wrap_angle(fix.pose.phi - b.state[PHI]), r[2]);
         let mut belief = *b;
         for d in (0..back).rev() {
-            let Some(sample) = self.history.back(d) else {
+            let Some(&mut Sample { odometer, gyro, .. }) = self.history.back(d) else {
                 break;
             };
-            let (encoders, gyro) = (sample.encoders, sample.gyro);
             self.predict(&mut belief);
-            self.correct(&mut belief, encoders, gyro);
+            self.correct(&mut belief, odometer, gyro);
             if let Some(sample) = self.history.back(d) {
                 sample.belief = belief;
             }
@@ -313,8 +328,7 @@ fn scalar_update(b: &mut Belief, idx: &[usize], y: f64, r: f64) {
     for (i, ui) in u.iter_mut().enumerate() {
         *ui = idx.iter().map(|&j| p[i][j]).sum();
     }
-    let s = idx.iter().map(|&j| u[j]).sum::<f64>() + r;
-    let inv = 1.0 / s;
+    let inv = 1.0 / (idx.iter().map(|&j| u[j]).sum::<f64>() + r);
     for i in 0..STATES {
         b.state[i] += u[i] * inv * y;
         for j in i..STATES {
@@ -332,16 +346,15 @@ impl Estimator for EkfEstimator {
         if self.history.len() > 0 {
             self.predict(&mut belief);
         }
-        let encoders = measured.wheel_angles.and_then(|theta| {
-            let before = self.angles.replace(theta)?;
-            let (ds, dphi) = self.geometry.increment(&(theta - before));
-            Some(Vec2::new(ds, dphi) / self.h)
+        let odometer = measured.wheel_angles.map(|theta| {
+            let (s, psi) = self.geometry.increment(&theta);
+            Vec2::new(s, psi)
         });
-        self.correct(&mut belief, encoders, measured.gyro);
+        self.correct(&mut belief, odometer, measured.gyro);
         self.now = belief;
         self.history.push(Sample {
             belief,
-            encoders,
+            odometer,
             gyro: measured.gyro,
         });
         if let Some(fix) = &measured.pose_fix {
@@ -352,7 +365,6 @@ impl Estimator for EkfEstimator {
 
     fn reset(&mut self) {
         self.now = self.initial;
-        self.angles = None;
         self.history.clear();
         self.dropped = 0;
     }

@@ -2,8 +2,8 @@
 //! fuse a late measurement at the sample it was taken and re-propagate to the present.
 
 /// How many samples back a late measurement can reach (its age in control periods, at most
-/// `HISTORY - 1`): 256 ms at 1 kHz, 2.56 s at 100 Hz.
-pub const HISTORY: usize = 256;
+/// `HISTORY - 1`): 127 ms at 1 kHz, 1.27 s at 100 Hz.
+pub const HISTORY: usize = 128;
 
 /// The last [`HISTORY`] values pushed; no allocation.
 #[derive(Clone, Copy, Debug, PartialEq)]

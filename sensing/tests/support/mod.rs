@@ -1,0 +1,2 @@
+//! The tests' harness.
+pub mod motion;
