@@ -217,3 +217,48 @@ fn a_run_allocates_only_at_setup() {
         }
     }
 }
+
+/// Every sensor and estimator of the catalog measures and estimates without allocating
+/// (each started or built once, outside the count).
+#[test]
+fn no_sensor_or_estimator_step_allocates() {
+    use wmr::core::sensing::{EstimatorSetup, EstimatorSpec, Measurements, Sensor, Truth};
+    let h = 1e-3;
+    let sensors = catalog_laws::<Box<dyn Sensor>>(Kind::Sensor);
+    assert!(sensors.len() >= 4, "{} sensors", sensors.len());
+    let mut runs: Vec<_> = sensors.iter().map(|(_, s)| s.start(h)).collect();
+    let truth = |k: u64| Truth {
+        k,
+        t: k as f64 * h,
+        pose: Pose::new(0.3e-3 * k as f64, 0.0, 0.01 * k as f64),
+        nu: Vec2::new(0.3, 0.1),
+        wheel_angles: Vec2::new(0.01 * k as f64, 0.009 * k as f64),
+        wheel_speeds: Vec2::new(10.0, 9.0),
+    };
+    let mut measured = Vec::with_capacity(200);
+    let n = allocations(|| {
+        for k in 0..200 {
+            let mut m = Measurements::default();
+            for r in runs.iter_mut() {
+                r.measure(black_box(&truth(k)), &mut m);
+            }
+            measured.push(m);
+        }
+    });
+    assert_eq!(n, 0, "200 samples of every sensor");
+    assert!(measured.iter().any(|m| m.pose_fix.is_some()), "fixes came");
+    let setup = EstimatorSetup {
+        control_period: h,
+        nominal: Some(wmr::NominalModel::differential_drive(4.0, 3.75, 0.03, 0.15)),
+        initial: PlantState::default(),
+    };
+    for (name, spec) in catalog_laws::<Box<dyn EstimatorSpec>>(Kind::EstimatorSpec) {
+        let mut e = spec.build(&setup).unwrap();
+        let n = allocations(|| {
+            for (k, m) in measured.iter().enumerate() {
+                black_box(e.estimate(k as f64 * h, black_box(m)));
+            }
+        });
+        assert_eq!(n, 0, "estimator {name}: {n} allocations in 200 steps");
+    }
+}
