@@ -4,7 +4,7 @@
 //! re-propagation from a fixed history).
 
 use super::history::{Ring, HISTORY};
-use super::{arc, check_period, Estimate, Estimator, Geometry, Measurements, PoseFix};
+use super::{arc_along, check_period, Estimate, Estimator, Geometry, Measurements, PoseFix};
 use crate::error::{non_negative, non_negative_each, positive, positive_each, BuildError, Field};
 use crate::signal::{wrap_angle, Pose, Vec2};
 #[cfg(feature = "serde")]
@@ -137,12 +137,14 @@ impl Ekf {
         };
         let [p_x, p_y, p_phi] = self.pose_std;
         Ok(EkfEstimator {
-            h,
-            geometry,
-            q: [sq(a_v) * h, sq(a_w) * h, sq(self.gyro_bias_walk) * h],
-            r_odometer: [0.5 * sq(r * e), 0.5 * sq(r * e / b)],
-            r_gyro: sq(self.gyro_std),
-            r_pose: [sq(p_x), sq(p_y), sq(p_phi)],
+            model: Model {
+                h,
+                geometry,
+                q: [sq(a_v) * h, sq(a_w) * h, sq(self.gyro_bias_walk) * h],
+                r_odometer: [0.5 * sq(r * e), 0.5 * sq(r * e / b)],
+                r_gyro: sq(self.gyro_std),
+                r_pose: [sq(p_x), sq(p_y), sq(p_phi)],
+            },
             initial,
             now: initial,
             history: Ring::new(),
@@ -177,9 +179,9 @@ struct Sample {
     gyro: Option<f64>,
 }
 
-/// The running EKF: the belief and the history of samples.
+/// The filter's models: the period, the geometry and the noises.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EkfEstimator {
+struct Model {
     h: f64,
     geometry: Geometry,
     /// Process noise added per period to `v`, `w`, `b_g`.
@@ -187,28 +189,9 @@ pub struct EkfEstimator {
     r_odometer: [f64; 2],
     r_gyro: f64,
     r_pose: [f64; 3],
-    initial: Belief,
-    now: Belief,
-    history: Ring<Sample>,
-    dropped: u64,
 }
 
-impl EkfEstimator {
-    /// The gyro bias estimate `b_g` (rad/s).
-    pub fn gyro_bias(&self) -> f64 {
-        self.now.state[B]
-    }
-
-    /// The full covariance of `(x, y, phi, v, w, b_g, s_o, psi_o)`.
-    pub fn covariance(&self) -> [[f64; STATES]; STATES] {
-        self.now.covariance
-    }
-
-    /// How many pose fixes were older than the history ([`HISTORY`] samples) and dropped.
-    pub fn dropped_fixes(&self) -> u64 {
-        self.dropped
-    }
-
+impl Model {
     /// `P = F P F^T + Q` and the state moved along its arc over one period. `F` is the
     /// Jacobian of the midpoint form `x += v h cos(phi + w h / 2)` (the arc's chord factor
     /// `sinc(w h / 2)` differs from 1 by `O(h^2)`), applied by its few non-zero entries.
@@ -218,7 +201,7 @@ impl EkfEstimator {
         let s = &mut b.state;
         let (v, w) = (s[V], s[W]);
         let (sn, cs) = crate::math::sin_cos(s[PHI] + 0.5 * w * h);
-        let moved = arc(&Pose::new(s[X], s[Y], s[PHI]), v * h, w * h);
+        let moved = arc_along(&Pose::new(s[X], s[Y], s[PHI]), v * h, w * h, (sn, cs));
         (s[X], s[Y], s[PHI]) = (moved.x, moved.y, moved.phi);
         s[S] += v * h;
         s[PSI] += w * h;
@@ -248,6 +231,12 @@ impl EkfEstimator {
         p[V][V] += self.q[0];
         p[W][W] += self.q[1];
         p[B][B] += self.q[2];
+        // F P F^T is symmetric but its two triangles round apart: the upper one mirrored.
+        for i in 1..STATES {
+            for j in 0..i {
+                p[i][j] = p[j][i];
+            }
+        }
     }
 
     /// The sample's encoder and gyro updates; the first reading starts the odometer.
@@ -255,8 +244,8 @@ impl EkfEstimator {
     fn correct(&self, b: &mut Belief, odometer: Option<Vec2>, gyro: Option<f64>) {
         if let Some(z) = odometer {
             if b.odometer {
-                scalar_update(b, &[S], z[0] - b.state[S], self.r_odometer[0]);
-                scalar_update(b, &[PSI], z[1] - b.state[PSI], self.r_odometer[1]);
+                scalar_update(b, [S], z[0] - b.state[S], self.r_odometer[0]);
+                scalar_update(b, [PSI], z[1] - b.state[PSI], self.r_odometer[1]);
             } else {
                 for (i, r) in [(S, self.r_odometer[0]), (PSI, self.r_odometer[1])] {
                     b.covariance[i] = [0.0; STATES];
@@ -269,14 +258,41 @@ impl EkfEstimator {
             }
         }
         if let Some(g) = gyro {
-            scalar_update(b, &[W, B], g - b.state[W] - b.state[B], self.r_gyro);
+            scalar_update(b, [W, B], g - b.state[W] - b.state[B], self.r_gyro);
         }
+    }
+}
+
+/// The running EKF: the belief and the history of samples.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EkfEstimator {
+    model: Model,
+    initial: Belief,
+    now: Belief,
+    history: Ring<Sample>,
+    dropped: u64,
+}
+
+impl EkfEstimator {
+    /// The gyro bias estimate `b_g` (rad/s).
+    pub fn gyro_bias(&self) -> f64 {
+        self.now.state[B]
+    }
+
+    /// The full covariance of `(x, y, phi, v, w, b_g, s_o, psi_o)`.
+    pub fn covariance(&self) -> [[f64; STATES]; STATES] {
+        self.now.covariance
+    }
+
+    /// How many pose fixes were older than the history ([`HISTORY`] samples) and dropped.
+    pub fn dropped_fixes(&self) -> u64 {
+        self.dropped
     }
 
     /// Fuses `fix` into the sample it was taken at and re-propagates to the newest.
     fn fuse_late(&mut self, fix: &PoseFix) {
         // The nearest whole number of periods (ages are whole periods, up to rounding).
-        let back = crate::math::ceil(fix.age / self.h - 0.5);
+        let back = crate::math::ceil(fix.age / self.model.h - 0.5);
         let back = if (0.0..HISTORY as f64).contains(&back) {
             back as usize
         } else {
@@ -286,17 +302,17 @@ impl EkfEstimator {
             self.dropped += 1;
             return;
         };
-        let (b, r) = (&mut sample.belief, self.r_pose);
-        scalar_update(b, &[X], fix.pose.x - b.state[X], r[0]);
-        scalar_update(b, &[Y], fix.pose.y - b.state[Y], r[1]);
-        scalar_update(b, &[PHI], wrap_angle(fix.pose.phi - b.state[PHI]), r[2]);
+        let (b, r) = (&mut sample.belief, self.model.r_pose);
+        scalar_update(b, [X], fix.pose.x - b.state[X], r[0]);
+        scalar_update(b, [Y], fix.pose.y - b.state[Y], r[1]);
+        scalar_update(b, [PHI], wrap_angle(fix.pose.phi - b.state[PHI]), r[2]);
         let mut belief = *b;
         for d in (0..back).rev() {
             let Some(&mut Sample { odometer, gyro, .. }) = self.history.back(d) else {
                 break;
             };
-            self.predict(&mut belief);
-            self.correct(&mut belief, odometer, gyro);
+            self.model.predict(&mut belief);
+            self.model.correct(&mut belief, odometer, gyro);
             if let Some(sample) = self.history.back(d) {
                 sample.belief = belief;
             }
@@ -319,22 +335,21 @@ impl EkfEstimator {
 }
 
 /// A scalar update with `h = sum of the unit vectors at idx`, innovation `y` and noise
-/// variance `r`: `u = P h^T`, `s = h u + r`, `x += u y / s`, `P -= u u^T / s` (one triangle
-/// computed, mirrored: `P` stays exactly symmetric).
+/// variance `r`: `u = P h^T`, `s = h u + r`, `x += u y / s`, `P -= u u^T / s`, each entry as
+/// `(u_i u_j) / s`, the same for `(i, j)` and `(j, i)`: a symmetric `P` stays exactly
+/// symmetric.
 #[inline]
-fn scalar_update(b: &mut Belief, idx: &[usize], y: f64, r: f64) {
+fn scalar_update<const N: usize>(b: &mut Belief, idx: [usize; N], y: f64, r: f64) {
     let p = &mut b.covariance;
     let mut u = [0.0; STATES];
-    for (i, ui) in u.iter_mut().enumerate() {
-        *ui = idx.iter().map(|&j| p[i][j]).sum();
+    for (ui, row) in u.iter_mut().zip(p.iter()) {
+        *ui = idx.iter().map(|&j| row[j]).sum();
     }
     let inv = 1.0 / (idx.iter().map(|&j| u[j]).sum::<f64>() + r);
-    for i in 0..STATES {
-        b.state[i] += u[i] * inv * y;
-        for j in i..STATES {
-            let pij = p[i][j] - u[i] * u[j] * inv;
-            p[i][j] = pij;
-            p[j][i] = pij;
+    for ((row, ui), x) in p.iter_mut().zip(&u).zip(b.state.iter_mut()) {
+        *x += ui * inv * y;
+        for (pij, uj) in row.iter_mut().zip(&u) {
+            *pij -= ui * uj * inv;
         }
     }
 }
@@ -342,18 +357,17 @@ fn scalar_update(b: &mut Belief, idx: &[usize], y: f64, r: f64) {
 impl Estimator for EkfEstimator {
     #[inline]
     fn estimate(&mut self, _t: f64, measured: &Measurements) -> Estimate {
-        let mut belief = self.now;
+        let model = &self.model;
         if self.history.len() > 0 {
-            self.predict(&mut belief);
+            model.predict(&mut self.now);
         }
         let odometer = measured.wheel_angles.map(|theta| {
-            let (s, psi) = self.geometry.increment(&theta);
+            let (s, psi) = model.geometry.increment(&theta);
             Vec2::new(s, psi)
         });
-        self.correct(&mut belief, odometer, measured.gyro);
-        self.now = belief;
+        model.correct(&mut self.now, odometer, measured.gyro);
         self.history.push(Sample {
-            belief,
+            belief: self.now,
             odometer,
             gyro: measured.gyro,
         });

@@ -69,22 +69,27 @@ pub trait Estimator {
 /// The pose after moving `ds` (m) along an arc that turns the heading by `dphi` (rad),
 /// exactly (a circular arc of constant curvature, Thrun et al. 2005, sec 5.3):
 /// `x += ds sinc(dphi / 2) cos(phi + dphi / 2)`, likewise `y` with `sin`, `phi += dphi`.
-/// The chord form `sinc` (`sin u / u`, its series below `|u| = 1e-4`) stays exact as
-/// `dphi -> 0`, where the arc is a straight segment.
+/// The chord form `sinc` (`sin u / u`) stays exact as `dphi -> 0`, where the arc is a
+/// straight segment.
 #[inline]
 pub fn arc(pose: &Pose, ds: f64, dphi: f64) -> Pose {
-    let u = 0.5 * dphi;
-    let chord = ds * sinc(u);
-    let (s, c) = math::sin_cos(pose.phi + u);
+    arc_along(pose, ds, dphi, math::sin_cos(pose.phi + 0.5 * dphi))
+}
+
+/// [`arc`] with `(sin, cos)` of the mean heading `phi + dphi / 2` given.
+#[inline]
+fn arc_along(pose: &Pose, ds: f64, dphi: f64, (s, c): (f64, f64)) -> Pose {
+    let chord = ds * sinc(0.5 * dphi);
     Pose::new(pose.x + chord * c, pose.y + chord * s, pose.phi + dphi)
 }
 
-/// `sin u / u`, and `1 - u^2 / 6` below `|u| = 1e-4` (where the next term, `u^4 / 120`, is
-/// under 1e-18).
+/// `sin u / u`, by its series `1 - u^2 / 6 + u^4 / 120` below `|u| = 0.01` (where the next
+/// term, `u^6 / 5040`, is under 2e-16).
 #[inline]
 fn sinc(u: f64) -> f64 {
-    if u.abs() < 1e-4 {
-        1.0 - u * u / 6.0
+    if u.abs() < 0.01 {
+        let u2 = u * u;
+        1.0 - u2 / 6.0 * (1.0 - u2 / 20.0)
     } else {
         math::sin_cos(u).0 / u
     }
