@@ -20,8 +20,11 @@ pub enum Kind {
     Disturbance,
     /// A [`crate::Sensor`]: what the robot measures (`[[sensors]]`).
     Sensor,
-    /// A [`crate::EstimatorSpec`]: measurements -> the state the laws see (`[estimator]`).
+    /// A [`crate::EstimatorSpec`]: what the laws see of the measurements (`[estimator]`).
     EstimatorSpec,
+    /// A [`crate::Actuator`]: the drive between the law and each wheel, inside an
+    /// `actuated` plant (`[plant.actuator]`).
+    Actuator,
 }
 
 impl Kind {
@@ -35,6 +38,7 @@ impl Kind {
             Kind::Disturbance => "disturbances",
             Kind::Sensor => "sensors",
             Kind::EstimatorSpec => "estimator",
+            Kind::Actuator => "plant.actuator",
         }
     }
 }

@@ -11,6 +11,7 @@
 //! Equation numbers refer to Koubaa, Boukattaya, Dammak, "Adaptive Sliding-Mode Dynamic
 //! Control for Path Tracking of Nonholonomic Wheeled Mobile Robot", JASE 9-2 (2015).
 
+pub mod actuator;
 pub mod cascade;
 pub mod catalog;
 pub mod command_path;
@@ -37,8 +38,10 @@ pub mod trace;
 pub mod tunable;
 #[allow(missing_docs)] // the tuning schema, which moves to wmr-tuner (issue 20)
 pub mod tune;
+pub mod uncertain;
 pub mod unsigned;
 
+pub use actuator::Actuator;
 pub use cascade::{Cascade, CascadeController, CascadeOutput};
 pub use command_path::CommandPath;
 pub use disturbance::{Disturbance, Harmonic, Level, Perturbation, Variable, Variation};
@@ -46,7 +49,7 @@ pub use draw::Draw;
 pub use dynamic::DynamicLaw;
 pub use error::{ConfigError, SimError};
 pub use kinematic::KinematicLaw;
-pub use metrics::{ErrorStats, Metrics, Window, WindowMetrics};
+pub use metrics::{ErrorStats, EstimationStats, Metrics, SignalStats, Window, WindowMetrics};
 pub use montecarlo::{Drawn, MonteCarlo, Spread};
 pub use plant::{Initial, Plant, PlantState, UncertainParameters, MAX_INTERNAL, MAX_OUTPUTS};
 pub use reference::Reference;

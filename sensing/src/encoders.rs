@@ -65,6 +65,9 @@ impl Sensor for Encoders {
     fn start(&self, _h: f64) -> Box<dyn SensorRun> {
         Box::new(*self)
     }
+
+    /// Noise-free: nothing to seed.
+    fn reseed(&mut self, _seed: u64) {}
 }
 
 impl SensorRun for Encoders {

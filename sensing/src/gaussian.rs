@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 use wmr_core::error::ConfigError;
+use wmr_core::plant::{unknown_parameter, UncertainParameters};
 use wmr_core::sensing::{Measurements, Sensor, SensorKind, SensorRun, Truth};
 use wmr_core::sensor::GaussianState;
 use wmr_core::{GaussianSensor, PlantState};
@@ -26,6 +27,30 @@ impl Sensor for Gaussian {
 
     fn start(&self, _h: f64) -> Box<dyn SensorRun> {
         Box::new(GaussianRun(GaussianState::new(&self.0)))
+    }
+
+    fn reseed(&mut self, seed: u64) {
+        self.0.seed = seed;
+    }
+
+    fn uncertain(&mut self) -> Option<&mut dyn UncertainParameters> {
+        Some(self)
+    }
+}
+
+impl UncertainParameters for Gaussian {
+    fn names(&self) -> &'static [&'static str] {
+        &["pose_std", "velocity_std"]
+    }
+
+    /// Scales every element of `pose_std` or of `velocity_std`.
+    fn scale(&mut self, name: &str, factor: f64) -> Result<(), ConfigError> {
+        match name {
+            "pose_std" => self.0.pose_std.iter_mut().for_each(|s| *s *= factor),
+            "velocity_std" => self.0.velocity_std.iter_mut().for_each(|s| *s *= factor),
+            _ => return Err(unknown_parameter(name, self.names())),
+        }
+        Ok(())
     }
 }
 

@@ -7,6 +7,7 @@ use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 use wmr_core::error::{finite, non_negative, ConfigError, Field};
+use wmr_core::plant::{unknown_parameter, UncertainParameters};
 use wmr_core::sensing::{Measurements, Sensor, SensorKind, SensorRun, Truth};
 
 /// A rate gyro about the vertical axis: `[[sensors]] type = "gyro"`. At sample `k`
@@ -60,6 +61,30 @@ impl Sensor for Gyro {
             bias: self.bias,
             rng: ChaCha8Rng::seed_from_u64(self.seed),
         })
+    }
+
+    fn reseed(&mut self, seed: u64) {
+        self.seed = seed;
+    }
+
+    fn uncertain(&mut self) -> Option<&mut dyn UncertainParameters> {
+        Some(self)
+    }
+}
+
+impl UncertainParameters for Gyro {
+    fn names(&self) -> &'static [&'static str] {
+        &["noise_std", "bias_walk", "bias"]
+    }
+
+    fn scale(&mut self, name: &str, factor: f64) -> Result<(), ConfigError> {
+        match name {
+            "noise_std" => self.noise_std *= factor,
+            "bias_walk" => self.bias_walk *= factor,
+            "bias" => self.bias *= factor,
+            _ => return Err(unknown_parameter(name, self.names())),
+        }
+        Ok(())
     }
 }
 
@@ -174,6 +199,13 @@ mod tests {
             readings(&g, 1e-3, 0.2, 100),
             readings(&Gyro { seed: 2, ..g }, 1e-3, 0.2, 100)
         );
+        let mut other = g;
+        other.reseed(2);
+        assert_eq!(other.seed, 2);
+        other.uncertain().unwrap().scale("noise_std", 3.0).unwrap();
+        assert!((other.noise_std - 0.03).abs() < 1e-15);
+        let e = other.uncertain().unwrap().scale("noise", 3.0).unwrap_err();
+        assert!(e.message().contains("noise_std, bias_walk, bias"), "{e}");
         let bad = Gyro {
             bias_walk: -1.0,
             ..g

@@ -7,6 +7,7 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 use wmr_controllers::estimate::HISTORY;
 use wmr_core::error::{non_negative, non_negative_each, positive, ConfigError, Field};
+use wmr_core::plant::{unknown_parameter, UncertainParameters};
 use wmr_core::sensing::{Measurements, PoseFix, Sensor, SensorKind, SensorRun, Truth};
 use wmr_core::Pose;
 
@@ -123,6 +124,30 @@ impl Sensor for PoseFixes {
             rng: ChaCha8Rng::seed_from_u64(self.seed),
             taken: Box::new([Pose::default(); HISTORY]),
         })
+    }
+
+    fn reseed(&mut self, seed: u64) {
+        self.seed = seed;
+    }
+
+    fn uncertain(&mut self) -> Option<&mut dyn UncertainParameters> {
+        Some(self)
+    }
+}
+
+impl UncertainParameters for PoseFixes {
+    /// The noise only: the rate and the latency are whole periods, which scaling would break.
+    fn names(&self) -> &'static [&'static str] {
+        &["pose_std"]
+    }
+
+    /// Scales every element of `pose_std`.
+    fn scale(&mut self, name: &str, factor: f64) -> Result<(), ConfigError> {
+        match name {
+            "pose_std" => self.pose_std.iter_mut().for_each(|s| *s *= factor),
+            _ => return Err(unknown_parameter(name, self.names())),
+        }
+        Ok(())
     }
 }
 
