@@ -98,6 +98,10 @@ impl Sensing<'_> {
         let Some(spec) = self.estimator else {
             return Ok(None);
         };
+        for (i, s) in self.sensors.iter().enumerate() {
+            s.check_period(setup.control_period)
+                .map_err(|e| e.within(&format!("sensors[{i}]")))?;
+        }
         Ok(Some(SensingRun {
             sensors: self
                 .sensors
