@@ -1,11 +1,11 @@
 //! The built-in scenarios: the paper's experiments, exactly as docs/model.md pins them, and
 //! the same on robots as they are built ([`crate::realistic`]).
 
+use crate::realistic;
 use wmr_core::reference::Sinusoid;
 use wmr_core::{DynamicLaw, GaussianSensor, Harmonic, Initial, Scenario, SimSettings, Window};
 use wmr_laws::{Asmdc, Backstepping, Law, Smdc};
 use wmr_plants::DifferentialDrive;
-use crate::realistic;
 
 /// Names of the built-in scenarios, in the order `wmr list` shows them.
 pub const NAMES: [&str; 8] = [

@@ -16,11 +16,12 @@
 #![warn(missing_docs)]
 
 mod builtin;
-pub mod realistic;
 mod load;
+pub mod realistic;
 
 pub use builtin::{builtin, paper, paper_windows, with_exact_plant, NAMES};
 pub use load::{load, scenario_file, LoadError, UnknownScenario};
 // Link every plug-in crate, so that typetag and the catalog see their registrations.
 pub use wmr_laws;
 pub use wmr_plants;
+pub use wmr_sensing;

@@ -426,7 +426,12 @@ pub fn plots(cases: &[Case], rows: &[Row], dir: &ResultDir) -> Result<Vec<String
                     .enumerate()
                     .filter_map(|(i, r)| {
                         let (_, y) = r.signals.iter().find(|(n, _)| *n == name)?;
-                        Some(Series::solid(r.dynamic, &r.error.0, y, PALETTE[i % PALETTE.len()]))
+                        Some(Series::solid(
+                            r.dynamic,
+                            &r.error.0,
+                            y,
+                            PALETTE[i % PALETTE.len()],
+                        ))
                     })
                     .collect();
                 if series.is_empty() {
