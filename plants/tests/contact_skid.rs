@@ -118,7 +118,7 @@ fn the_papers_laws_track_the_papers_reference_on_it() {
         v: 0.2543,
         w: 0.0,
     };
-    // The wheels' slip time J_s / (r^2 C_x) = 0.2 ms asks for a 0.1 ms step.
+    // A side slips back to rolling in J_s / (2 r^2 C_x) = 0.1 ms: a 0.1 ms step resolves it.
     let settings = SimSettings {
         t_end: 20.0,
         dt: 1e-4,
