@@ -256,7 +256,7 @@ fn class_7_plugin_sections_name_the_line_and_the_field() {
         ("disturbances: the second one", second, "omega = [1.0, true]", "disturbances[1].omega[1]", "boolean `true` where a number"),
         ("disturbances: a wrong choice", edit(&paper, "level = \"acceleration\"", "level = 3"), "level = 3", "disturbances[0].level", "`acceleration`, `torque`"),
         // unknown or missing `type`
-        ("plant: an unknown type", edit(&paper, "type = \"differential_drive\"", "type = \"differential\""), "type = \"differential\"", "plant.type", "`differential_drive`, `skid_steer`, `slip_drive`, `unicycle`"),
+        ("plant: an unknown type", edit(&paper, "type = \"differential_drive\"", "type = \"differential\""), "type = \"differential\"", "plant.type", "`actuated`, `differential_drive`, `skid_steer`, `slip_drive`, `unicycle`"),
         ("reference: an unknown type", edit(&paper, "type = \"sinusoid\"", "type = \"sine\""), "type = \"sine\"", "reference.type", "`circle`, `lemniscate`, `line`, `sinusoid`"),
         ("kinematic: an unknown type", edit(&paper, "type = \"backstepping\"", "type = \"backstep\""), "type = \"backstep\"", "kinematic.type", "`backstepping`, `ltv_mpc`, `pure_pursuit`"),
         ("dynamic: an unknown type", edit(&paper, "type = \"asmdc\"", "type = \"asmd\""), "type = \"asmd\"", "dynamic.type", "`asmdc`, `computed_torque`"),
