@@ -143,3 +143,33 @@ fn a_fix_older_than_the_history_is_dropped() {
     assert_eq!(ekf.dropped_fixes(), 1, "the oldest sample held is reached");
     assert!(far.pose.x > 0.5, "{:?}", far.pose);
 }
+
+#[test]
+fn the_covariance_stays_exactly_symmetric_and_positive_definite() {
+    let geometry = Geometry {
+        wheel_radius: MOTION.r,
+        half_track: MOTION.b,
+    };
+    let mut ekf = Ekf::default()
+        .build(MOTION.h, geometry, Pose::default(), MOTION.nu0)
+        .unwrap();
+    for (k, m) in measured(0.02).iter().enumerate() {
+        ekf.estimate(k as f64 * MOTION.h, m);
+        let p = ekf.covariance();
+        // Cholesky: every pivot positive.
+        let n = p.len();
+        let mut l = vec![[0.0; 8]; n];
+        for i in 0..n {
+            for j in 0..=i {
+                assert_eq!(p[i][j].to_bits(), p[j][i].to_bits(), "sample {k}: ({i}, {j})");
+                let s: f64 = (0..j).map(|c| l[i][c] * l[j][c]).sum();
+                if i == j {
+                    assert!(p[i][i] - s > 0.0, "sample {k}: pivot {i}");
+                    l[i][i] = (p[i][i] - s).sqrt();
+                } else {
+                    l[i][j] = (p[i][j] - s) / l[j][j];
+                }
+            }
+        }
+    }
+}

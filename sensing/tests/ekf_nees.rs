@@ -32,6 +32,8 @@ fn params() -> Ekf {
         pose_std: [0.02, 0.02, 0.03],
         acceleration_std: MOTION.accel,
         initial_std: [0.02, 0.02, 0.02, 0.02, 0.02, 0.02],
+        // The harness's wheels roll: the odometer follows the body exactly.
+        slip_std: [0.0, 0.0],
     }
 }
 

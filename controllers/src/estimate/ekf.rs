@@ -30,7 +30,8 @@ type Matrix = [[f64; STATES]; STATES];
 ///
 /// ```text
 /// predict:  pose_k = arc(pose_{k-1}, v h, w h),  s_o += v h,  psi_o += w h,
-///           v, w, b_g random walks:  P = F P F^T + diag(.., a_v^2 h, a_w^2 h, q_b^2 h, ..)
+///           v, w, b_g, s_o, psi_o random walks:
+///           P = F P F^T + h diag(0, 0, 0, a_v^2, a_w^2, q_b^2, slip_s^2, slip_psi^2)
 /// encoders: z = (r (th_r + th_l) / 2, r (th_r - th_l) / (2 b)) = (s_o, psi_o) + n,
 ///           R = diag(r^2 e^2 / 2, r^2 e^2 / (2 b^2))
 /// gyro:     z = w + b_g + n,  R = g^2
@@ -71,6 +72,11 @@ pub struct Ekf {
     /// Initial standard deviations of `x, y` (m), `phi` (rad), `v` (m/s), `w` (rad/s) and
     /// `b_g` (rad/s), each >= 0.
     pub initial_std: [f64; 6],
+    /// How far the wheels' odometer may drift from the body's motion, as random walks on
+    /// `s_o` (m per sqrt(s)) and `psi_o` (rad per sqrt(s)), each >= 0: wheel slip. Zero
+    /// ties the odometer rigidly to `v` and `w` (rolling wheels).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub slip_std: [f64; 2],
 }
 
 impl Default for Ekf {
@@ -84,6 +90,7 @@ impl Default for Ekf {
             pose_std: [0.01, 0.01, 0.02],
             acceleration_std: [1.0, 2.0],
             initial_std: [0.01, 0.01, 0.01, 0.05, 0.05, 0.01],
+            slip_std: [0.005, 0.01],
         }
     }
 }
@@ -109,7 +116,8 @@ impl Ekf {
             "initial_std",
             &self.initial_std,
             "an initial standard deviation",
-        )
+        )?;
+        non_negative_each("slip_std", &self.slip_std, "a random walk (per sqrt(s))")
     }
 
     /// The filter for control period `h` (s) and the nominal `geometry`, starting at `pose`
@@ -140,7 +148,13 @@ impl Ekf {
             model: Model {
                 h,
                 geometry,
-                q: [sq(a_v) * h, sq(a_w) * h, sq(self.gyro_bias_walk) * h],
+                q: [
+                    sq(a_v) * h,
+                    sq(a_w) * h,
+                    sq(self.gyro_bias_walk) * h,
+                    sq(self.slip_std[0]) * h,
+                    sq(self.slip_std[1]) * h,
+                ],
                 r_odometer: [0.5 * sq(r * e), 0.5 * sq(r * e / b)],
                 r_gyro: sq(self.gyro_std),
                 r_pose: [sq(p_x), sq(p_y), sq(p_phi)],
@@ -184,8 +198,8 @@ struct Sample {
 struct Model {
     h: f64,
     geometry: Geometry,
-    /// Process noise added per period to `v`, `w`, `b_g`.
-    q: [f64; 3],
+    /// Process noise added per period to `v`, `w`, `b_g`, `s_o`, `psi_o`.
+    q: [f64; 5],
     r_odometer: [f64; 2],
     r_gyro: f64,
     r_pose: [f64; 3],
@@ -231,6 +245,8 @@ impl Model {
         p[V][V] += self.q[0];
         p[W][W] += self.q[1];
         p[B][B] += self.q[2];
+        p[S][S] += self.q[3];
+        p[PSI][PSI] += self.q[4];
         // F P F^T is symmetric but its two triangles round apart: the upper one mirrored.
         for i in 1..STATES {
             for j in 0..i {
