@@ -11,7 +11,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use motion::{Motion, Suite};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use wmr_controllers::{Ekf, Estimator, Geometry, Pose, Vec2};
+use wmr_controllers::{Ekf, Estimator, Pose, Vec2};
 use wmr_sensing::{Encoders, Gyro, PoseFixes};
 
 fn ekf(c: &mut Criterion) {
@@ -41,10 +41,7 @@ fn ekf(c: &mut Criterion) {
     };
     let truths = motion.truths(0, 1000);
     let measured = suite.measure(motion.h, &truths);
-    let geometry = Geometry {
-        wheel_radius: motion.r,
-        half_track: motion.b,
-    };
+    let geometry = motion.geometry();
     let fresh = || {
         Ekf::default()
             .build(motion.h, geometry, Pose::default(), motion.nu0)

@@ -44,7 +44,7 @@ fn dividing_rates(control: f64, want: f64) -> (f64, f64) {
     let whole = control.round();
     if (control - whole).abs() < 1e-9 && (1.0..=1e7).contains(&whole) {
         let c = whole as u64;
-        let divisors = (1..=c).filter(|f| c % f == 0).map(|f| f as f64);
+        let divisors = (1..=c).filter(|f| c.is_multiple_of(*f)).map(|f| f as f64);
         let below = divisors.clone().filter(|&f| f <= want).fold(1.0, f64::max);
         let above = divisors.filter(|&f| f >= want).fold(whole, f64::min);
         return (below, above);
@@ -170,7 +170,7 @@ impl SensorRun for PoseFixRun {
         let Some(j) = k.checked_sub(self.delay) else {
             return;
         };
-        if j % self.every != 0 {
+        if !j.is_multiple_of(self.every) {
             return;
         }
         let p = self.taken[(j % HISTORY as u64) as usize];

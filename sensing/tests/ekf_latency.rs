@@ -8,7 +8,7 @@ mod support;
 use std::f64::consts::TAU;
 use support::motion::{Motion, Suite};
 use wmr_controllers::estimate::HISTORY;
-use wmr_controllers::{Ekf, Estimate, Estimator, Geometry, Measurements, Pose, Vec2};
+use wmr_controllers::{Ekf, EkfEstimator, Estimate, Estimator, Measurements, Pose, Vec2};
 use wmr_sensing::{Encoders, Gyro, PoseFixes};
 
 const MOTION: Motion = Motion {
@@ -41,14 +41,15 @@ fn measured(latency: f64) -> Vec<Measurements> {
     suite.measure(MOTION.h, &MOTION.truths(3, 600))
 }
 
+/// The default EKF on the true geometry, from the truth's start.
+fn filter() -> EkfEstimator {
+    Ekf::default()
+        .build(MOTION.h, MOTION.geometry(), Pose::default(), MOTION.nu0)
+        .unwrap()
+}
+
 fn estimates(measured: &[Measurements]) -> Vec<Estimate> {
-    let geometry = Geometry {
-        wheel_radius: MOTION.r,
-        half_track: MOTION.b,
-    };
-    let mut ekf = Ekf::default()
-        .build(MOTION.h, geometry, Pose::default(), MOTION.nu0)
-        .unwrap();
+    let mut ekf = filter();
     measured
         .iter()
         .enumerate()
@@ -118,26 +119,16 @@ fn a_fix_older_than_the_history_is_dropped() {
         pose: Pose::new(5.0, 5.0, 1.0),
         age,
     };
-    let geometry = Geometry {
-        wheel_radius: MOTION.r,
-        half_track: MOTION.b,
-    };
-    let mut ekf = Ekf::default()
-        .build(MOTION.h, geometry, Pose::default(), MOTION.nu0)
-        .unwrap();
+    let mut ekf = filter();
     for (k, x) in m.iter().enumerate().take(300) {
         ekf.estimate(k as f64 * MOTION.h, x);
     }
-    let before = ekf.clone();
+    let mut before = ekf;
     let mut x = m[300];
     x.pose_fix = Some(fix(HISTORY as f64 * MOTION.h));
     let got = ekf.estimate(0.3, &x);
     assert_eq!(ekf.dropped_fixes(), 1);
-    assert_eq!(
-        got,
-        before.clone().estimate(0.3, &m[300]),
-        "as without the fix"
-    );
+    assert_eq!(got, before.estimate(0.3, &m[300]), "as without the fix");
     x.pose_fix = Some(fix((HISTORY - 1) as f64 * MOTION.h));
     let far = ekf.estimate(0.301, &x);
     assert_eq!(ekf.dropped_fixes(), 1, "the oldest sample held is reached");
@@ -146,13 +137,7 @@ fn a_fix_older_than_the_history_is_dropped() {
 
 #[test]
 fn the_covariance_stays_exactly_symmetric_and_positive_definite() {
-    let geometry = Geometry {
-        wheel_radius: MOTION.r,
-        half_track: MOTION.b,
-    };
-    let mut ekf = Ekf::default()
-        .build(MOTION.h, geometry, Pose::default(), MOTION.nu0)
-        .unwrap();
+    let mut ekf = filter();
     for (k, m) in measured(0.02).iter().enumerate() {
         ekf.estimate(k as f64 * MOTION.h, m);
         let p = ekf.covariance();
@@ -161,7 +146,11 @@ fn the_covariance_stays_exactly_symmetric_and_positive_definite() {
         let mut l = vec![[0.0; 8]; n];
         for i in 0..n {
             for j in 0..=i {
-                assert_eq!(p[i][j].to_bits(), p[j][i].to_bits(), "sample {k}: ({i}, {j})");
+                assert_eq!(
+                    p[i][j].to_bits(),
+                    p[j][i].to_bits(),
+                    "sample {k}: ({i}, {j})"
+                );
                 let s: f64 = (0..j).map(|c| l[i][c] * l[j][c]).sum();
                 if i == j {
                     assert!(p[i][i] - s > 0.0, "sample {k}: pivot {i}");

@@ -10,7 +10,7 @@ use rand::rngs::ChaCha8Rng;
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use support::motion::{Motion, Suite};
-use wmr_controllers::{wrap_angle, Ekf, Estimate, Estimator, Geometry, Pose, Vec2};
+use wmr_controllers::{wrap_angle, Ekf, Estimate, Estimator, Pose, Vec2};
 use wmr_sensing::{Encoders, Gyro, PoseFixes};
 
 const RUNS: usize = 200;
@@ -65,11 +65,7 @@ fn run(seed: u64) -> (Vec<Pose>, Vec<Estimate>) {
     let nu = MOTION.nu0 + Vec2::new(s[3] * n(), s[4] * n());
     let truths = MOTION.truths(seed, STEPS);
     let measured = suite.measure(MOTION.h, &truths);
-    let geometry = Geometry {
-        wheel_radius: MOTION.r,
-        half_track: MOTION.b,
-    };
-    let mut ekf = p.build(MOTION.h, geometry, start, nu).unwrap();
+    let mut ekf = p.build(MOTION.h, MOTION.geometry(), start, nu).unwrap();
     let estimates = truths
         .iter()
         .zip(&measured)

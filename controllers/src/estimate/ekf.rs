@@ -210,6 +210,8 @@ impl Model {
     /// Jacobian of the midpoint form `x += v h cos(phi + w h / 2)` (the arc's chord factor
     /// `sinc(w h / 2)` differs from 1 by `O(h^2)`), applied by its few non-zero entries.
     #[inline]
+    // A column of P is read and written across its rows, by index.
+    #[allow(clippy::needless_range_loop)]
     fn predict(&self, b: &mut Belief) {
         let h = self.h;
         let s = &mut b.state;
@@ -224,7 +226,6 @@ impl Model {
         let fy = [vh * cs, h * sn, 0.5 * vh * h * cs];
         let p = &mut b.covariance;
         // A = F P on rows x, y, phi, s_o, psi_o; column j is read across rows.
-        #[allow(clippy::needless_range_loop)]
         for j in 0..STATES {
             let (p2, p3, p4) = (p[PHI][j], p[V][j], p[W][j]);
             p[X][j] += fx[0] * p2 + fx[1] * p3 + fx[2] * p4;

@@ -6,7 +6,7 @@
 use rand::rngs::ChaCha8Rng;
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
-use wmr_controllers::{Measurements, Pose, Vec2};
+use wmr_controllers::{Geometry, Measurements, Pose, Vec2};
 use wmr_core::sensing::{Sensor, SensorRun, Truth};
 use wmr_sensing::{Encoders, Gyro, PoseFixes};
 
@@ -25,6 +25,14 @@ pub struct Motion {
 }
 
 impl Motion {
+    /// The true geometry, as the estimators' nominal one.
+    pub fn geometry(&self) -> Geometry {
+        Geometry {
+            wheel_radius: self.r,
+            half_track: self.b,
+        }
+    }
+
     /// `n` samples of the truth: sample 0 at the origin, then over each period the robot
     /// drives the arc of the velocity it had at its start, which then steps by
     /// `accel sqrt(h) N(0, 1)`.
