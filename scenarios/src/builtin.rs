@@ -155,7 +155,7 @@ pub fn builtin(name: &str) -> Option<Scenario> {
         }
         "realistic-asmdc" => realistic::realistic(
             name,
-            "The paper's ASMDC on a realistic robot: DC motors (12 V, 20 ms delay), slip (mu = 0.3), encoders + gyro + 10 Hz pose fixes through an EKF",
+            "The paper's ASMDC on a realistic robot: DC motors (12 V, 20 ms delay), slip (mu = 0.5), encoders + gyro + 10 Hz pose fixes through an EKF",
             None,
         ),
         "realistic-smdc" => realistic::realistic(

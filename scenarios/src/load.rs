@@ -73,8 +73,9 @@ mod tests {
         assert_eq!(
             e.to_string(),
             "no built-in scenario or file `paper-asdmc`; the built-ins are `paper-smdc`, \
-             `paper-smdc-atan`, `paper-asmdc`, `tune-smdc`, `tune-asmdc-100hz` (or give a \
-             path to a .toml file)"
+             `paper-smdc-atan`, `paper-asmdc`, `tune-smdc`, `tune-asmdc-100hz`, \
+             `realistic-asmdc`, `realistic-smdc`, `skid-steer-asmdc` (or give a path to a \
+             .toml file)"
         );
     }
 }

@@ -100,7 +100,7 @@ pub fn cases() -> Vec<Case> {
         },
         Case {
             name: "realistic",
-            what: "DC motors (12 V, 20 ms delay), slip (mu 0.3), encoders + gyro + 10 Hz fixes via an EKF; start on the path, disturbance / 10",
+            what: "DC motors (12 V, 20 ms delay), slip (mu 0.5), encoders + gyro + 10 Hz fixes via an EKF; start on the path, disturbance / 10",
             scenario: realistic,
         },
     ]

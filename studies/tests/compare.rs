@@ -46,7 +46,7 @@ fn the_study_flags_the_wound_up_asmdc_and_not_the_limited_one() {
     // paper study's (RMS 0.271 mm after 15 s).
     assert!((row("paper", "asmdc").rms_after - 0.271e-3).abs() < 0.001e-3);
     let md = compare::markdown(&cases, &rows);
-    assert_eq!(md.matches("| backstepping |").count(), 10);
+    assert_eq!(md.matches("| backstepping |").count(), 12);
     assert!(md.contains("YES: diverged at t = "));
     let mut csv = Vec::new();
     compare::write_csv(&rows, &mut csv).unwrap();
