@@ -50,5 +50,5 @@ fn the_study_flags_the_wound_up_asmdc_and_not_the_limited_one() {
     assert!(md.contains("YES: diverged at t = "));
     let mut csv = Vec::new();
     compare::write_csv(&rows, &mut csv).unwrap();
-    assert_eq!(String::from_utf8(csv).unwrap().lines().count(), 11);
+    assert_eq!(String::from_utf8(csv).unwrap().lines().count(), 13);
 }
