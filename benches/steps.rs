@@ -284,6 +284,25 @@ fn scenario(c: &mut Criterion) {
     g.finish();
 }
 
+/// The realistic robot (`realistic-asmdc`: DC motors behind a command delay, slipping wheels,
+/// encoders, gyro and pose fixes through the EKF), per simulated second: the first second of
+/// its run, metrics only.
+fn realistic(c: &mut Criterion) {
+    let mut s = builtin::builtin("realistic-asmdc").unwrap();
+    s.sim.t_end = 1.0;
+    s.windows.clear();
+    let mut g = c.benchmark_group("scenario/realistic_asmdc");
+    g.sample_size(20);
+    g.bench_function("per_simulated_second", |b| {
+        b.iter(|| {
+            let mut m = Metrics::new(&[]);
+            s.run(&mut m).unwrap();
+            black_box(m.window("all"))
+        })
+    });
+    g.finish();
+}
+
 /// The trace's CSV: a recorded paper run formatted (`Trace::write_csv`, all cores), and the
 /// run with its trace streamed as `wmr run` does (`stream_csv`: formatting overlaps the
 /// simulation), both into `io::sink`.
@@ -338,6 +357,6 @@ fn short() -> Criterion {
 criterion_group! {
     name = benches;
     config = short();
-    targets = laws, mpc, plant, scenario, output, monte_carlo
+    targets = laws, mpc, plant, scenario, realistic, output, monte_carlo
 }
 criterion_main!(benches);
