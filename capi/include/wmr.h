@@ -206,6 +206,14 @@
 typedef struct WmrDynamic WmrDynamic;
 
 /**
+ * A running estimator (`perfect`, `odometry` or `ekf`). Opaque: create it with
+ * `wmr_perfect_new`, `wmr_odometry_new` or `wmr_ekf_new`, step it with
+ * `wmr_estimator_step`, free it with `wmr_estimator_free`. It may move between threads but
+ * not be used by two at once.
+ */
+typedef struct WmrEstimator WmrEstimator;
+
+/**
  * A running kinematic controller (backstepping or pure pursuit). Opaque: create it with a
  * `wmr_<law>_new` function, step it with `wmr_kinematic_step`, free it with
  * `wmr_kinematic_free`. It may move between threads but not be used by two at once.
@@ -590,6 +598,160 @@ typedef struct WmrDynamicOutput {
     uint32_t n_channels;
 } WmrDynamicOutput;
 
+/**
+ * What an estimator is built for: the control period (one step per period), the robot's
+ * NOMINAL wheel radius and half-track (which turn wheel angles into motion), and the state it
+ * starts from. Each value is checked at creation (error `WMR_ERROR_PARAMETER`, field
+ * `setup.<name>`), with the ranges of `WmrSetup`.
+ */
+typedef struct WmrEstimatorSetup {
+    /**
+     * Control period `h` (s), in [`WMR_CONTROL_PERIOD_MIN`, `WMR_CONTROL_PERIOD_MAX`].
+     */
+    double control_period;
+    /**
+     * Nominal wheel radius `r` (m), in [`WMR_LENGTH_MIN`, `WMR_LENGTH_MAX`].
+     */
+    double wheel_radius;
+    /**
+     * Nominal half-track `b` (m, HALF the wheel separation), in [`WMR_LENGTH_MIN`,
+     * `WMR_LENGTH_MAX`].
+     */
+    double half_track;
+    /**
+     * The initial pose: `x`, `y` within `WMR_MAX_INPUT` (m), `phi` within `WMR_MAX_ANGLE`.
+     */
+    struct WmrPose pose;
+    /**
+     * The initial body velocity `(v, w)` (m/s, rad/s), each within `WMR_MAX_INPUT`.
+     */
+    double nu[2];
+} WmrEstimatorSetup;
+
+/**
+ * Parameters of dead reckoning (`odometry`): the pose integrated along exact circular arcs
+ * from the encoders' increments, the heading from the gyro with `use_gyro`.
+ */
+typedef struct WmrOdometryParams {
+    /**
+     * Non-zero: turn the heading by the gyro's yaw rate (trapezoid) instead of the wheels'
+     * difference; the measurements then need `has_gyro`.
+     */
+    uint32_t use_gyro;
+} WmrOdometryParams;
+
+/**
+ * Parameters of the EKF (`ekf`) over `(x, y, phi, v, w, b_g, s_o, psi_o)`, fusing encoders,
+ * gyro and late pose fixes (docs/model.md, "Sensing and estimation"). Every value is also at
+ * most `WMR_MAX_INPUT`.
+ */
+typedef struct WmrEkfParams {
+    /**
+     * Standard deviation of a wheel-angle reading's error (rad), > 0.
+     */
+    double encoder_std;
+    /**
+     * Standard deviation of the gyro's white noise per sample (rad/s), > 0.
+     */
+    double gyro_std;
+    /**
+     * The gyro bias's random walk (rad/s per sqrt(s)), >= 0.
+     */
+    double gyro_bias_walk;
+    /**
+     * Standard deviation of a pose fix's noise: x, y (m), phi (rad), each > 0.
+     */
+    double pose_std[3];
+    /**
+     * White-noise accelerations driving `v` (m/s^2 per sqrt(Hz)) and `w` (rad/s^2 per
+     * sqrt(Hz)), each > 0.
+     */
+    double acceleration_std[2];
+    /**
+     * Initial standard deviations of x, y (m), phi (rad), v (m/s), w (rad/s), the gyro bias
+     * (rad/s), each >= 0.
+     */
+    double initial_std[6];
+    /**
+     * Random walks of the odometer's distance (m per sqrt(s)) and turn (rad per sqrt(s)),
+     * each >= 0: wheel slip.
+     */
+    double slip_std[2];
+} WmrEkfParams;
+
+/**
+ * What the sensors gave at one control sample. A `has_*` flag is non-zero when that sensor
+ * gave a new value at this sample; the fields of an absent one are not read (nor checked).
+ * Every number read must be finite (`WMR_ERROR_NONFINITE_INPUT`) and within `WMR_MAX_INPUT`,
+ * the headings within `WMR_MAX_ANGLE`, the fix's age >= 0 (`WMR_ERROR_INPUT_RANGE`).
+ */
+typedef struct WmrMeasurements {
+    /**
+     * Non-zero: `state_pose` and `state_nu` hold a full-state measurement.
+     */
+    uint32_t has_state;
+    /**
+     * The measured pose of a full-state sensor.
+     */
+    struct WmrPose state_pose;
+    /**
+     * The measured body velocity `(v, w)` of a full-state sensor (m/s, rad/s).
+     */
+    double state_nu[2];
+    /**
+     * Non-zero: `wheel_angles` holds the encoders' reading.
+     */
+    uint32_t has_wheel_angles;
+    /**
+     * The wheels' cumulative angles `(theta_r, theta_l)` (rad), as the encoders read them.
+     */
+    double wheel_angles[2];
+    /**
+     * Non-zero: `gyro` holds the gyro's reading.
+     */
+    uint32_t has_gyro;
+    /**
+     * The yaw rate the gyro reads (rad/s).
+     */
+    double gyro;
+    /**
+     * Non-zero: `pose_fix` and `pose_fix_age` hold an absolute pose fix.
+     */
+    uint32_t has_pose_fix;
+    /**
+     * The measured absolute pose.
+     */
+    struct WmrPose pose_fix;
+    /**
+     * How long before this sample the fix was taken (s), >= 0.
+     */
+    double pose_fix_age;
+} WmrMeasurements;
+
+/**
+ * What an estimator answers at one sample: the state the laws see, and the pose's
+ * uncertainty where the estimator keeps one.
+ */
+typedef struct WmrEstimate {
+    /**
+     * The estimated pose.
+     */
+    struct WmrPose pose;
+    /**
+     * The estimated body velocity `(v, w)` (m/s, rad/s).
+     */
+    double nu[2];
+    /**
+     * Non-zero when `pose_covariance` holds the estimate's covariance (the EKF); zero (and
+     * the matrix zero) for an estimator that keeps none.
+     */
+    uint32_t has_covariance;
+    /**
+     * The covariance of the pose estimate `(x, y, phi)`, row by row (m^2, m rad, rad^2).
+     */
+    double pose_covariance[3][3];
+} WmrEstimate;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -803,6 +965,100 @@ void wmr_kinematic_free(struct WmrKinematic *handle);
  * `handle` is NULL or from a `wmr_<law>_new`, freed at most once.
  */
 void wmr_dynamic_free(struct WmrDynamic *handle);
+
+/**
+ * Creates the pass-through estimator (`perfect`): the estimate is the last full-state
+ * measurement (`has_state`), the setup's initial state until one comes. Returns the handle,
+ * or NULL with `err` filled (`err` may be NULL): code `WMR_ERROR_PARAMETER` and the field
+ * (`setup.pose.phi`) for a refused setup value, `WMR_ERROR_NULL_ARGUMENT` for a NULL setup.
+ *
+ * # Safety
+ * `setup` is NULL or points to a valid struct; `err` is NULL or points to a writable
+ * `WmrError`.
+ */
+struct WmrEstimator *wmr_perfect_new(const struct WmrEstimatorSetup *setup,
+                                     struct WmrError *err);
+
+/**
+ * Creates a dead-reckoning estimator (`odometry`) for `setup`. Returns the handle, or NULL
+ * with `err` filled as `wmr_perfect_new` does (`WMR_ERROR_NULL_ARGUMENT`, field `params`, for
+ * NULL parameters).
+ *
+ * # Safety
+ * `setup` and `params` are NULL or point to valid structs; `err` is NULL or points to a
+ * writable `WmrError`.
+ */
+struct WmrEstimator *wmr_odometry_new(const struct WmrEstimatorSetup *setup,
+                                      const struct WmrOdometryParams *params,
+                                      struct WmrError *err);
+
+/**
+ * Creates an EKF (`ekf`) for `setup`. Returns the handle, or NULL with `err` filled as
+ * `wmr_odometry_new` does; a refused parameter is named as in a scenario file
+ * (`pose_std[1]`).
+ *
+ * # Safety
+ * `setup` and `params` are NULL or point to valid structs; `err` is NULL or points to a
+ * writable `WmrError`.
+ */
+struct WmrEstimator *wmr_ekf_new(const struct WmrEstimatorSetup *setup,
+                                 const struct WmrEkfParams *params,
+                                 struct WmrError *err);
+
+/**
+ * One control sample of an estimator: the estimate at sample time `t` (s) from the
+ * measurements taken at `t`, into `estimate`. Call it once per control period, in time
+ * order, before the laws' steps.
+ *
+ * Returns `WMR_OK`, or: `WMR_ERROR_NULL_ARGUMENT` if an argument is NULL;
+ * `WMR_ERROR_NONFINITE_INPUT` if `t` or a number of a present measurement is NaN or
+ * infinite; `WMR_ERROR_INPUT_RANGE` if one exceeds `WMR_MAX_INPUT`, a heading
+ * `WMR_MAX_ANGLE`, or the fix's age is negative (these three leave `estimate` as it was and
+ * the estimator untouched: skip the sample or pass the last good one);
+ * `WMR_ERROR_NONFINITE_OUTPUT` if the estimate would be NaN or infinite (the arithmetic
+ * overflowed): `estimate` is left as it was, but the estimator has taken the sample, so call
+ * `wmr_estimator_reset`. `wmr_estimator_step_error` names the field.
+ *
+ * # Safety
+ * Each pointer is NULL or valid: `handle` from a constructor not yet freed, `measurements`
+ * readable, `estimate` writable.
+ */
+int32_t wmr_estimator_step(struct WmrEstimator *handle,
+                           double t,
+                           const struct WmrMeasurements *measurements,
+                           struct WmrEstimate *estimate);
+
+/**
+ * Fills `err` with why the last `wmr_estimator_step` on `handle` failed: the code it
+ * returned, the field (`measurements.gyro`, `estimate.pose.x`) and the sentence with the fix;
+ * `code = WMR_OK` and empty strings if it succeeded, or if no step was made since creation or
+ * the last reset. Returns `WMR_OK`, or `WMR_ERROR_NULL_ARGUMENT` if an argument is NULL.
+ *
+ * # Safety
+ * `handle` is NULL or from a constructor not yet freed; `err` is NULL or points to a
+ * writable `WmrError`.
+ */
+int32_t wmr_estimator_step_error(const struct WmrEstimator *handle,
+                                 struct WmrError *err);
+
+/**
+ * Puts an estimator back in its initial state: the setup's pose and velocity, no reading
+ * seen, the initial covariance; it then behaves as a freshly created one. Returns `WMR_OK`,
+ * or `WMR_ERROR_NULL_ARGUMENT` on a NULL handle.
+ *
+ * # Safety
+ * `handle` is NULL or from a constructor not yet freed.
+ */
+int32_t wmr_estimator_reset(struct WmrEstimator *handle);
+
+/**
+ * Frees an estimator. NULL is allowed (nothing happens); the handle must not be used
+ * afterwards.
+ *
+ * # Safety
+ * `handle` is NULL or from a constructor, freed at most once.
+ */
+void wmr_estimator_free(struct WmrEstimator *handle);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -74,6 +74,8 @@ pub(crate) enum StepFault {
     AngleRange { path: &'static str, value: f64 },
     /// A number beyond `WMR_MAX_INPUT`.
     InputRange { path: &'static str, value: f64 },
+    /// A pose fix's age below zero (a fix from the future).
+    NegativeAge { path: &'static str, value: f64 },
     /// An output number would be NaN or infinite.
     NonFiniteOutput { path: &'static str, value: f64 },
     /// The output was finite, but the controller's next state would not be.
@@ -92,6 +94,7 @@ impl StepFault {
             StepFault::NonFiniteInput { path, .. }
             | StepFault::AngleRange { path, .. }
             | StepFault::InputRange { path, .. }
+            | StepFault::NegativeAge { path, .. }
             | StepFault::NonFiniteOutput { path, .. } => path,
             StepFault::NonFiniteState => "state",
         }
@@ -120,6 +123,12 @@ impl fmt::Display for StepFault {
                  which no wheeled robot reaches: a glitch; the step was refused, the output left \
                  as it was and the controller's state untouched; pass a sane value, e.g. the \
                  last good sample"
+            ),
+            StepFault::NegativeAge { path, value } => write!(
+                f,
+                "`{path}` is {value:?} s: a fix's age is how long before the sample it was \
+                 taken, >= 0; the step was refused, the output left as it was and the \
+                 estimator's state untouched; pass the fix's latency (0 for a fresh one)"
             ),
             StepFault::NonFiniteOutput { path, value } => write!(
                 f,
@@ -152,7 +161,11 @@ impl Failure {
             Failure::Null(_) => WMR_ERROR_NULL_ARGUMENT,
             Failure::Panic(_) => WMR_ERROR_INTERNAL,
             Failure::Step(StepFault::NonFiniteInput { .. }) => WMR_ERROR_NONFINITE_INPUT,
-            Failure::Step(StepFault::AngleRange { .. } | StepFault::InputRange { .. }) => {
+            Failure::Step(
+                StepFault::AngleRange { .. }
+                | StepFault::InputRange { .. }
+                | StepFault::NegativeAge { .. },
+            ) => {
                 WMR_ERROR_INPUT_RANGE
             }
             Failure::Step(StepFault::NonFiniteOutput { .. } | StepFault::NonFiniteState) => {

@@ -19,6 +19,10 @@
 //! - A dynamic handle ([`WmrDynamic`]: SMDC, ASMDC, super-twisting, computed torque, the
 //!   torque-limited QP) turns that command and the measured velocity into wheel torques.
 //!
+//! - An estimator handle ([`WmrEstimator`]: perfect, odometry, the EKF) turns the sensors'
+//!   measurements of a sample (encoders, gyro, pose fixes) into the pose and velocity the
+//!   laws read, with the pose's covariance for the EKF.
+//!
 //! Every step computes the output from the input at `t_k`, then advances the controller's own
 //! state (integrals, adaptive gains) by one control period: call each once per period, in
 //! that order, and hold the torque until the next period. A step neither allocates nor locks.
@@ -44,6 +48,8 @@
 mod codes;
 mod entry;
 mod error;
+mod estimator;
+mod estimator_io;
 mod handle;
 mod io;
 mod mirrors;
@@ -54,6 +60,10 @@ mod step;
 pub use codes::*;
 pub use entry::*;
 pub use error::WmrError;
+pub use estimator::*;
+pub use estimator_io::{
+    WmrEkfParams, WmrEstimate, WmrEstimatorSetup, WmrMeasurements, WmrOdometryParams,
+};
 pub use handle::{WmrDynamic, WmrKinematic};
 pub use io::*;
 pub use mirrors::*;

@@ -124,7 +124,7 @@ impl Flat<8> for WmrDynamicOutput {
 
 /// The path and value of the first non-finite number of `x`, if any.
 #[inline]
-fn first_non_finite<const N: usize, T: Flat<N>>(x: &T) -> Option<(&'static str, f64)> {
+pub(crate) fn first_non_finite<const N: usize, T: Flat<N>>(x: &T) -> Option<(&'static str, f64)> {
     let values = x.values();
     if all_finite(&values) {
         return None;
@@ -140,7 +140,7 @@ fn first_non_finite<const N: usize, T: Flat<N>>(x: &T) -> Option<(&'static str, 
 /// beyond `WMR_MAX_INPUT`: one branch-free test over the values on the way in (NaN fails it
 /// too), the fault classified only when it fails.
 #[inline]
-fn check_input<const N: usize, T: Flat<N>>(input: &T) -> Result<(), StepFault> {
+pub(crate) fn check_input<const N: usize, T: Flat<N>>(input: &T) -> Result<(), StepFault> {
     let values = input.values();
     let sane = values
         .iter()
