@@ -165,9 +165,7 @@ impl Failure {
                 StepFault::AngleRange { .. }
                 | StepFault::InputRange { .. }
                 | StepFault::NegativeAge { .. },
-            ) => {
-                WMR_ERROR_INPUT_RANGE
-            }
+            ) => WMR_ERROR_INPUT_RANGE,
             Failure::Step(StepFault::NonFiniteOutput { .. } | StepFault::NonFiniteState) => {
                 WMR_ERROR_NONFINITE_OUTPUT
             }

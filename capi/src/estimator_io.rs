@@ -42,7 +42,11 @@ pub(crate) fn checked(s: &WmrEstimatorSetup) -> Result<(f64, Geometry, Pose, Vec
         WMR_CONTROL_PERIOD_MAX,
     )?;
     for (key, value, what) in [
-        ("wheel_radius", s.wheel_radius, "the nominal wheel radius r (m)"),
+        (
+            "wheel_radius",
+            s.wheel_radius,
+            "the nominal wheel radius r (m)",
+        ),
         ("half_track", s.half_track, "the nominal half-track b (m)"),
     ] {
         in_range(at(key), value, what, WMR_LENGTH_MIN, WMR_LENGTH_MAX)?;

@@ -2,7 +2,9 @@
 //! agree: every built-in law the catalog registers is in the list (or is one of the std-only
 //! laws of wmr-laws named here), every law of the list is in the catalog, and every law of the
 //! list has its constructor in the committed header (or is named here, with the reason it has
-//! no C handle); the header has no constructor the list does not give.
+//! no C handle); the header has no constructor the list does not give. Likewise every
+//! `[estimator]` plug-in of the catalog has its `wmr_<type>_new` in the header (the estimator
+//! tests run each example through it), and the header no other.
 
 use std::collections::BTreeSet;
 use wmr_core::catalog::{self, Kind};
@@ -69,12 +71,37 @@ fn the_catalog_is_the_list_and_the_std_only_laws() {
     );
 }
 
+/// `wmr_<type>_new` of every estimator plug-in of the catalog.
+fn estimator_constructors() -> BTreeSet<String> {
+    // Linked for its registrations.
+    let _ = wmr_sensing::quantize;
+    catalog::of_kind(Kind::EstimatorSpec)
+        .iter()
+        .map(|p| format!("wmr_{}_new", p.tag()))
+        .collect()
+}
+
+#[test]
+fn every_estimator_of_the_catalog_has_its_c_constructor() {
+    let estimators = estimator_constructors();
+    assert!(estimators.contains("wmr_ekf_new"), "{estimators:?}");
+    let header = header_constructors();
+    let missing: Vec<&String> = estimators.difference(&header).collect();
+    assert!(
+        missing.is_empty(),
+        "an estimator of the catalog needs its C constructor (capi/src/estimator.rs, its \
+         parameter struct in estimator_io.rs, its case in tests/support/estimators.rs): \
+         {missing:?}"
+    );
+}
+
 #[test]
 fn every_law_of_the_list_has_its_c_constructor() {
-    let constructors: BTreeSet<String> = list()
+    let mut constructors: BTreeSet<String> = list()
         .iter()
         .filter_map(|&(_, _, f)| f.map(String::from))
         .collect();
+    constructors.extend(estimator_constructors());
     assert_eq!(
         header_constructors(),
         constructors,

@@ -216,19 +216,25 @@ fn refused_step_changes_nothing(
 
 #[test]
 fn every_constructor_and_step_of_the_abi_is_covered() {
-    let covered: BTreeSet<String> = every_law()
+    let mut covered: BTreeSet<String> = every_law()
         .iter()
         .map(|(_, law)| law.constructor().to_string())
         .collect();
+    // The estimators' constructors and step: their checks are tests/estimator_refusals.rs's.
+    covered.extend(["wmr_perfect_new", "wmr_odometry_new", "wmr_ekf_new"].map(String::from));
     assert_eq!(
         exported("_new"),
         covered,
         "every `wmr_<law>_new` of capi/include/wmr.h needs a law in tests/support/laws.rs's \
          every_law() (and its checks here)"
     );
-    let steps: BTreeSet<String> = ["wmr_dynamic_step", "wmr_kinematic_step"]
-        .map(String::from)
-        .into();
+    let steps: BTreeSet<String> = [
+        "wmr_dynamic_step",
+        "wmr_estimator_step",
+        "wmr_kinematic_step",
+    ]
+    .map(String::from)
+    .into();
     assert_eq!(
         exported("_step"),
         steps,
