@@ -10,6 +10,7 @@
 
 mod distributed;
 mod errors;
+mod estimator;
 mod interrupt;
 mod laws;
 mod scenario;
@@ -24,6 +25,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ConfigError", m.py().get_type::<errors::ConfigError>())?;
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<laws::PySetup>()?;
+    m.add_class::<estimator::PyEstimator>()?;
     m.add_function(wrap_pyfunction!(studies::run, m)?)?;
     m.add_function(wrap_pyfunction!(studies::montecarlo, m)?)?;
     m.add_function(wrap_pyfunction!(studies::tune, m)?)?;

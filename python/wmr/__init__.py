@@ -34,13 +34,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from wmr import _native
-from wmr._native import ConfigError, Scenario, Setup
+from wmr._native import ConfigError, Estimator, Scenario, Setup
 
 if TYPE_CHECKING:
     import pandas
 
 __all__ = [
     "ConfigError",
+    "Estimator",
     "MonteCarlo",
     "Run",
     "Scenario",

@@ -47,6 +47,35 @@ class Scenario:
     @staticmethod
     def _from_tree(text: str) -> Scenario: ...
 
+class Estimator:
+    """A scenario's ``[estimator]`` as a robot runs it (``perfect``, ``odometry``, ``ekf``):
+    the simulator's own estimator, one ``step`` per control sample with that sample's
+    measurements."""
+
+    def __init__(self, scenario: Scenario) -> None:
+        """Builds ``scenario``'s ``[estimator]`` for its plant's nominal geometry, its control
+        period and its initial state; ``ConfigError`` (a ``ValueError``) if it has none."""
+    def step(
+        self,
+        t: float,
+        wheel_angles: tuple[float, float] | None = None,
+        gyro: float | None = None,
+        pose_fix: tuple[float, float, float] | None = None,
+        pose_fix_age: float = 0.0,
+        state: tuple[tuple[float, float, float], tuple[float, float]] | None = None,
+    ) -> tuple[tuple[float, float, float], tuple[float, float]]:
+        """The estimate ``((x, y, phi), (v, w))`` at sample time ``t`` (s) from that sample's
+        measurements (None: the sensor gave nothing new): encoder angles ``(theta_r,
+        theta_l)`` (rad), the gyro's yaw rate (rad/s), a pose fix ``(x, y, phi)`` taken
+        ``pose_fix_age`` s before ``t``, a full-state ``((x, y, phi), (v, w))``. A non-finite
+        number or a negative age raises ``ConfigError`` naming the argument."""
+    @property
+    def pose_covariance(self) -> tuple[tuple[float, float, float], ...] | None:
+        """The 3x3 covariance of the last step's pose estimate (row by row), or None (before
+        a step, or for ``perfect`` and ``odometry``)."""
+    def reset(self) -> None:
+        """Forgets every state: the estimator as it was built."""
+
 class Setup:
     """What a law written in Python is built for, as ``build(self, setup)`` sees it."""
 
