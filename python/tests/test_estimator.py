@@ -98,3 +98,16 @@ def test_a_bad_measurement_is_refused_by_name_and_changes_nothing(kwargs, field)
     assert "refused" in str(info.value)
     assert a.step(0.001, **good) == b.step(0.001, **good)
     assert a.pose_covariance == b.pose_covariance
+
+
+def test_the_guides_estimator_example_runs_as_written():
+    from pathlib import Path
+
+    text = (Path(__file__).parents[2] / "docs" / "python.md").read_text()
+    section = text[text.index("**An estimator from Python.**") :]
+    start = section.index("```python\n") + 10
+    example = section[start : section.index("```\n", start)]
+    scope: dict = {}
+    exec(example, scope)
+    assert scope["est"].pose_covariance is None  # after its reset
+    assert scope["phi"] == 0.6658
