@@ -107,7 +107,7 @@ def test_the_guides_estimator_example_runs_as_written():
     section = text[text.index("**An estimator from Python.**") :]
     start = section.index("```python\n") + 10
     example = section[start : section.index("```\n", start)]
-    scope: dict = {}
+    scope: dict = {"wmr": wmr}
     exec(example, scope)
     assert scope["est"].pose_covariance is None  # after its reset
     assert scope["phi"] == 0.6658
