@@ -110,7 +110,18 @@ def test_plugins_and_builtins_are_what_wmr_list_shows(wmr_bin):
     assert len(plugins) == len(re.findall('^  type = "', listed, re.MULTILINE))
     for p in plugins:
         assert f'type = "{p["type"]}": {p["summary"]}' in listed
-        assert p["section"] in ("plant", "reference", "kinematic", "dynamic", "disturbances")
+        assert p["section"] in (
+            "plant",
+            "reference",
+            "kinematic",
+            "dynamic",
+            "disturbances",
+            "sensors",
+            "estimator",
+            "plant.actuator",
+        )
+    sections = {p["section"] for p in plugins}
+    assert {"sensors", "estimator", "plant.actuator"} <= sections, sections
     smdc = next(p for p in plugins if p["type"] == "smdc")
     assert smdc["parameters"]["beta"] == 5.0
     names = list(wmr.builtins())
