@@ -1,7 +1,9 @@
 //! examples/c/paper_loop.c builds with the system C compiler (`CC`, or `cc`) against
 //! libwmr_capi.a, runs, shows a refused parameter and a refused NaN measurement (checked from
 //! C: code, field, torque held), and prints the four numbers of the framework's own
-//! `paper-asmdc` run (position-error RMS and max over 5-10 s and 15-30 s) to 1e-9 relative.
+//! `paper-asmdc` run (position-error RMS and max over 5-10 s and 15-30 s) to 1e-9 relative;
+//! a C program steps the odometry and EKF estimators and gets the Rust runtime's estimates
+//! bit for bit.
 //!
 //! Where the static library comes from: `cargo test` builds this package's library with all
 //! its crate types (staticlib, cdylib, rlib) before it links this test against the rlib, and
@@ -269,4 +271,153 @@ int main() {
         (tau[0] - 0.06).abs() < 1e-15 && (tau[1] - 0.06).abs() < 1e-15,
         "{stdout}"
     );
+}
+
+/// A C program's estimator loop: the EKF and odometry with the gyro, stepped from C over a
+/// polynomial sequence (no transcendental on the C side, so both languages compute the same
+/// inputs), equal bit for bit to the Rust runtime on the same sequence; a NaN gyro refused
+/// from C with its code and field, the estimate held.
+#[test]
+fn c_program_steps_the_estimators_like_rust() {
+    use wmr_controllers::{Ekf, Estimator, Geometry, Measurements, Odometry, Pose, PoseFix, Vec2};
+    let cc = compiler("CC", "cc");
+    let dir = tempfile::tempdir().unwrap();
+    let lib = staticlib(dir.path());
+    let (src, exe) = (dir.path().join("est.c"), dir.path().join("est"));
+    std::fs::write(
+        &src,
+        r#"#include <stdio.h>
+#include "wmr.h"
+static WmrMeasurements sample(int k) {
+    WmrMeasurements m = {0};
+    double t = 0.01 * k;
+    m.has_wheel_angles = 1;
+    m.wheel_angles[0] = 10.0 * t + 0.5 * t * t;
+    m.wheel_angles[1] = 10.0 * t - 0.25 * t * t;
+    m.has_gyro = 1;
+    m.gyro = 0.075 * t;
+    if (k % 10 == 9) {
+        m.has_pose_fix = 1;
+        m.pose_fix.x = 0.3 * t; m.pose_fix.y = 0.01 * t; m.pose_fix.phi = 0.04 * t * t;
+        m.pose_fix_age = 0.02;
+    }
+    return m;
+}
+int main(void) {
+    const WmrEstimatorSetup s = {0.01, 0.03, 0.15, {0.0, 0.0, 0.0}, {0.0, 0.0}};
+    const WmrOdometryParams o = {1};
+    const WmrEkfParams p = {0.0017716927, 0.01, 1e-3, {0.01, 0.01, 0.02}, {1.0, 2.0},
+                            {0.01, 0.01, 0.01, 0.05, 0.05, 0.01}, {0.005, 0.01}};
+    WmrError err;
+    WmrEstimator *est[2] = {wmr_odometry_new(&s, &o, &err), wmr_ekf_new(&s, &p, &err)};
+    if (!est[0] || !est[1]) { puts(err.message); return 1; }
+    for (int i = 0; i < 2; i++) {
+        WmrEstimate e = {0};
+        for (int k = 0; k < 300; k++) {
+            WmrMeasurements m = sample(k);
+            if (wmr_estimator_step(est[i], 0.01 * k, &m, &e) != WMR_OK) return 2;
+        }
+        printf("estimate %d %.17g %.17g %.17g %.17g %.17g %.17g\n", i, e.pose.x, e.pose.y,
+               e.pose.phi, e.nu[0], e.nu[1], e.pose_covariance[0][0]);
+        WmrMeasurements bad = sample(300);
+        bad.gyro = 0.0 / 0.0;
+        WmrEstimate held = e;
+        int rc = wmr_estimator_step(est[i], 3.0, &bad, &e);
+        wmr_estimator_step_error(est[i], &err);
+        printf("refused %d code %d field %s held %d\n", i, rc, err.field,
+               e.pose.x == held.pose.x);
+        wmr_estimator_free(est[i]);
+    }
+    return 0;
+}
+"#,
+    )
+    .unwrap();
+    let out = Command::new(&cc)
+        .args([
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-O2",
+            "-ffp-contract=off",
+            "-I",
+        ])
+        .arg(repo_root().join("capi/include"))
+        .arg(&src)
+        .arg(&lib)
+        .args(["-lm", "-lpthread", "-ldl", "-o"])
+        .arg(&exe)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {cc}: {e}"));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let run = Command::new(&exe)
+        .output()
+        .expect("the C estimator program runs");
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{stdout}");
+
+    // The same sequence in Rust, on the runtime directly.
+    let sample = |k: usize| {
+        let t = 0.01 * k as f64;
+        Measurements {
+            state: None,
+            wheel_angles: Some(Vec2::new(10.0 * t + 0.5 * t * t, 10.0 * t - 0.25 * t * t)),
+            gyro: Some(0.075 * t),
+            pose_fix: (k % 10 == 9).then(|| PoseFix {
+                pose: Pose::new(0.3 * t, 0.01 * t, 0.04 * t * t),
+                age: 0.02,
+            }),
+        }
+    };
+    let g = Geometry {
+        wheel_radius: 0.03,
+        half_track: 0.15,
+    };
+    let (p0, v0) = (Pose::default(), Vec2::zeros());
+    let ekf = Ekf {
+        encoder_std: 0.0017716927,
+        ..Ekf::default()
+    };
+    let mut rust: [Box<dyn Estimator>; 2] = [
+        Box::new(Odometry { use_gyro: true }.build(0.01, g, p0, v0).unwrap()),
+        Box::new(ekf.build(0.01, g, p0, v0).unwrap()),
+    ];
+    for (i, r) in rust.iter_mut().enumerate() {
+        let mut e = r.estimate(0.0, &sample(0));
+        for k in 1..300 {
+            e = r.estimate(0.01 * k as f64, &sample(k));
+        }
+        let c00 = e.pose_covariance.map_or(0.0, |c| c[0][0]);
+        let want = format!(
+            "estimate {i} {:?} {:?} {:?} {:?} {:?} {:?}",
+            e.pose.x, e.pose.y, e.pose.phi, e.nu[0], e.nu[1], c00
+        );
+        let line = stdout
+            .lines()
+            .find(|l| l.starts_with(&format!("estimate {i} ")))
+            .unwrap_or_else(|| panic!("{stdout}"));
+        let got: Vec<f64> = line
+            .split_whitespace()
+            .skip(2)
+            .map(|x| x.parse().unwrap())
+            .collect();
+        let want: Vec<f64> = want
+            .split_whitespace()
+            .skip(2)
+            .map(|x| x.parse().unwrap())
+            .collect();
+        assert_eq!(got, want, "estimator {i}: C {line:?}");
+        assert!(got[0] > 0.5, "it drove about 0.9 m: {got:?}");
+        assert!(
+            stdout.contains(&format!(
+                "refused {i} code 6 field measurements.gyro held 1"
+            )),
+            "{stdout}"
+        );
+    }
 }
