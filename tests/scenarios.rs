@@ -48,7 +48,7 @@ fn every_catalog_entry_loads_back_from_its_example() {
             let mut doc = doc.clone();
             let example = toml::Value::Table(e.table);
             let section = p.kind.section();
-            if section == "disturbances" {
+            if section == "disturbances" || section == "sensors" {
                 doc.insert(section.into(), toml::Value::Array(vec![example]));
             } else if p.kind == wmr::core::catalog::Kind::Actuator {
                 // An actuator goes inside an `actuated` plant, on the paper's body.
