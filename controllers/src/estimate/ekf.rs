@@ -75,7 +75,6 @@ pub struct Ekf {
     /// How far the wheels' odometer may drift from the body's motion, as random walks on
     /// `s_o` (m per sqrt(s)) and `psi_o` (rad per sqrt(s)), each >= 0: wheel slip. Zero
     /// ties the odometer rigidly to `v` and `w` (rolling wheels).
-    #[cfg_attr(feature = "serde", serde(default))]
     pub slip_std: [f64; 2],
 }
 
