@@ -351,7 +351,7 @@ impl Scenario {
         )?;
         self.initial.validate().map_err(|e| e.within("initial"))?;
         self.sensing()
-            .check(&*self.plant, self.sim.sensor.is_ideal())?;
+            .check(&*self.plant, self.sim.control_period(), self.sim.sensor.is_ideal())?;
         if self.windows.len() > MAX_WINDOWS {
             return Err(ConfigError::at(
                 "windows",

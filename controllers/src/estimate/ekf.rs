@@ -54,7 +54,7 @@ type Matrix = [[f64; STATES]; STATES];
 #[cfg_attr(
     feature = "serde",
     derive(Serialize, Deserialize),
-    serde(deny_unknown_fields)
+    serde(deny_unknown_fields, default)
 )]
 pub struct Ekf {
     /// Standard deviation `e` of a wheel-angle reading's error (rad), > 0: `q / sqrt(12)` for

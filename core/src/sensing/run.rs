@@ -28,12 +28,15 @@ impl Sensing<'_> {
         self.sensors.iter().any(|s| s.needs_wheels())
     }
 
-    /// Checks the sensors and the estimator, each within its section, and that they fit
+    /// Checks the sensors and the estimator for control period `h` (s) (`legacy_ideal`:
+    /// whether `[sim.sensor]` is off), each within its section, and that they fit
     /// together and fit the plant: an estimator is given, every measurement it needs has a
-    /// sensor, and a sensor that reads the wheels has a plant with wheels.
+    /// sensor, a sensor that reads the wheels has a plant with wheels, every sensor can run at
+    /// the control period, and the estimator builds for the plant.
     pub fn check<P: Plant + ?Sized>(
         &self,
         plant: &P,
+        h: f64,
         legacy_ideal: bool,
     ) -> Result<(), ConfigError> {
         if !self.is_configured() {
@@ -47,8 +50,9 @@ impl Sensing<'_> {
             ));
         }
         for (i, s) in self.sensors.iter().enumerate() {
-            s.validate()
-                .map_err(|e| e.within(&format!("sensors[{i}]")))?;
+            let within = |e: ConfigError| e.within(&format!("sensors[{i}]"));
+            s.validate().map_err(within)?;
+            s.check_period(h).map_err(within)?;
             let wheels = plant
                 .wheel_speeds(
                     0.0,
@@ -89,7 +93,14 @@ impl Sensing<'_> {
                 .within("estimator"));
             }
         }
-        Ok(())
+        estimator
+            .build(&EstimatorSetup {
+                control_period: h,
+                nominal: plant.nominal_model(),
+                initial: PlantState::default(),
+            })
+            .map(|_| ())
+            .map_err(|e| e.within("estimator"))
     }
 
     /// Starts the sensors and builds the estimator for a run (allocated here, once). `None`
@@ -98,10 +109,6 @@ impl Sensing<'_> {
         let Some(spec) = self.estimator else {
             return Ok(None);
         };
-        for (i, s) in self.sensors.iter().enumerate() {
-            s.check_period(setup.control_period)
-                .map_err(|e| e.within(&format!("sensors[{i}]")))?;
-        }
         Ok(Some(SensingRun {
             sensors: self
                 .sensors
