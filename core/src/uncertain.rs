@@ -24,9 +24,19 @@ pub fn scale(
     for s in sensors.iter_mut().filter(|s| s.kind().tag() == kind) {
         found = true;
         match s.uncertain() {
-            Some(u) => u.scale(parameter, factor).map_err(|e| {
-                ConfigError::at(name, format!("{} (of the `{kind}` sensor)", e.message()))
-            })?,
+            Some(u) if u.names().contains(&parameter) => u.scale(parameter, factor)?,
+            Some(u) => {
+                let known: Vec<String> =
+                    u.names().iter().map(|n| format!("sensors.{kind}.{n}")).collect();
+                return Err(ConfigError::at(
+                    name,
+                    format!(
+                        "not a parameter of the `{kind}` sensor a Monte Carlo study may scale \
+                         (known: {})",
+                        known.join(", ")
+                    ),
+                ));
+            }
             None => {
                 return Err(ConfigError::at(
                     name,
