@@ -41,6 +41,8 @@ pub struct Actuated {
     body: Box<dyn Plant>,
     /// How many of the internal states are the body's.
     n_body: usize,
+    /// How many of the outputs are the body's.
+    n_body_outputs: usize,
     /// The Monte Carlo names: the body's, then the actuator's with [`ACTUATOR_PREFIX`].
     names: &'static [&'static str],
 }
@@ -63,6 +65,7 @@ impl From<ActuatedSpec> for Actuated {
         }
         Self {
             n_body: body.internal_names().len(),
+            n_body_outputs: body.output_names().len(),
             names: interned(names),
             spec,
             body,
@@ -151,8 +154,7 @@ impl Plant for Actuated {
 
     fn outputs(&self, t: f64, x: &PlantState, z: &[f64], u: &Vec2, out: &mut [f64]) {
         let (zb, za) = z.split_at(self.n_body);
-        let n = self.body.output_names().len();
-        let (ob, oa) = out.split_at_mut(n);
+        let (ob, oa) = out.split_at_mut(self.n_body_outputs);
         self.body.outputs(t, x, zb, u, ob);
         self.spec
             .actuator
@@ -188,9 +190,9 @@ impl Plant for Actuated {
         self.body.disturbance_levels()
     }
 
-    /// The body's and the actuator's checks, then the pairing: a torque body with wheel
-    /// speeds, no actuators of its own, that takes the rotor inertia, and at most
-    /// [`MAX_INTERNAL`] states and [`MAX_OUTPUTS`] outputs in all.
+    /// The body's and the actuator's checks, then the pairing: at most [`MAX_INTERNAL`]
+    /// states and [`MAX_OUTPUTS`] outputs in all, a torque body with wheel speeds, no
+    /// actuators of its own, that takes the rotor inertia.
     fn validate(&self) -> Result<(), ConfigError> {
         let body = &*self.spec.body;
         body.validate().map_err(|e| e.within("body"))?;
@@ -198,6 +200,18 @@ impl Plant for Actuated {
             .actuator
             .validate()
             .map_err(|e| e.within("actuator"))?;
+        let (n_z, n_out) = (self.internal_names().len(), self.output_names().len());
+        if n_z > MAX_INTERNAL || n_out > MAX_OUTPUTS {
+            return Err(ConfigError::at(
+                "type",
+                format!(
+                    "the body and the actuator have {n_z} internal states and {n_out} outputs \
+                     together; at most {MAX_INTERNAL} and {MAX_OUTPUTS} are supported: use a \
+                     simpler actuator (a `lag` or `dc_motor` with control = \"ideal\")"
+                ),
+            )
+            .within("actuator"));
+        }
         let refuse = |msg: &str| Err(ConfigError::at("type", msg).within("body"));
         if body.input_kind() != InputKind::Torque {
             return refuse(
@@ -230,18 +244,6 @@ impl Plant for Actuated {
             dyn_clone::clone_box(body)
                 .add_rotor_inertia(j)
                 .map_err(|e| e.within("body"))?;
-        }
-        let (n_z, n_out) = (self.internal_names().len(), self.output_names().len());
-        if n_z > MAX_INTERNAL || n_out > MAX_OUTPUTS {
-            return Err(ConfigError::at(
-                "type",
-                format!(
-                    "the body and the actuator have {n_z} internal states and {n_out} outputs \
-                     together; at most {MAX_INTERNAL} and {MAX_OUTPUTS} are supported: use a \
-                     simpler actuator (a `lag` or `dc_motor` with control = \"ideal\")"
-                ),
-            )
-            .within("actuator"));
         }
         Ok(())
     }

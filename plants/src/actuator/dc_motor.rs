@@ -1,7 +1,6 @@
 //! A geared, brushed DC motor per wheel, with its armature circuit and an inner current loop
 //! (or none: the law commands volts). See docs/model.md, "Actuators".
 
-use super::saturation::is_identity;
 use super::Command;
 use serde::{Deserialize, Serialize};
 use wmr_core::error::{non_negative, positive, ConfigError, Field};
@@ -75,7 +74,7 @@ pub struct DcMotor {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ki: Option<f64>,
     /// Transport delay and rate limit on the command.
-    #[serde(default, skip_serializing_if = "is_identity")]
+    #[serde(default, skip_serializing_if = "super::passes")]
     pub command: Command,
 }
 

@@ -1,7 +1,6 @@
 //! A first-order lag on the wheel torque, with an optional transport delay and rate limit: a
 //! heavy robot's slow drive, or a PLC loop's latency.
 
-use super::saturation::is_identity;
 use super::Command;
 use serde::{Deserialize, Serialize};
 use wmr_core::error::{non_negative, ConfigError, Field};
@@ -18,7 +17,7 @@ pub struct Lag {
     /// `tau_c`, the lag's time constant (s), >= 0.
     pub tau_c: f64,
     /// Transport delay and rate limit on the command.
-    #[serde(default, skip_serializing_if = "is_identity")]
+    #[serde(default, skip_serializing_if = "super::passes")]
     pub command: Command,
 }
 

@@ -31,6 +31,11 @@ pub struct Command {
     pub rate_limit: Option<f64>,
 }
 
+/// Whether the command passes unchanged (left out of a written table).
+fn passes(c: &Command) -> bool {
+    c.path().is_identity()
+}
+
 /// Whether a count is zero (left out of a written table).
 fn is_zero(n: &u32) -> bool {
     *n == 0

@@ -22,13 +22,8 @@ pub struct Saturation {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub motor: Option<Motor>,
     /// Transport delay and rate limit on the command.
-    #[serde(default, skip_serializing_if = "is_identity")]
+    #[serde(default, skip_serializing_if = "super::passes")]
     pub command: Command,
-}
-
-/// Whether the command passes unchanged (left out of a written table).
-pub(super) fn is_identity(c: &Command) -> bool {
-    c.path().is_identity()
 }
 
 #[typetag::serde(name = "saturation")]
