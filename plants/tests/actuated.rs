@@ -198,26 +198,26 @@ fn impossible_pairings_are_refused_by_field() {
             command: Command::default(),
         }) as Box<dyn Actuator>
     };
-    let e = Actuated::new(Box::new(wmr_plants::Unicycle {}), lag())
-        .validate()
-        .unwrap_err();
+    let refused = |body: Box<dyn Plant>, actuator: Box<dyn Actuator>| {
+        Actuated::new(body, actuator).validate().unwrap_err()
+    };
+    let e = refused(Box::new(wmr_plants::Unicycle {}), lag());
     assert_eq!(e.field(), "body.type");
+    assert!(e.message().contains("differential_drive"), "{e}");
     let limited = DifferentialDrive {
         torque_limit: Some(1.0),
         ..DifferentialDrive::default()
     };
-    let e = Actuated::new(Box::new(limited), lag())
-        .validate()
-        .unwrap_err();
+    let e = refused(Box::new(limited), lag());
     assert!(e.message().contains("saturation"), "{e}");
     let bad = DcMotor {
         resistance: 0.0,
         ..DcMotor::default()
     };
-    let e = Actuated::new(exact(), Box::new(bad))
-        .validate()
-        .unwrap_err();
-    assert_eq!(e.field(), "actuator.resistance");
+    assert_eq!(
+        refused(exact(), Box::new(bad)).field(),
+        "actuator.resistance"
+    );
     let gain = DcMotor {
         kp: Some(2.0),
         ..DcMotor::default()
@@ -282,4 +282,39 @@ fn monte_carlo_names_are_the_bodys_then_the_motors_and_a_round_trip_keeps_the_in
         "{} vs {want}",
         f(&plant).nu[0]
     );
+}
+
+/// A torque plant that reports no wheel speeds (a point mass), which no actuator can drive.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+struct Wheelless;
+
+#[typetag::serde(name = "wheelless_test")]
+impl Plant for Wheelless {
+    fn derivative(
+        &self,
+        _t: f64,
+        x: &PlantState,
+        _z: &[f64],
+        u: &Vec2,
+        _d: &Perturbation,
+        _dz: &mut [f64],
+    ) -> PlantState {
+        PlantState {
+            pose: wmr_core::Pose::new(x.nu[0], 0.0, 0.0),
+            nu: *u,
+        }
+    }
+}
+
+#[test]
+fn a_body_without_wheel_speeds_is_refused() {
+    let lag = Lag {
+        tau_c: 0.01,
+        command: Command::default(),
+    };
+    let e = Actuated::new(Box::new(Wheelless), Box::new(lag))
+        .validate()
+        .unwrap_err();
+    assert_eq!(e.field(), "body.type");
+    assert!(e.message().contains("no wheel speeds"), "{e}");
 }
