@@ -40,9 +40,9 @@ pub const DEFAULT_CURRENT_BANDWIDTH: f64 = 1000.0;
 /// with the rotor's inertia `J_m` reflected through the gear onto the wheel's axle as
 /// `N^2 J_m`. The applied voltage never exceeds `voltage_limit`. Explicit RK4 is stable on
 /// the armature only while `dt R / L` (and `dt w_i` with the PI) stays below about 2.8:
-/// take `dt` well under `L / R`.
+/// take `dt` well under `L / R`. Every field has the default of [`DcMotor::default`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct DcMotor {
     /// `R`, armature resistance (ohm), > 0.
     pub resistance: f64,
