@@ -18,6 +18,10 @@ pub enum Kind {
     DynamicLaw,
     /// A [`crate::Disturbance`]: an input disturbance (`[[disturbances]]`).
     Disturbance,
+    /// A [`crate::Sensor`]: what the robot measures (`[[sensors]]`).
+    Sensor,
+    /// A [`crate::EstimatorSpec`]: what the laws see of the measurements (`[estimator]`).
+    EstimatorSpec,
     /// A [`crate::Actuator`]: the drive between the law and each wheel, inside an
     /// `actuated` plant (`[plant.actuator]`).
     Actuator,
@@ -32,6 +36,8 @@ impl Kind {
             Kind::KinematicLaw => "kinematic",
             Kind::DynamicLaw => "dynamic",
             Kind::Disturbance => "disturbances",
+            Kind::Sensor => "sensors",
+            Kind::EstimatorSpec => "estimator",
             Kind::Actuator => "plant.actuator",
         }
     }

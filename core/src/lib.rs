@@ -38,6 +38,7 @@ pub mod trace;
 pub mod tunable;
 #[allow(missing_docs)] // the tuning schema, which moves to wmr-tuner (issue 20)
 pub mod tune;
+pub mod uncertain;
 pub mod unsigned;
 
 pub use actuator::Actuator;
@@ -48,7 +49,7 @@ pub use draw::Draw;
 pub use dynamic::DynamicLaw;
 pub use error::{ConfigError, SimError};
 pub use kinematic::KinematicLaw;
-pub use metrics::{ErrorStats, Metrics, Window, WindowMetrics};
+pub use metrics::{ErrorStats, EstimationStats, Metrics, SignalStats, Window, WindowMetrics};
 pub use montecarlo::{Drawn, MonteCarlo, Spread};
 pub use plant::{Initial, Plant, PlantState, UncertainParameters, MAX_INTERNAL, MAX_OUTPUTS};
 pub use reference::Reference;

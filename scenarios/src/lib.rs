@@ -17,9 +17,11 @@
 
 mod builtin;
 mod load;
+pub mod realistic;
 
 pub use builtin::{builtin, paper, paper_windows, with_exact_plant, NAMES};
 pub use load::{load, scenario_file, LoadError, UnknownScenario};
 // Link every plug-in crate, so that typetag and the catalog see their registrations.
 pub use wmr_laws;
 pub use wmr_plants;
+pub use wmr_sensing;

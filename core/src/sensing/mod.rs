@@ -6,11 +6,14 @@
 //! ([`crate::sensor::GaussianSensor`]), exact and immediate unless configured.
 
 mod estimator;
+mod run;
 
 pub use estimator::{EstimatorSetup, EstimatorSpec};
+pub use run::{truth, Sensing, SensingRun, WithWheelAngles};
 pub use wmr_controllers::{Estimate, Estimator, Measurements, PoseFix};
 
 use crate::error::ConfigError;
+use crate::plant::UncertainParameters;
 use dyn_clone::DynClone;
 use std::fmt::Debug;
 use wmr_controllers::{Pose, Vec2};
@@ -30,6 +33,17 @@ pub enum SensorKind {
 }
 
 impl SensorKind {
+    /// The `type` tag of the built-in sensor of this kind; Monte Carlo names a sensor's
+    /// parameters `sensors.<tag>.<name>`.
+    pub fn tag(self) -> &'static str {
+        match self {
+            SensorKind::State => "gaussian",
+            SensorKind::WheelAngles => "encoders",
+            SensorKind::Gyro => "gyro",
+            SensorKind::PoseFix => "pose_fix",
+        }
+    }
+
     /// The name a message gives it, with the sensor `type` that provides it.
     pub fn describe(self) -> &'static str {
         match self {
@@ -76,8 +90,26 @@ pub trait Sensor: DynClone + Debug + Send + Sync {
     /// Checks every parameter; the error names the field.
     fn validate(&self) -> Result<(), ConfigError>;
 
+    /// Checks that it can run at control period `h` (s) (a rate that must divide the control
+    /// rate, a latency in whole periods); the error names the field and the fix. Called once
+    /// at load, before [`Sensor::start`].
+    fn check_period(&self, h: f64) -> Result<(), ConfigError> {
+        let _ = h;
+        Ok(())
+    }
+
     /// The running sensor for control period `h` (s), its noise seeded by its own seed.
     fn start(&self, h: f64) -> Box<dyn SensorRun>;
+
+    /// Sets the seed of its noise: each run of a Monte Carlo study gives every sensor its own.
+    fn reseed(&mut self, seed: u64);
+
+    /// Opt-in capability for uncertainty studies: the parameters (noise levels, biases...) a
+    /// Monte Carlo study may scale, named `sensors.<kind tag>.<name>` in
+    /// `[montecarlo.parameters]`. `None` by default.
+    fn uncertain(&mut self) -> Option<&mut dyn UncertainParameters> {
+        None
+    }
 }
 
 dyn_clone::clone_trait_object!(Sensor);
@@ -87,4 +119,20 @@ dyn_clone::clone_trait_object!(Sensor);
 pub trait SensorRun: Send {
     /// Measures `truth` into `out`.
     fn measure(&mut self, truth: &Truth, out: &mut Measurements);
+}
+
+/// The normalized estimation error squared of a pose estimate (Bar-Shalom et al. 2001,
+/// section 5.4): `e^T P^-1 e` with `e = (x_hat - x, y_hat - y, wrap(phi_hat - phi))` and `P`
+/// the estimate's pose covariance. `None` for an estimate without a covariance, or one that
+/// is not positive definite.
+pub fn nees(estimate: &Estimate, truth: &Pose) -> Option<f64> {
+    let p = estimate.pose_covariance?;
+    let p = nalgebra::Matrix3::from_fn(|i, j| p[i][j]);
+    let e = nalgebra::Vector3::new(
+        estimate.pose.x - truth.x,
+        estimate.pose.y - truth.y,
+        wmr_controllers::wrap_angle(estimate.pose.phi - truth.phi),
+    );
+    let chol = p.cholesky()?;
+    Some(e.dot(&chol.solve(&e)))
 }

@@ -6,238 +6,23 @@
 //! `u_k` is held while the plant takes `control_every` classic RK4 steps of `dt`, with
 //! disturbances evaluated at every stage (docs/model.md, "Sampled control").
 
+mod sample;
+mod settings;
+
+pub use sample::{Observer, RunInfo, Sample, SampleChannels};
+pub use settings::{default_divergence_bound, SimSettings, MAX_PLANT_STEPS, MAX_SAMPLES};
+
 use crate::command_path::CommandPathState;
 use crate::disturbance::{Disturbance, Perturbation};
-use crate::error::{positive, ConfigError, Field, SimError, MAX_ANGLE};
+use crate::error::{ConfigError, SimError, MAX_ANGLE};
 use crate::plant::{rk4_step, Plant, PlantState, StagePerturbations, MAX_INTERNAL, MAX_OUTPUTS};
 use crate::reference::Reference;
-use crate::sensor::{GaussianSensor, GaussianState};
-use serde::{Deserialize, Serialize};
+use crate::sensing::{truth, EstimatorSetup, Sensing, WithWheelAngles};
+use crate::sensor::GaussianState;
 use wmr_controllers::{
-    CascadeController, CascadeOutput, InputKind, KinematicInput, PoseError, RefSample, Setup, Vec2,
-    VelocityCommand, MAX_CHANNELS,
+    CascadeController, CascadeOutput, KinematicInput, PoseError, Setup, Vec2, VelocityCommand,
+    MAX_CHANNELS,
 };
-
-/// Time stepping and stop conditions of a run.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SimSettings {
-    /// Final time (s).
-    pub t_end: f64,
-    /// Integration step of the plant (s).
-    pub dt: f64,
-    /// Controller period as a whole number of integration steps (1: the paper's 1 ms).
-    #[serde(default = "one")]
-    pub control_every: u32,
-    /// A run whose position error exceeds this (m) stops as diverged. Unset, it follows the
-    /// scenario's scale: half the diagonal of the box the reference path spans over the run,
-    /// and at least 1 m ([`default_divergence_bound`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_position_error: Option<f64>,
-    /// What the controller measures (exact and immediate unless set).
-    #[serde(default, skip_serializing_if = "GaussianSensor::is_ideal")]
-    pub sensor: GaussianSensor,
-}
-
-fn one() -> u32 {
-    1
-}
-
-/// The divergence bound of a run whose settings give none: half the diagonal of the bounding
-/// box of the reference path over `[0, t_end]` (sampled at 1001 times), at least 1 m. On the
-/// paper's 6 m sinusoid it is 3 m.
-pub fn default_divergence_bound<R: Reference + ?Sized>(reference: &R, t_end: f64) -> f64 {
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for i in 0..=1000 {
-        let p = reference.sample(t_end * i as f64 / 1000.0).pose;
-        for (j, v) in [p.x, p.y].into_iter().enumerate() {
-            lo[j] = lo[j].min(v);
-            hi[j] = hi[j].max(v);
-        }
-    }
-    let half_diagonal = 0.5 * (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
-    if half_diagonal.is_finite() {
-        half_diagonal.max(1.0)
-    } else {
-        1.0
-    }
-}
-
-/// The most control samples a run may have (a 20-column trace of them is about 2.4 GB).
-pub const MAX_SAMPLES: u64 = 15_000_000;
-
-/// The most plant integration steps a run may take (about two minutes of the paper's plant).
-pub const MAX_PLANT_STEPS: u64 = 1_000_000_000;
-
-impl SimSettings {
-    /// Controller period `h = control_every * dt` (s).
-    pub fn control_period(&self) -> f64 {
-        self.control_every as f64 * self.dt
-    }
-
-    /// Number of control periods `N`; the run has `N + 1` samples, `k = 0..N`.
-    pub fn periods(&self) -> u64 {
-        (self.t_end / self.control_period()).round() as u64
-    }
-
-    /// Checks the settings; the error names the field.
-    pub fn validate(&self) -> Result<(), ConfigError> {
-        positive(Field::key("t_end"), self.t_end, "the final time")?;
-        positive(Field::key("dt"), self.dt, "the integration step")?;
-        if let Some(bound) = self.max_position_error {
-            positive(
-                Field::key("max_position_error"),
-                bound,
-                "the divergence bound (m)",
-            )?;
-        }
-        self.sensor.validate().map_err(|e| e.within("sensor"))?;
-        if self.control_every == 0 {
-            return Err(ConfigError::at(
-                "control_every",
-                "must be a whole number >= 1",
-            ));
-        }
-        // Every count is checked in floating point, before any cast to an integer.
-        let h = self.control_period();
-        let n = self.t_end / h;
-        if !(n.is_finite() && n + 1.0 <= MAX_SAMPLES as f64) {
-            return Err(ConfigError::at(
-                "t_end",
-                format!(
-                    "t_end / (control_every * dt) = {n:.3e} periods, more than the {MAX_SAMPLES} \
-                     samples a run may have; shorten t_end or lengthen the control period"
-                ),
-            ));
-        }
-        let plant_steps = self.t_end / self.dt;
-        if plant_steps > MAX_PLANT_STEPS as f64 {
-            return Err(ConfigError::at(
-                "dt",
-                format!(
-                    "t_end / dt = {plant_steps:.3e} plant steps, more than the {MAX_PLANT_STEPS:e} \
-                     a run may take; lengthen dt or shorten t_end"
-                ),
-            ));
-        }
-        // Within a millionth of a period, whatever the run length: the last sample is t_end.
-        if (n - n.round()).abs() > 1e-6 {
-            return Err(ConfigError::at(
-                "t_end",
-                format!(
-                    "t_end = {:?} is not a whole number of control periods ({h:?} s): it lies \
-                     {:.3} periods past {:?}; make it a multiple of control_every * dt",
-                    self.t_end,
-                    n - n.floor(),
-                    n.floor() * h
-                ),
-            ));
-        }
-        Ok(())
-    }
-}
-
-/// What observers are told before the first sample.
-#[derive(Clone, Debug)]
-pub struct RunInfo {
-    /// Number of samples the run will have if it completes, `N + 1`.
-    pub samples: usize,
-    /// Controller period `h` (s).
-    pub control_period: f64,
-    /// What the plant input means (names its trace columns).
-    pub input: InputKind,
-    /// Whether the plant models its actuators, so that the applied input can differ from the
-    /// commanded one (traces then record both).
-    pub actuators: bool,
-    /// The plant's internal states, by name ([`Plant::internal_names`]).
-    pub internal: Vec<&'static str>,
-    /// The plant's derived outputs, by name ([`Plant::output_names`]).
-    pub outputs: Vec<&'static str>,
-    /// Diagnostic channel names: the dynamic controller's, then the kinematic controller's.
-    pub channels: Vec<&'static str>,
-    /// Steps at which a controller fell back to a degraded output: 0 when observers start,
-    /// the run's total in the value [`Simulator::run`] returns.
-    pub fallbacks: u64,
-}
-
-/// Diagnostic channels of both controllers at one sample.
-pub type SampleChannels = [f64; 2 * MAX_CHANNELS];
-
-/// Everything known at one sample `t_k`.
-#[derive(Clone, Copy, Debug)]
-pub struct Sample<'a> {
-    /// Index of the sample, from 0.
-    pub k: u64,
-    /// Its time `t_k = k T_c` (s).
-    pub t: f64,
-    /// The (true) plant state at `t_k`.
-    pub state: PlantState,
-    /// The state the laws saw at `t_k`: the true state, or what the sensor or estimator made
-    /// of it.
-    pub seen: PlantState,
-    /// The plant's internal states at `t_k`, as named by [`RunInfo::internal`].
-    pub internal: &'a [f64],
-    /// The plant's derived outputs at `t_k`, as named by [`RunInfo::outputs`].
-    pub outputs: &'a [f64],
-    /// The reference robot at `t_k` (eq 4).
-    pub reference: RefSample,
-    /// The tracking error `e = (e1, e2, e3)` (eq 5).
-    pub error: PoseError,
-    /// The kinematic law's command `nu_c` and its derivative (eq 7).
-    pub command: VelocityCommand,
-    /// The input `u_k` the law commanded.
-    pub u: Vec2,
-    /// The input the plant applies over `[t_k, t_k + h)` (`u` after its command path and
-    /// actuators).
-    pub applied: Vec2,
-    /// Diagnostic channels, as named by [`RunInfo::channels`]; `n_channels` are meaningful.
-    pub channels: SampleChannels,
-    /// How many of `channels` are meaningful.
-    pub n_channels: usize,
-}
-
-impl Sample<'_> {
-    /// This sample without the plant's internal states and outputs: what a recording of the
-    /// rigid state, the reference and the commands keeps past the run.
-    pub fn rigid(&self) -> Sample<'static> {
-        Sample {
-            internal: &[],
-            outputs: &[],
-            ..*self
-        }
-    }
-}
-
-/// Sees every sample of a run, like an argmin observer. Only [`Observer::observe`] is
-/// required; `observe` is on the hot path and must not allocate (allocate in `start`).
-pub trait Observer {
-    /// Called once before the first sample is observed.
-    fn start(&mut self, info: &RunInfo) {
-        let _ = info;
-    }
-    /// Called at every sample.
-    fn observe(&mut self, sample: &Sample);
-}
-
-impl<A: Observer, B: Observer> Observer for (A, B) {
-    fn start(&mut self, info: &RunInfo) {
-        self.0.start(info);
-        self.1.start(info);
-    }
-    fn observe(&mut self, sample: &Sample) {
-        self.0.observe(sample);
-        self.1.observe(sample);
-    }
-}
-
-impl<O: Observer + ?Sized> Observer for &mut O {
-    fn start(&mut self, info: &RunInfo) {
-        (**self).start(info);
-    }
-    fn observe(&mut self, sample: &Sample) {
-        (**self).observe(sample);
-    }
-}
 
 /// Why a run did not complete: a configuration refused before the first step, or a
 /// divergence during it (the observers keep what they saw).
@@ -327,6 +112,7 @@ pub fn check<P: Plant + ?Sized, R: Reference + ?Sized>(
 ///     reference: &reference,
 ///     controller: &mut controller,
 ///     disturbances: &disturbances,
+///     sensing: Default::default(), // the laws see the true state
 /// };
 /// let info = simulator.run(&settings, &Initial::default().state(), &mut metrics)?;
 /// assert_eq!(info.samples, 10_001); // t_k = k ms, k = 0..=10 000
@@ -344,6 +130,9 @@ pub struct Simulator<'a, P: ?Sized, R: ?Sized, C: ?Sized> {
     pub controller: &'a mut C,
     /// The input disturbances, added together.
     pub disturbances: &'a [Box<dyn Disturbance>],
+    /// The sensors and estimator between the plant and the laws (none: the laws see the
+    /// `[sim.sensor]` measurement).
+    pub sensing: Sensing<'a>,
 }
 
 impl<P, R, C> Simulator<'_, P, R, C>
@@ -364,6 +153,7 @@ where
         observer: &mut O,
     ) -> Result<RunInfo, RunError> {
         check(settings, self.plant, self.reference, self.disturbances)?;
+        self.sensing.check(self.plant, settings.sensor.is_ideal())?;
         let n = settings.periods();
         let m = settings.control_every as u64;
         let dt = settings.dt;
@@ -377,9 +167,15 @@ where
             actuators: self.plant.models_actuators(),
             internal: self.plant.internal_names(),
             outputs: self.plant.output_names(),
+            estimate: None,
             channels: Vec::new(),
             fallbacks: 0,
         };
+        // The plant's own internal states, then the wheel angles when a sensor reads them.
+        let n_plant = info.internal.len();
+        if self.sensing.needs_wheels() {
+            info.internal.extend(WHEEL_ANGLES);
+        }
         let (n_z, n_out) = (info.internal.len(), info.outputs.len());
         if n_z > MAX_INTERNAL || n_out > MAX_OUTPUTS {
             return Err(ConfigError::at(
@@ -401,8 +197,17 @@ where
         let mut x = *initial;
         let mut z = [0.0; MAX_INTERNAL];
         let z = &mut z[..n_z];
-        self.plant.initial_internal(&x, z);
+        self.plant.initial_internal(&x, &mut z[..n_plant]);
         check_internal(0.0, &info.internal, z)?;
+        let angles = WithWheelAngles {
+            plant: self.plant,
+            n: n_plant,
+        };
+        let mut sensing = self.sensing.start(&EstimatorSetup {
+            control_period: settings.control_period(),
+            nominal: self.plant.nominal_model(),
+            initial: *initial,
+        })?;
         let mut outputs = [0.0; MAX_OUTPUTS];
         let outputs = &mut outputs[..n_out];
         // The disturbance at the end of one RK4 step is the one at the start of the next.
@@ -411,8 +216,21 @@ where
         for k in 0..=n {
             let t = (k * m) as f64 * dt;
             let reference = self.reference.sample(t);
-            // The controllers see the measurement; the observers, the true state and error.
-            let seen = sensor.measure(&x);
+            // The controllers see the measurement or the estimate; the observers, the true
+            // state and error too.
+            let (seen, estimate) = match &mut sensing {
+                None => (sensor.measure(&x), None),
+                Some(run) => {
+                    let e = run.step(&truth(self.plant, k, t, &x, z, n_plant));
+                    let seen = PlantState {
+                        pose: e.pose,
+                        nu: e.nu,
+                    };
+                    check_estimate(t, &seen)?;
+                    (seen, Some(e))
+                }
+            };
+            let ideal = sensing.is_none() && sensor.is_ideal();
             let error = PoseError::between(&reference.pose, &x.pose);
             let CascadeOutput {
                 kinematic: kin,
@@ -422,7 +240,7 @@ where
                 pose: seen.pose,
                 nu: seen.nu,
                 reference: &reference,
-                error: if sensor.is_ideal() {
+                error: if ideal {
                     error
                 } else {
                     PoseError::between(&reference.pose, &seen.pose)
@@ -432,6 +250,7 @@ where
             if k == 0 {
                 // The channels come with the first outputs; observers start with their names.
                 (n_dyn, n_kin) = (dyn_ch.len(), kin_ch.len());
+                info.estimate = estimate.map(|e| e.pose_covariance.is_some());
                 info.channels = out
                     .channels
                     .names()
@@ -466,6 +285,7 @@ where
                 t,
                 state: x,
                 seen,
+                estimate: estimate.as_ref(),
                 internal: z,
                 outputs,
                 reference,
@@ -492,7 +312,11 @@ where
                     mid: Perturbation::at(self.disturbances, t_j + 0.5 * dt),
                     end: Perturbation::at(self.disturbances, (j + 1) as f64 * dt),
                 };
-                x = rk4_step(self.plant, t_j, dt, &x, z, &applied, &d);
+                x = if n_z > n_plant {
+                    rk4_step(&angles, t_j, dt, &x, z, &applied, &d)
+                } else {
+                    rk4_step(self.plant, t_j, dt, &x, z, &applied, &d)
+                };
                 d_start = d.end;
             }
             let t_next = ((k + 1) * m) as f64 * dt;
@@ -533,6 +357,32 @@ fn state_error(t: f64, x: &PlantState) -> SimError {
             t,
             value: x.pose.phi,
         },
+    }
+}
+
+/// The trace names of the wheel angles the simulator integrates for sensors that read them.
+pub const WHEEL_ANGLES: [&str; 2] = ["theta_r", "theta_l"];
+
+/// Refuses a non-finite estimate, naming the component.
+fn check_estimate(t: f64, seen: &PlantState) -> Result<(), SimError> {
+    match seen.first_non_finite() {
+        None => Ok(()),
+        Some((name, value)) => Err(SimError::NonFinite {
+            t,
+            quantity: estimated(name),
+            value,
+        }),
+    }
+}
+
+/// The trace name of an estimated component (`x` -> `x_hat`).
+fn estimated(name: &str) -> &'static str {
+    match name {
+        "x" => "x_hat",
+        "y" => "y_hat",
+        "phi" => "phi_hat",
+        "v" => "v_hat",
+        _ => "w_hat",
     }
 }
 
