@@ -1,7 +1,6 @@
 //! A geared, brushed DC motor per wheel, with its armature circuit and an inner current loop
 //! (or none: the law commands volts). See docs/model.md, "Actuators".
 
-use super::saturation::is_identity;
 use super::Command;
 use serde::{Deserialize, Serialize};
 use wmr_core::error::{non_negative, positive, ConfigError, Field};
@@ -41,9 +40,9 @@ pub const DEFAULT_CURRENT_BANDWIDTH: f64 = 1000.0;
 /// with the rotor's inertia `J_m` reflected through the gear onto the wheel's axle as
 /// `N^2 J_m`. The applied voltage never exceeds `voltage_limit`. Explicit RK4 is stable on
 /// the armature only while `dt R / L` (and `dt w_i` with the PI) stays below about 2.8:
-/// take `dt` well under `L / R`.
+/// take `dt` well under `L / R`. Every field has the default of [`DcMotor::default`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct DcMotor {
     /// `R`, armature resistance (ohm), > 0.
     pub resistance: f64,
@@ -75,7 +74,7 @@ pub struct DcMotor {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ki: Option<f64>,
     /// Transport delay and rate limit on the command.
-    #[serde(default, skip_serializing_if = "is_identity")]
+    #[serde(default, skip_serializing_if = "super::passes")]
     pub command: Command,
 }
 
