@@ -350,8 +350,11 @@ impl Scenario {
             &self.disturbances,
         )?;
         self.initial.validate().map_err(|e| e.within("initial"))?;
-        self.sensing()
-            .check(&*self.plant, self.sim.control_period(), self.sim.sensor.is_ideal())?;
+        self.sensing().check(
+            &*self.plant,
+            self.sim.control_period(),
+            self.sim.sensor.is_ideal(),
+        )?;
         if self.windows.len() > MAX_WINDOWS {
             return Err(ConfigError::at(
                 "windows",

@@ -26,8 +26,11 @@ pub fn scale(
         match s.uncertain() {
             Some(u) if u.names().contains(&parameter) => u.scale(parameter, factor)?,
             Some(u) => {
-                let known: Vec<String> =
-                    u.names().iter().map(|n| format!("sensors.{kind}.{n}")).collect();
+                let known: Vec<String> = u
+                    .names()
+                    .iter()
+                    .map(|n| format!("sensors.{kind}.{n}"))
+                    .collect();
                 return Err(ConfigError::at(
                     name,
                     format!(

@@ -153,8 +153,11 @@ where
         observer: &mut O,
     ) -> Result<RunInfo, RunError> {
         check(settings, self.plant, self.reference, self.disturbances)?;
-        self.sensing
-            .check(self.plant, settings.control_period(), settings.sensor.is_ideal())?;
+        self.sensing.check(
+            self.plant,
+            settings.control_period(),
+            settings.sensor.is_ideal(),
+        )?;
         let n = settings.periods();
         let m = settings.control_every as u64;
         let dt = settings.dt;
