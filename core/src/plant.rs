@@ -326,46 +326,30 @@ fn rk4_internal<D: Dynamics + ?Sized>(
 ) -> PlantState {
     let n = z.len();
     let half = 0.5 * h;
+    // Stage s runs at t + offset[s] from x + offset[s] k_{s-1} (z likewise), as in rk4_rigid.
+    let offset = [0.0, half, half, h];
+    let perturbation = [&d.start, &d.mid, &d.mid, &d.end];
     let mut k = [[0.0; MAX_INTERNAL]; 4];
+    let mut kx = [PlantState::default(); 4];
     let mut stage = [0.0; MAX_INTERNAL];
-    let at = |stage: &mut [f64; MAX_INTERNAL], z: &[f64], kz: &[f64; MAX_INTERNAL], s: f64| {
-        for i in 0..n {
-            stage[i] = z[i] + s * kz[i];
+    stage[..n].copy_from_slice(z);
+    let mut xs = *x;
+    for s in 0..4 {
+        kx[s] = plant.rates(t + offset[s], &xs, &stage[..n], u, perturbation[s], &mut k[s][..n]);
+        if s < 3 {
+            let a = offset[s + 1];
+            xs = x.add_scaled(a, &kx[s]);
+            for i in 0..n {
+                stage[i] = z[i] + a * k[s][i];
+            }
         }
-    };
-    let k1 = plant.rates(t, x, z, u, &d.start, &mut k[0][..n]);
-    at(&mut stage, z, &k[0], half);
-    let k2 = plant.rates(
-        t + half,
-        &x.add_scaled(half, &k1),
-        &stage[..n],
-        u,
-        &d.mid,
-        &mut k[1][..n],
-    );
-    at(&mut stage, z, &k[1], half);
-    let k3 = plant.rates(
-        t + half,
-        &x.add_scaled(half, &k2),
-        &stage[..n],
-        u,
-        &d.mid,
-        &mut k[2][..n],
-    );
-    at(&mut stage, z, &k[2], h);
-    let k4 = plant.rates(
-        t + h,
-        &x.add_scaled(h, &k3),
-        &stage[..n],
-        u,
-        &d.end,
-        &mut k[3][..n],
-    );
+    }
     let sixth = h / 6.0;
     for i in 0..n {
         z[i] += sixth * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
     }
-    combine(x, h, [&k1, &k2, &k3, &k4])
+    let [k1, k2, k3, k4] = &kx;
+    combine(x, h, [k1, k2, k3, k4])
 }
 
 /// `x + h/6 (k1 + 2 k2 + 2 k3 + k4)`, the RK4 update of the rigid state.
