@@ -18,9 +18,9 @@ pub struct RunInfo {
     /// Whether the plant models its actuators, so that the applied input can differ from the
     /// commanded one (traces then record both).
     pub actuators: bool,
-    /// The plant's internal states, by name ([`Plant::internal_names`]).
+    /// The plant's internal states, by name ([`crate::Plant::internal_names`]).
     pub internal: Vec<&'static str>,
-    /// The plant's derived outputs, by name ([`Plant::output_names`]).
+    /// The plant's derived outputs, by name ([`crate::Plant::output_names`]).
     pub outputs: Vec<&'static str>,
     /// Whether the laws see an estimator's estimate (`Some`), and whether it comes with a
     /// pose covariance (`Some(true)`: traces and metrics then also report the NEES).
@@ -28,7 +28,7 @@ pub struct RunInfo {
     /// Diagnostic channel names: the dynamic controller's, then the kinematic controller's.
     pub channels: Vec<&'static str>,
     /// Steps at which a controller fell back to a degraded output: 0 when observers start,
-    /// the run's total in the value [`Simulator::run`] returns.
+    /// the run's total in the value [`crate::Simulator::run`] returns.
     pub fallbacks: u64,
 }
 
