@@ -27,6 +27,7 @@ def with_odometry(t_end: float = 1.0) -> wmr.Scenario:
     s = wmr.Scenario.builtin("realistic-asmdc")
     s["sim.t_end"] = t_end
     s["windows"] = []
+    s["montecarlo.transient"] = 0.5
     s["sensors"] = [{"type": "encoders", "counts_per_revolution": 1024}]
     s["estimator"] = {"type": "odometry"}
     return s
