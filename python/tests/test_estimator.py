@@ -28,7 +28,8 @@ def with_odometry(t_end: float = 1.0) -> wmr.Scenario:
     s["sim.t_end"] = t_end
     s["windows"] = []
     s["montecarlo.transient"] = 0.5
-    s["sensors"] = [{"type": "encoders", "counts_per_revolution": 1024}]
+    # The sensors stay (the Monte Carlo set names them); odometry reads the encoders only.
+    assert s["sensors"][0] == {"type": "encoders", "counts_per_revolution": 1024}
     s["estimator"] = {"type": "odometry"}
     return s
 
