@@ -335,7 +335,14 @@ fn rk4_internal<D: Dynamics + ?Sized>(
     stage[..n].copy_from_slice(z);
     let mut xs = *x;
     for s in 0..4 {
-        kx[s] = plant.rates(t + offset[s], &xs, &stage[..n], u, perturbation[s], &mut k[s][..n]);
+        kx[s] = plant.rates(
+            t + offset[s],
+            &xs,
+            &stage[..n],
+            u,
+            perturbation[s],
+            &mut k[s][..n],
+        );
         if s < 3 {
             let a = offset[s + 1];
             xs = x.add_scaled(a, &kx[s]);
