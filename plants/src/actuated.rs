@@ -264,7 +264,13 @@ impl UncertainParameters for Actuated {
         let unknown = || unknown_parameter(name, self.names);
         if let Some(rest) = name.strip_prefix(ACTUATOR_PREFIX) {
             let u = self.spec.actuator.uncertain().ok_or_else(unknown)?;
-            return u.scale(rest, factor).map_err(|_| unknown());
+            if !u.names().contains(&rest) {
+                return Err(unknown());
+            }
+            // A known name's own refusal (a delay given in seconds, say) names the fix.
+            return u
+                .scale(rest, factor)
+                .map_err(|e| ConfigError::at(name, e.message()));
         }
         let u = self.spec.body.uncertain().ok_or_else(unknown)?;
         u.scale(name, factor).map_err(|_| unknown())?;

@@ -320,3 +320,37 @@ fn a_body_without_wheel_speeds_is_refused() {
     assert_eq!(e.field(), "body.type");
     assert!(e.message().contains("no wheel speeds"), "{e}");
 }
+
+#[test]
+fn monte_carlo_scales_a_delay_in_whole_periods_and_refuses_one_in_seconds() {
+    let delayed = |command: Command| {
+        Actuated::new(
+            exact(),
+            Box::new(Lag {
+                tau_c: 0.0,
+                command,
+            }),
+        )
+    };
+    let mut plant = delayed(Command {
+        delay: 20,
+        ..Command::default()
+    });
+    let u = wmr_core::Plant::uncertain(&mut plant).unwrap();
+    // 20 periods x 1.26 = 25.2, rounded to 25; then 25 x 0.4 = 10.
+    u.scale("motor.delay", 1.26).unwrap();
+    assert_eq!(plant.command_path().delay, 25);
+    let u = wmr_core::Plant::uncertain(&mut plant).unwrap();
+    u.scale("motor.delay", 0.4).unwrap();
+    assert_eq!(plant.command_path().delay, 10);
+    let u = wmr_core::Plant::uncertain(&mut plant).unwrap();
+    let e = u.scale("motor.delay", 1e9).unwrap_err();
+    assert!(e.message().contains("outside 0..=1024"), "{e}");
+    let mut seconds = delayed(Command {
+        delay_seconds: Some(0.02),
+        ..Command::default()
+    });
+    let u = wmr_core::Plant::uncertain(&mut seconds).unwrap();
+    let e = u.scale("motor.delay", 1.0).unwrap_err();
+    assert!(e.message().contains("`command.delay = N`"), "{e}");
+}

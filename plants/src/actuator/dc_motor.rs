@@ -310,6 +310,7 @@ impl UncertainParameters for DcMotor {
             "viscous_friction",
             "coulomb_friction",
             "voltage_limit",
+            "delay",
         ]
     }
 
@@ -328,6 +329,7 @@ impl UncertainParameters for DcMotor {
             "viscous_friction" => &mut self.viscous_friction,
             "coulomb_friction" => &mut self.coulomb_friction,
             "voltage_limit" => &mut self.voltage_limit,
+            "delay" => return self.command.scale_delay(factor),
             _ => return Err(unknown_parameter(name, self.names())),
         };
         *p *= factor;

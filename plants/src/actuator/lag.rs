@@ -62,12 +62,13 @@ impl Actuator for Lag {
 
 impl UncertainParameters for Lag {
     fn names(&self) -> &'static [&'static str] {
-        &["tau_c"]
+        &["tau_c", "delay"]
     }
 
     fn scale(&mut self, name: &str, factor: f64) -> Result<(), ConfigError> {
         match name {
             "tau_c" => self.tau_c *= factor,
+            "delay" => return self.command.scale_delay(factor),
             _ => return Err(unknown_parameter(name, self.names())),
         }
         Ok(())

@@ -51,6 +51,32 @@ impl Command {
         }
     }
 
+    /// Multiplies the transport delay by `factor`, rounded to whole control periods: what a
+    /// Monte Carlo study's `motor.delay` draw does. A delay given in seconds is refused (its
+    /// scaled value would fall between periods): give it as `delay = N` periods to vary it.
+    pub fn scale_delay(&mut self, factor: f64) -> Result<(), ConfigError> {
+        if self.delay_seconds.is_some() {
+            return Err(ConfigError::at(
+                "delay",
+                "a Monte Carlo study varies a delay given in control periods; write the \
+                 actuator's `command.delay = N` instead of `delay_seconds`",
+            ));
+        }
+        let scaled = (self.delay as f64 * factor).round();
+        if !(scaled >= 0.0 && scaled <= wmr_core::command_path::MAX_COMMAND_DELAY as f64) {
+            return Err(ConfigError::at(
+                "delay",
+                format!(
+                    "{} periods times {factor} is outside 0..={} periods",
+                    self.delay,
+                    wmr_core::command_path::MAX_COMMAND_DELAY
+                ),
+            ));
+        }
+        self.delay = scaled as u32;
+        Ok(())
+    }
+
     /// Refuses a delay given both ways, a negative one, and a non-positive rate limit.
     pub fn validate(&self) -> Result<(), ConfigError> {
         if let Some(s) = self.delay_seconds {
