@@ -49,17 +49,17 @@ impl Sensing<'_> {
                  [sim.sensor] (its noise and delay are the `gaussian` sensor's)",
             ));
         }
+        let wheels = plant
+            .wheel_speeds(
+                0.0,
+                &PlantState::default(),
+                &vec![0.0; plant.internal_names().len()],
+            )
+            .is_some();
         for (i, s) in self.sensors.iter().enumerate() {
             let within = |e: ConfigError| e.within(&format!("sensors[{i}]"));
             s.validate().map_err(within)?;
             s.check_period(h).map_err(within)?;
-            let wheels = plant
-                .wheel_speeds(
-                    0.0,
-                    &PlantState::default(),
-                    &vec![0.0; plant.internal_names().len()],
-                )
-                .is_some();
             if s.needs_wheels() && !wheels {
                 return Err(ConfigError::at(
                     "type",

@@ -217,6 +217,8 @@ where
         // The disturbance at the end of one RK4 step is the one at the start of the next.
         let mut d_start = Perturbation::at(self.disturbances, 0.0);
         let mut sensor = GaussianState::new(&settings.sensor);
+        // Whether the laws see the true state, decided once.
+        let ideal = sensing.is_none() && sensor.is_ideal();
         for k in 0..=n {
             let t = (k * m) as f64 * dt;
             let reference = self.reference.sample(t);
@@ -234,7 +236,6 @@ where
                     (seen, Some(e))
                 }
             };
-            let ideal = sensing.is_none() && sensor.is_ideal();
             let error = PoseError::between(&reference.pose, &x.pose);
             let CascadeOutput {
                 kinematic: kin,
