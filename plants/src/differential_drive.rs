@@ -1,3 +1,4 @@
+use crate::Friction;
 use serde::{Deserialize, Serialize};
 use wmr_core::error::{non_negative, positive, ConfigError, Field};
 use wmr_core::plant::unknown_parameter;
@@ -146,6 +147,13 @@ impl From<NominalParameters> for ActualParameters {
 /// ```
 ///
 /// With `J = 0` (the default) the formula above runs unchanged.
+///
+/// With `friction` ([`Friction`]: viscous and Coulomb on each axis), the force
+/// `F_f(v)` and moment `M_f(w)` act against the motion:
+///
+/// ```text
+/// (r m + 2 J / r) v' = tau_r + tau_l - r F_f(v),  (r I + 2 J b^2 / r) w' = b (tau_r - tau_l) - r M_f(w)
+/// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DifferentialDrive {
@@ -160,6 +168,9 @@ pub struct DifferentialDrive {
     /// default (the paper's massless wheels).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub wheel_inertia: f64,
+    /// Viscous and Coulomb friction on the body's axes, none by default (the paper's robot).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<Friction>,
 }
 
 /// Whether `x` is zero (the default left out of a written table).
@@ -175,6 +186,7 @@ impl Default for DifferentialDrive {
             actual: ActualParameters::PAPER,
             torque_limit: None,
             wheel_inertia: 0.0,
+            friction: None,
         }
     }
 }
@@ -187,6 +199,7 @@ impl DifferentialDrive {
             actual: nominal.into(),
             torque_limit: None,
             wheel_inertia: 0.0,
+            friction: None,
         }
     }
 }
@@ -214,7 +227,13 @@ impl Plant for DifferentialDrive {
         let (s, c) = x.pose.phi.sin_cos();
         let v = x.nu[0];
         let j = self.wheel_inertia;
-        let nu = if j == 0.0 {
+        let nu = if let Some(f) = &self.friction {
+            let (force, moment) = f.resist(v, x.nu[1]);
+            Vec2::new(
+                (tau[0] + tau[1] - r * force) / (r * m + 2.0 * j / r),
+                (b * (tau[0] - tau[1]) - r * moment) / (r * i + 2.0 * j * b * b / r),
+            )
+        } else if j == 0.0 {
             Vec2::new((tau[0] + tau[1]) / (r * m), b * (tau[0] - tau[1]) / (r * i))
         } else {
             Vec2::new(
@@ -275,11 +294,45 @@ impl Plant for DifferentialDrive {
             self.wheel_inertia,
             "the wheel inertia (kg m^2)",
         )?;
+        if let Some(f) = &self.friction {
+            f.validate().map_err(|e| e.within("friction"))?;
+        }
         self.actual.validate().map_err(|e| e.within("actual"))
     }
 
     fn uncertain(&mut self) -> Option<&mut dyn UncertainParameters> {
-        Some(&mut self.actual)
+        Some(self)
+    }
+}
+
+impl UncertainParameters for DifferentialDrive {
+    /// The actual parameters', then the friction's ([`Friction::NAMES`]).
+    fn names(&self) -> &'static [&'static str] {
+        &[
+            "mass",
+            "inertia",
+            "wheel_radius",
+            "half_track",
+            "viscous_v",
+            "viscous_w",
+            "coulomb_v",
+            "coulomb_w",
+        ]
+    }
+
+    /// Scales an actual parameter's schedule, or a friction coefficient (a robot without
+    /// friction keeps none: a factor on zero is zero).
+    fn scale(&mut self, name: &str, factor: f64) -> Result<(), ConfigError> {
+        if !Friction::NAMES.contains(&name) {
+            return self
+                .actual
+                .scale(name, factor)
+                .map_err(|_| unknown_parameter(name, self.names()));
+        }
+        match &mut self.friction {
+            Some(f) => f.scale(name, factor),
+            None => Ok(()),
+        }
     }
 }
 
@@ -427,6 +480,48 @@ mod tests {
         assert_eq!(
             plant.add_rotor_inertia(-1.0).unwrap_err().field(),
             "rotor_inertia"
+        );
+    }
+
+    #[test]
+    fn friction_dissipates_its_power_and_scales_by_name() {
+        // The torques' power tau . omega minus the friction's F_f v + M_f w is the rate of the
+        // kinetic energy (m v^2 + I w^2 + 2 J omega^2 / 2 ...) / 2.
+        let mut plant = DifferentialDrive::default();
+        plant.wheel_inertia = 1e-3;
+        let f = Friction {
+            viscous_v: 0.4,
+            viscous_w: 0.05,
+            coulomb_v: 0.3,
+            coulomb_w: 0.02,
+            ..Friction::default()
+        };
+        plant.friction = Some(f);
+        let x = PlantState {
+            pose: Pose::new(0.0, 0.0, 0.0),
+            nu: Vec2::new(0.02, -0.3),
+        };
+        let tau = Vec2::new(0.2, 0.05);
+        let d = plant.derivative(0.0, &x, &[], &tau, &Perturbation::default(), &mut []);
+        let (m, i, r, b, j) = (6.0, 5.0, 0.03, 0.15, 1e-3);
+        let (v, w) = (0.02, -0.3);
+        let friction_power = (0.4 * v + 0.3 * (v / 0.01f64).tanh()) * v
+            + (0.05 * w + 0.02 * (w / 0.05f64).tanh()) * w;
+        let om = plant.wheel_speeds(0.0, &x, &[]).unwrap();
+        let (dwr, dwl) = ((d.nu[0] + b * d.nu[1]) / r, (d.nu[0] - b * d.nu[1]) / r);
+        let rate = m * v * d.nu[0] + i * w * d.nu[1] + j * (om[0] * dwr + om[1] * dwl);
+        assert_relative_eq!(rate, tau.dot(&om) - friction_power, epsilon = 1e-12);
+        assert_eq!(plant.names().len(), 8);
+        plant.scale("coulomb_v", 2.0).unwrap();
+        assert_eq!(plant.friction.unwrap().coulomb_v, 0.6);
+        plant.scale("mass", 0.5).unwrap();
+        assert_eq!(plant.actual.mass.at(0.0), 3.0);
+        let e = plant.scale("drag", 2.0).unwrap_err();
+        assert!(e.message().contains("coulomb_w"), "{e}");
+        plant.friction.as_mut().unwrap().coulomb_speed_w = 0.0;
+        assert_eq!(
+            plant.validate().unwrap_err().field(),
+            "friction.coulomb_speed_w"
         );
     }
 

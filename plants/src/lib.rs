@@ -12,6 +12,7 @@ mod actuated;
 pub mod actuator;
 mod chassis;
 mod differential_drive;
+mod friction;
 #[cfg(feature = "proptest")]
 pub mod proptest;
 mod skid_steer;
@@ -21,6 +22,7 @@ mod unicycle;
 
 pub use actuated::{Actuated, ActuatedSpec, ACTUATOR_PREFIX};
 pub use differential_drive::{ActualParameters, DifferentialDrive, NominalParameters};
+pub use friction::Friction;
 pub use skid_steer::SkidSteer;
 pub use slip_drive::SlipDrive;
 pub use traction::Traction;

@@ -31,6 +31,7 @@ pub fn mismatched(max_relative: f64) -> impl Strategy<Value = DifferentialDrive>
             actual,
             torque_limit: None,
             wheel_inertia: 0.0,
+            friction: None,
         }
     })
 }

@@ -1,0 +1,1 @@
+//! Non-uniform samples onto one time base (see [`crate::log::Log::from_samples`]).
