@@ -1,20 +1,228 @@
-//! The slip model.
+//! The slip drive: a `slip_drive` body (docs/model.md, "Wheel slip"; "Identification of DC
+//! motors and slip", eqs S1-S3). Each wheel's torque balance `J omega' = tau - r F_x` with
+//! the floor's linear pull `F_x = C_x (r omega - v -+ b w)` gives the longitudinal slip
+//! stiffness `C_x` (eq S1, both wheels alike); the sum and difference of the wheels' balances
+//! with the body's `m v' = F_rx + F_lx`, `I w' = b (F_rx - F_lx)` give the mass and the
+//! inertia (eqs S2). The drive train's inertia `J` and the geometry are the base's. The
+//! lateral stiffness and the friction coefficient do not enter a log that stays in the linear
+//! range without side slip: they are reported, not estimated.
 
 use crate::error::IdentifyError;
-use crate::identification::Identification;
+use crate::identification::{Diagnostics, Identification};
 use crate::log::Log;
-use crate::model::Known;
+use crate::method::filter::{Hold, StateVariableFilter};
+use crate::method::regression::rms;
+use crate::model::dc_motor::replay::{Body, Replay};
+use crate::model::dc_motor::stage::{check_fixed, held, Stage, Unknown};
+use crate::model::dc_motor::{wheels, FILTER_BANDWIDTH, FILTER_DAMPING};
+use crate::model::{Known, ModelKind};
 use crate::options::Options;
+use crate::signal::Signal;
 
-/// Identifies the slip model's parameters from `log`.
+/// The names `--fix` accepts, in the estimates' order.
+pub const NAMES: [&str; 3] = ["slip_stiffness", "mass", "inertia"];
+
+/// The largest relative standard error of `C_x` accepted: beyond it (a 95% interval wider
+/// than about +-20%) the slip velocity is too small against its noise to determine the
+/// stiffness, and the log is refused.
+pub const MAX_RELATIVE_ERROR: f64 = 0.1;
+
+/// What would make the log determine the slip stiffness.
+const FIX: &str = "drive harder accelerations and braking (the slip velocity grows with the \
+                   floor's pull, F / C_x), or log on a slipperier floor; v and w must be \
+                   measured apart from the wheels (motion capture, an IMU-fused estimate): \
+                   odometry's v = r (omega_r + omega_l) / 2 has no slip in it";
+
+/// Identifies the slip drive's parameters from `log` (eqs S1-S3).
 pub fn identify(
     log: &Log,
     known: &Known,
     options: &Options,
 ) -> Result<Identification, IdentifyError> {
-    let _ = (known, options);
-    Err(IdentifyError::Fit {
-        source_name: log.source().into(),
-        message: "not yet implemented".into(),
+    check_fixed(options, &NAMES, ModelKind::Slip.name())?;
+    let wheel = "the wheel speed, for the slip velocity r omega - v -+ b w";
+    let torque = "the torque on the wheel (for an actuated plant the actuator's output: \
+                  --columns tau_r=wheel_torque_r,tau_l=wheel_torque_l)";
+    let body = "the body's velocity, measured apart from the wheels, for the slip velocity";
+    let omega = [
+        wheels::require(log, known, Signal::OmegaR, wheel)?,
+        wheels::require(log, known, Signal::OmegaL, wheel)?,
+    ];
+    let tau = [
+        wheels::require(log, known, Signal::TauR, torque)?,
+        wheels::require(log, known, Signal::TauL, torque)?,
+    ];
+    let v = wheels::require(log, known, Signal::V, body)?;
+    let w = wheels::require(log, known, Signal::W, body)?;
+    let svf = StateVariableFilter::new(FILTER_BANDWIDTH, FILTER_DAMPING, log.dt());
+    let start = svf.start_up().min(log.len().saturating_sub(10));
+    let used = log.len() - start;
+    let (r, b, j) = (known.wheel_radius, known.half_track, wheels::drive_inertia(known));
+    let hold = Hold::of(Signal::TauR);
+
+    // Eq S1 per wheel, eqs S2 for the sum and the difference: 4 equations per sample.
+    let slip: Vec<Vec<f64>> = [1.0, -1.0]
+        .iter()
+        .zip(omega)
+        .map(|(sign, o)| {
+            (0..log.len())
+                .map(|k| r * o[k] - v[k] - sign * b * w[k])
+                .collect()
+        })
+        .collect();
+    let combine = |a: &[f64], c: &[f64], sign: f64| -> Vec<f64> {
+        a.iter().zip(c).map(|(a, c)| a + sign * c).collect()
+    };
+    let (fv, fw) = (svf.apply(v, Hold::Linear), svf.apply(w, Hold::Linear));
+    let mut target = Vec::with_capacity(4 * used);
+    let mut cols: [Vec<f64>; 3] = Default::default();
+    for eq in 0..4 {
+        let (t, o) = match eq {
+            0 | 1 => (tau[eq].to_vec(), omega[eq].to_vec()),
+            2 => (combine(tau[0], tau[1], 1.0), combine(omega[0], omega[1], 1.0)),
+            _ => (combine(tau[0], tau[1], -1.0), combine(omega[0], omega[1], -1.0)),
+        };
+        let (t, o) = (svf.apply(&t, hold), svf.apply(&o, Hold::Linear));
+        let s = (eq < 2).then(|| svf.apply(&slip[eq], Hold::Linear));
+        for k in start..log.len() {
+            target.push(t.value[k] - j * o.derivative[k]);
+            let x = match (eq, &s) {
+                (0 | 1, Some(s)) => [r * s.value[k], 0.0, 0.0],
+                (2, _) => [0.0, r * fv.derivative[k], 0.0],
+                _ => [0.0, 0.0, r / b * fw.derivative[k]],
+            };
+            for (c, x) in cols.iter_mut().zip(x) {
+                c.push(x);
+            }
+        }
+    }
+    let [c_x, c_m, c_i] = cols;
+    let traction = format!("{}.traction.slip_stiffness", known.body_path);
+    let slip_rms = rms(&c_x[..2 * used]) / r;
+    let stage = Stage {
+        target,
+        unknowns: vec![
+            Unknown {
+                name: "slip_stiffness",
+                unit: "N s/m",
+                fields: vec![traction.clone()],
+                montecarlo: Some("slip_stiffness".into()),
+                base: traction,
+                column: c_x,
+            },
+            Unknown::body(known, "mass", "kg", c_m),
+            Unknown::body(known, "inertia", "kg m^2", c_i),
+        ],
+        equations: 4,
+        fix: FIX,
+    };
+    let speed = rms(v).max(rms(w) * b);
+    if !options.fixed.iter().any(|f| f == "slip_stiffness") && !(slip_rms > 1e-9 * speed) {
+        return Err(refusal(
+            log,
+            format!(
+                "the slip velocity r omega - (v +- b w) is zero to rounding (its filtered RMS \
+                 is {slip_rms:.3e} m/s against speeds of {speed:.3e} m/s): the log's v and w \
+                 were computed from the wheel speeds"
+            ),
+        ));
+    }
+    let solved = stage.solve(log, known, options)?;
+    if let Some(fi) = solved.free_index(0) {
+        let (c, se) = (solved.value[0], solved.covariance.std_error(fi));
+        if !(c > 0.0 && se <= MAX_RELATIVE_ERROR * c) {
+            return Err(refusal(
+                log,
+                format!(
+                    "the filtered slip velocity's RMS is {slip_rms:.3e} m/s, at the level of \
+                     its noise: C_x = {c:.4e} N s/m with a standard error of {se:.3e} ({:.0}%, \
+                     at most {:.0}% is accepted)",
+                    100.0 * se / c.abs(),
+                    100.0 * MAX_RELATIVE_ERROR
+                ),
+            ));
+        }
+    }
+    let estimates = solved.estimates(&stage, (4 * used - 3) as f64, options);
+    let replay = Replay {
+        body: Body::Traction {
+            omega: [&omega[0][start..], &omega[1][start..]],
+        },
+        geometry: (r, b, j),
+        v: &v[start..],
+        w: &w[start..],
+        dt: log.dt(),
+    };
+    let fits = replay.fits(&solved.value);
+    let mut not_estimated = held(&stage, &solved);
+    not_estimated.extend(unestimated(known, j));
+    Ok(Identification {
+        model: ModelKind::Slip,
+        source: log.source().to_string(),
+        estimates,
+        time: (start..log.len()).map(|k| log.time(k)).collect(),
+        fits,
+        diagnostics: Diagnostics {
+            samples: log.len(),
+            samples_used: used,
+            dt: log.dt(),
+            condition_number: solved.fit.condition_number,
+            excitation: solved.excitation.clone(),
+            method: format!(
+                "filtered regression (2nd-order SVF, {:.0} Hz, zeta {FILTER_DAMPING}) of each \
+                 wheel's torque balance (eq S1) and of their sum and difference (eqs S2); \
+                 Newey-West covariance, bandwidth {}",
+                FILTER_BANDWIDTH / (2.0 * std::f64::consts::PI),
+                solved.covariance.bandwidth
+            ),
+            iterations: 0,
+            bandwidth: solved.covariance.bandwidth,
+        },
+        confidence: options.confidence,
+        not_estimated,
     })
+}
+
+/// The refusal of a log that does not determine the slip stiffness.
+fn refusal(log: &Log, reason: String) -> IdentifyError {
+    IdentifyError::Unidentifiable {
+        source_name: log.source().to_string(),
+        parameters: "slip_stiffness".into(),
+        reason,
+        fix: FIX.into(),
+    }
+}
+
+/// What the model takes from the base, and why the log does not give it.
+fn unestimated(known: &Known, j: f64) -> Vec<(String, String)> {
+    let traction = |key: &str| {
+        known
+            .number(&format!("{}.traction.{key}", known.body_path))
+            .map_or(String::new(), |x| format!(" (the base's {x})"))
+    };
+    vec![
+        (
+            "lateral_stiffness".into(),
+            format!(
+                "the log has no lateral velocity: C_y acts only on v_y, which neither v, w nor \
+                 the wheel speeds measure{}",
+                traction("lateral_stiffness")
+            ),
+        ),
+        (
+            "friction".into(),
+            format!(
+                "mu only caps the floor's force at mu m g / 2 per wheel; a log in the linear \
+                 range of the traction never reaches the cap, so it does not determine mu{}",
+                traction("friction")
+            ),
+        ),
+        (
+            "wheel_inertia".into(),
+            format!(
+                "the base's: J = {j:e} kg m^2 per side (the wheel's, with a motor's rotor \
+                 through its gear) is held, J omega' moved to the torque's side"
+            ),
+        ),
+    ]
 }
