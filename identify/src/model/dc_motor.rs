@@ -311,7 +311,7 @@ pub fn identify(
         Some(i) if !kt_fixed => e.covariance.matrix[(i, i)],
         _ => 0.0,
     };
-    let dof = (2 * used) as f64;
+    let dof = used as f64;
     let mut estimates = e.estimates(&electrical, dof - 2.0, options);
     if !kt_fixed {
         if let Some(fi) = e.free_index(1) {

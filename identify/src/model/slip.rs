@@ -143,7 +143,7 @@ pub fn identify(
             ));
         }
     }
-    let estimates = solved.estimates(&stage, (4 * used - 3) as f64, options);
+    let estimates = solved.estimates(&stage, used as f64 - 3.0, options);
     let replay = Replay {
         body: Body::Traction {
             omega: [&omega[0][start..], &omega[1][start..]],
