@@ -7,7 +7,7 @@ mod common;
 use common::{scenario, simulate, Noise};
 use std::f64::consts::PI;
 use wmr_core::Scenario;
-use wmr_identify::{identify, IdentifyError, Identification, Log, Options, Signal};
+use wmr_identify::{identify, Identification, IdentifyError, Log, Options, Signal};
 
 /// An actuated `differential_drive` (m = 6 kg, I = 5 kg m^2, r = 0.03 m, b = 0.15 m) on
 /// `dc_motor`s with the defaults (R = 1.5 ohm, L = 1 mH, k_t = k_e = 0.03, N = 20, J_m =
@@ -97,7 +97,10 @@ fn a_pi_driven_motor_and_its_rolling_body_are_identified_within_2_percent() {
     assert_eq!(r.fields, ["plant.actuator.resistance"]);
     assert_eq!(r.montecarlo.as_deref(), Some("motor.resistance"));
     let m = id.estimate("mass").unwrap();
-    assert_eq!(m.fields, ["plant.body.nominal.mass", "plant.body.actual.mass"]);
+    assert_eq!(
+        m.fields,
+        ["plant.body.nominal.mass", "plant.body.actual.mass"]
+    );
     assert_eq!(m.montecarlo.as_deref(), Some("mass"));
     let kt = id.estimate("torque_constant").unwrap();
     assert_eq!(kt.fields, ["plant.actuator.torque_constant"]);
@@ -109,7 +112,11 @@ fn a_pi_driven_motor_and_its_rolling_body_are_identified_within_2_percent() {
             .map(|(_, w)| w.clone())
             .unwrap_or_else(|| panic!("{name} not in not_estimated: {:?}", id.not_estimated))
     };
-    assert!(why("inductance").contains("L / R = 0.667 ms"), "{}", why("inductance"));
+    assert!(
+        why("inductance").contains("L / R = 0.667 ms"),
+        "{}",
+        why("inductance")
+    );
     assert!(why("body friction").contains("sum"));
     // The fits: the replayed body follows the measured velocities to the noise's order.
     let fit = id.fits.iter().find(|f| f.signal == Signal::V).unwrap();
@@ -133,7 +140,10 @@ fn the_realistic_robot_on_slipping_wheels_is_identified_within_2_percent() {
         .find(|(n, _)| n == "inductance")
         .unwrap();
     assert!(why.contains("ideal current control"), "{why}");
-    assert!(id.not_estimated.iter().any(|(n, w)| n == "slip_stiffness" && w.contains("--model slip")));
+    assert!(id
+        .not_estimated
+        .iter()
+        .any(|(n, w)| n == "slip_stiffness" && w.contains("--model slip")));
 }
 
 #[test]
@@ -145,9 +155,15 @@ fn a_log_without_voltage_or_current_is_refused_naming_the_column_and_the_rigid_m
         (vec![Signal::CurrentL], "i_l"),
     ] {
         let e = identify(&without(&log, &drop), &s, &Options::default()).unwrap_err();
-        assert!(matches!(&e, IdentifyError::MissingSignal { signal, .. } if signal == name), "{e}");
+        assert!(
+            matches!(&e, IdentifyError::MissingSignal { signal, .. } if signal == name),
+            "{e}"
+        );
         let text = e.to_string();
-        assert!(text.contains(&format!("`{name}`")) && text.contains("--model rigid"), "{text}");
+        assert!(
+            text.contains(&format!("`{name}`")) && text.contains("--model rigid"),
+            "{text}"
+        );
     }
 }
 
@@ -158,7 +174,10 @@ fn a_slipping_body_without_wheel_speeds_is_refused_naming_omega() {
     let log = without(&log, &[Signal::OmegaR, Signal::OmegaL]);
     let e = identify(&log, &s, &Options::default()).unwrap_err();
     let text = e.to_string();
-    assert!(matches!(&e, IdentifyError::MissingSignal { signal, .. } if signal == "omega_r"), "{e}");
+    assert!(
+        matches!(&e, IdentifyError::MissingSignal { signal, .. } if signal == "omega_r"),
+        "{e}"
+    );
     assert!(text.contains("slip_drive"), "{text}");
 }
 
@@ -187,12 +206,18 @@ fn a_fixed_parameter_is_held_at_the_base_value_and_reported() {
     };
     let id = identify(&log, &s, &options).unwrap();
     assert!(id.estimate("coulomb_friction").is_none());
-    assert!(id.not_estimated.iter().any(|(n, w)| n == "coulomb_friction" && w.contains("--fix")));
+    assert!(id
+        .not_estimated
+        .iter()
+        .any(|(n, w)| n == "coulomb_friction" && w.contains("--fix")));
     assert_within(&id, &[("viscous_friction", 1e-3), ("mass", 6.0)], 0.02);
     let bad = Options {
         fixed: vec!["friction".into()],
         ..Options::default()
     };
     let e = identify(&log, &s, &bad).unwrap_err().to_string();
-    assert!(e.contains("--fix") && e.contains("`friction`") && e.contains("coulomb_friction"), "{e}");
+    assert!(
+        e.contains("--fix") && e.contains("`friction`") && e.contains("coulomb_friction"),
+        "{e}"
+    );
 }

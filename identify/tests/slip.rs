@@ -96,9 +96,20 @@ fn a_log_whose_velocities_come_from_the_wheels_is_refused_naming_the_stiffness_a
     // Odometry: v = r (omega_r + omega_l) / 2, w = r (omega_r - omega_l) / (2 b): no slip.
     let s = slip_drive(500.0);
     let log = simulate(&s, DT, &levels(3)[..20_000], &Noise::none(), 3);
-    let (o_r, o_l) = (log.get(Signal::OmegaR).unwrap(), log.get(Signal::OmegaL).unwrap());
-    let v = o_r.iter().zip(o_l).map(|(a, b)| 0.03 * (a + b) / 2.0).collect();
-    let w = o_r.iter().zip(o_l).map(|(a, b)| 0.03 * (a - b) / 0.3).collect();
+    let (o_r, o_l) = (
+        log.get(Signal::OmegaR).unwrap(),
+        log.get(Signal::OmegaL).unwrap(),
+    );
+    let v = o_r
+        .iter()
+        .zip(o_l)
+        .map(|(a, b)| 0.03 * (a + b) / 2.0)
+        .collect();
+    let w = o_r
+        .iter()
+        .zip(o_l)
+        .map(|(a, b)| 0.03 * (a - b) / 0.3)
+        .collect();
     let odometry = edited(&log, vec![(Signal::V, v), (Signal::W, w)], &[]);
     let e = identify(&odometry, &s, &slip()).unwrap_err();
     assert!(
@@ -107,7 +118,9 @@ fn a_log_whose_velocities_come_from_the_wheels_is_refused_naming_the_stiffness_a
     );
     let text = e.to_string();
     assert!(
-        text.contains("harder accelerations") && text.contains("slipperier floor") && text.contains("odometry"),
+        text.contains("harder accelerations")
+            && text.contains("slipperier floor")
+            && text.contains("odometry"),
         "{text}"
     );
 }
@@ -126,6 +139,7 @@ fn a_slip_too_small_against_the_noise_is_refused() {
         "{e}"
     );
     assert!(e.to_string().contains("standard error"), "{e}");
+    println!("{e}");
 }
 
 #[test]

@@ -59,7 +59,9 @@ struct Motor {
 impl Motor {
     /// Reads the motor's known constants; refused when the base has no `dc_motor` actuator.
     fn of(known: &Known) -> Result<Motor, IdentifyError> {
-        let ty = known.value("plant.actuator.type").and_then(toml::Value::as_str);
+        let ty = known
+            .value("plant.actuator.type")
+            .and_then(toml::Value::as_str);
         if known.body_path != "plant.body" || ty != Some("dc_motor") {
             return Err(IdentifyError::Scenario {
                 scenario: known.scenario.clone(),
@@ -106,8 +108,16 @@ impl BodyFriction {
                 .unwrap_or(default)
         };
         BodyFriction {
-            v: [f("viscous_v", 0.0), f("coulomb_v", 0.0), f("coulomb_speed_v", 0.01)],
-            w: [f("viscous_w", 0.0), f("coulomb_w", 0.0), f("coulomb_speed_w", 0.05)],
+            v: [
+                f("viscous_v", 0.0),
+                f("coulomb_v", 0.0),
+                f("coulomb_speed_v", 0.01),
+            ],
+            w: [
+                f("viscous_w", 0.0),
+                f("coulomb_w", 0.0),
+                f("coulomb_speed_w", 0.05),
+            ],
         }
     }
 
@@ -132,7 +142,8 @@ impl<'a> Signals<'a> {
     fn of(log: &'a Log, known: &Known) -> Result<Signals<'a>, IdentifyError> {
         let other = "without voltage and current columns, identify the body from the wheel \
                      torques with --model rigid (columns tau_r, tau_l)";
-        let volt = format!("the armature voltage, for the resistance and back-EMF constant; {other}");
+        let volt =
+            format!("the armature voltage, for the resistance and back-EMF constant; {other}");
         let amp = format!("the armature current, for the resistance and the motor torque; {other}");
         let body = "the body's velocity, for its mass and inertia";
         Ok(Signals {
@@ -206,7 +217,13 @@ pub fn identify(
     let electrical = Stage {
         target,
         unknowns: vec![
-            unknown("resistance", "ohm", "resistance", Some("motor.resistance"), col_r),
+            unknown(
+                "resistance",
+                "ohm",
+                "resistance",
+                Some("motor.resistance"),
+                col_r,
+            ),
             unknown(
                 "back_emf_constant",
                 "V s/rad",
@@ -239,12 +256,19 @@ pub fn identify(
         a.iter().zip(c).map(|(a, c)| a + sign * c).collect()
     };
     let friction = BodyFriction::of(known);
-    let tanh = |w: &[f64]| -> Vec<f64> { w.iter().map(|w| (w / motor.coulomb_speed).tanh()).collect() };
+    let tanh =
+        |w: &[f64]| -> Vec<f64> { w.iter().map(|w| (w / motor.coulomb_speed).tanh()).collect() };
     let (t_r, t_l) = (tanh(&s.omega[0]), tanh(&s.omega[1]));
     let fv = f(s.v, Hold::Linear);
     let fw = f(s.w, Hold::Linear);
-    let resist_v: Vec<f64> = s.v.iter().map(|v| r * BodyFriction::resist(friction.v, *v).0).collect();
-    let resist_w: Vec<f64> = s.w.iter().map(|w| r / b * BodyFriction::resist(friction.w, *w).0).collect();
+    let resist_v: Vec<f64> =
+        s.v.iter()
+            .map(|v| r * BodyFriction::resist(friction.v, *v).0)
+            .collect();
+    let resist_w: Vec<f64> =
+        s.w.iter()
+            .map(|w| r / b * BodyFriction::resist(friction.w, *w).0)
+            .collect();
     let (mut target, mut amps) = (Vec::with_capacity(2 * used), Vec::with_capacity(2 * used));
     let mut cols: [Vec<f64>; 4] = Default::default();
     for (eq, sign) in [(0, 1.0), (1, -1.0)] {
@@ -323,13 +347,21 @@ pub fn identify(
                 base: actuator("torque_constant"),
                 column: Vec::new(),
             };
-            estimates.push(estimate(&kt, k_t, e.covariance.std_error(fi), dof - 2.0, options));
+            estimates.push(estimate(
+                &kt,
+                k_t,
+                e.covariance.std_error(fi),
+                dof - 2.0,
+                options,
+            ));
         }
     }
     for (i, u) in mechanical.unknowns.iter().enumerate() {
         if let Some(fi) = m.free_index(i) {
             let g = slope.get(fi).copied().unwrap_or(0.0);
-            let se = (m.covariance.matrix[(fi, fi)] + g * g * var_k).max(0.0).sqrt();
+            let se = (m.covariance.matrix[(fi, fi)] + g * g * var_k)
+                .max(0.0)
+                .sqrt();
             estimates.push(estimate(u, m.value[i], se, dof - 4.0, options));
         }
     }
@@ -338,10 +370,7 @@ pub fn identify(
     let mut fits = Vec::new();
     for (side, signal) in [(0, Signal::VoltageR), (1, Signal::VoltageL)] {
         let rows = side * used..(side + 1) * used;
-        let measured: Vec<f64> = rows
-            .clone()
-            .map(|row| electrical.target[row])
-            .collect();
+        let measured: Vec<f64> = rows.clone().map(|row| electrical.target[row]).collect();
         let simulated = rows
             .map(|row| {
                 e.value[0] * electrical.unknowns[0].column[row]
@@ -412,7 +441,9 @@ fn unestimated(known: &Known, motor: &Motor, dt: f64) -> Vec<(String, String)> {
                  k_e N omega at every sample, with no inductance in it"
             .to_string(),
         Some(l) => {
-            let r = known.number("plant.actuator.resistance").unwrap_or(f64::NAN);
+            let r = known
+                .number("plant.actuator.resistance")
+                .unwrap_or(f64::NAN);
             format!(
                 "held at the base's {l:e} H: the armature's time constant L / R = {:.3} ms \
                  against the log's {:.3} ms step leaves L i' a few per cent of R i below the \

@@ -57,7 +57,11 @@ pub fn identify(
     let svf = StateVariableFilter::new(FILTER_BANDWIDTH, FILTER_DAMPING, log.dt());
     let start = svf.start_up().min(log.len().saturating_sub(10));
     let used = log.len() - start;
-    let (r, b, j) = (known.wheel_radius, known.half_track, wheels::drive_inertia(known));
+    let (r, b, j) = (
+        known.wheel_radius,
+        known.half_track,
+        wheels::drive_inertia(known),
+    );
     let hold = Hold::of(Signal::TauR);
 
     // Eq S1 per wheel, eqs S2 for the sum and the difference: 4 equations per sample.
@@ -79,8 +83,14 @@ pub fn identify(
     for eq in 0..4 {
         let (t, o) = match eq {
             0 | 1 => (tau[eq].to_vec(), omega[eq].to_vec()),
-            2 => (combine(tau[0], tau[1], 1.0), combine(omega[0], omega[1], 1.0)),
-            _ => (combine(tau[0], tau[1], -1.0), combine(omega[0], omega[1], -1.0)),
+            2 => (
+                combine(tau[0], tau[1], 1.0),
+                combine(omega[0], omega[1], 1.0),
+            ),
+            _ => (
+                combine(tau[0], tau[1], -1.0),
+                combine(omega[0], omega[1], -1.0),
+            ),
         };
         let (t, o) = (svf.apply(&t, hold), svf.apply(&o, Hold::Linear));
         let s = (eq < 2).then(|| svf.apply(&slip[eq], Hold::Linear));
@@ -117,7 +127,7 @@ pub fn identify(
         fix: FIX,
     };
     let speed = rms(v).max(rms(w) * b);
-    if !options.fixed.iter().any(|f| f == "slip_stiffness") && !(slip_rms > 1e-9 * speed) {
+    if !options.fixed.iter().any(|f| f == "slip_stiffness") && slip_rms <= 1e-9 * speed {
         return Err(refusal(
             log,
             format!(

@@ -54,7 +54,9 @@ impl Replay<'_> {
             .into_iter()
             .zip([self.v, self.w])
             .zip(sim.outputs)
-            .map(|((signal, measured), simulated)| super::stage::output_fit(signal, measured, simulated))
+            .map(|((signal, measured), simulated)| {
+                super::stage::output_fit(signal, measured, simulated)
+            })
             .collect()
     }
 }
@@ -80,7 +82,15 @@ impl OutputErrorModel for Replay<'_> {
         self.dt
     }
 
-    fn rates(&self, theta: &[f64], x: &[f64], k: usize, dx: &mut [f64], fx: &mut [f64], ft: &mut [f64]) {
+    fn rates(
+        &self,
+        theta: &[f64],
+        x: &[f64],
+        k: usize,
+        dx: &mut [f64],
+        fx: &mut [f64],
+        ft: &mut [f64],
+    ) {
         let (r, b, j) = self.geometry;
         let (v, w) = (x[0], x[1]);
         ft.fill(0.0);
@@ -104,7 +114,8 @@ impl OutputErrorModel for Replay<'_> {
                 let (f_v, df_v) = BodyFriction::resist(friction.v, v);
                 let (f_w, df_w) = BodyFriction::resist(friction.w, w);
                 let (i_r, i_l) = (current[0][k], current[1][k]);
-                let sum = torque_per_amp * (i_r + i_l) - b_m * (o_r + o_l) - c * (t_r + t_l) - r * f_v;
+                let sum =
+                    torque_per_amp * (i_r + i_l) - b_m * (o_r + o_l) - c * (t_r + t_l) - r * f_v;
                 let diff = torque_per_amp * (i_r - i_l) - b_m * (o_r - o_l) - c * (t_r - t_l);
                 let (a_v, a_w) = (sum / m_v, (b * diff - r * f_w) / m_w);
                 dx[0] = a_v;

@@ -88,7 +88,13 @@ impl Solved {
             .filter_map(|i| {
                 let fi = self.free_index(i)?;
                 let se = self.covariance.std_error(fi);
-                Some(estimate(&stage.unknowns[i], self.value[i], se, dof, options))
+                Some(estimate(
+                    &stage.unknowns[i],
+                    self.value[i],
+                    se,
+                    dof,
+                    options,
+                ))
             })
             .collect()
     }
@@ -98,15 +104,27 @@ impl Stage {
     /// Solves the stage by least squares (docs/model.md eq I3) with the sandwich covariance
     /// (eq I5); the unknowns in `options.fixed` are held at the base's values. Refused,
     /// naming the parameters and the fix, when the log does not determine them.
-    pub fn solve(&self, log: &Log, known: &Known, options: &Options) -> Result<Solved, IdentifyError> {
+    pub fn solve(
+        &self,
+        log: &Log,
+        known: &Known,
+        options: &Options,
+    ) -> Result<Solved, IdentifyError> {
         let mut target = self.target.clone();
         let mut value = Vec::with_capacity(self.unknowns.len());
         let mut free = Vec::with_capacity(self.unknowns.len());
         for u in &self.unknowns {
             let fixed = options.fixed.iter().any(|f| f == u.name);
-            let v = if fixed { known.number(&u.base)? } else { f64::NAN };
+            let v = if fixed {
+                known.number(&u.base)?
+            } else {
+                f64::NAN
+            };
             if fixed {
-                target.iter_mut().zip(&u.column).for_each(|(y, x)| *y -= v * x);
+                target
+                    .iter_mut()
+                    .zip(&u.column)
+                    .for_each(|(y, x)| *y -= v * x);
             }
             value.push(v);
             free.push(!fixed);
@@ -164,7 +182,13 @@ impl Stage {
 
 /// The estimate of `unknown` with standard error `std_error`: the interval `value +- t
 /// std_error`, `t` Student's quantile at `options.confidence` with `dof` degrees of freedom.
-pub fn estimate(unknown: &Unknown, value: f64, std_error: f64, dof: f64, options: &Options) -> Estimate {
+pub fn estimate(
+    unknown: &Unknown,
+    value: f64,
+    std_error: f64,
+    dof: f64,
+    options: &Options,
+) -> Estimate {
     let t = student_t(0.5 + 0.5 * options.confidence, dof.max(1.0));
     Estimate {
         name: unknown.name.to_string(),
@@ -179,7 +203,11 @@ pub fn estimate(unknown: &Unknown, value: f64, std_error: f64, dof: f64, options
 
 /// The fit of `signal`: its measured samples against the model's.
 pub fn output_fit(signal: Signal, measured: &[f64], simulated: Vec<f64>) -> OutputFit {
-    let residual: Vec<f64> = measured.iter().zip(&simulated).map(|(m, s)| m - s).collect();
+    let residual: Vec<f64> = measured
+        .iter()
+        .zip(&simulated)
+        .map(|(m, s)| m - s)
+        .collect();
     OutputFit {
         signal,
         measured: measured.to_vec(),

@@ -71,6 +71,11 @@ pub fn speeds(log: &Log, known: &Known, why: &str) -> Result<[Vec<f64>; 2], Iden
     let v = require(log, known, Signal::V, &need)?;
     let w = require(log, known, Signal::W, &need)?;
     let (r, b) = (known.wheel_radius, known.half_track);
-    let side = |sign: f64| v.iter().zip(w).map(|(v, w)| (v + sign * b * w) / r).collect();
+    let side = |sign: f64| {
+        v.iter()
+            .zip(w)
+            .map(|(v, w)| (v + sign * b * w) / r)
+            .collect()
+    };
     Ok([side(1.0), side(-1.0)])
 }
