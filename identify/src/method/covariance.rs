@@ -6,14 +6,14 @@
 //! ```
 //!
 //! `S`, the long-run variance of the scores, by Newey-West's Bartlett-kernel estimator
-//! (Newey, West, Econometrica 55(3), 1987) after VAR(1) prewhitening (Andrews, Monahan,
-//! Econometrica 60(4), 1992), its lag window from Andrews' AR(1) plug-in rule (Andrews,
+//! (Newey, West, Econometrica 55(3), 1987) after AR(1) prewhitening of each score (Andrews,
+//! Monahan, Econometrica 60(4), 1992, with a diagonal VAR(1)), its lag window from Andrews' AR(1) plug-in rule (Andrews,
 //! Econometrica 59(3), 1991, eq 6.4 with the Bartlett kernel's `1.1447 (alpha T)^(1/3)`).
 
 use nalgebra::{DMatrix, DVector};
 
-/// The largest singular value the prewhitening VAR(1) matrix is allowed (Andrews, Monahan
-/// 1992, sec. 3: a nearly unit-root fit would make the recolouring explode).
+/// The largest prewhitening AR(1) coefficient (Andrews, Monahan 1992, sec. 3: a nearly
+/// unit-root fit would make the recolouring explode).
 const MAX_PREWHITEN: f64 = 0.97;
 
 /// The covariance of an estimate and how it was estimated.
@@ -70,9 +70,12 @@ pub fn sandwich(jacobian: &DMatrix<f64>, residuals: &[f64], outputs: usize) -> O
     })
 }
 
-/// `S = sum_t sum_s E[g_t g_s']` from the scores (columns of `g`, one per sample): VAR(1)
-/// prewhitening `e_t = g_t - A g_t-1`, the Bartlett-weighted sum of `e`'s autocovariances
-/// up to the plug-in lag, recoloured by `(I - A)^-1 . (I - A)^-T`. Returns it and the lag.
+/// `S = sum_t sum_s E[g_t g_s']` from the scores (columns of `g`, one per sample): each
+/// score prewhitened by its own AR(1), `e_t,a = g_t,a - rho_a g_t-1,a` (a diagonal VAR(1):
+/// Andrews and Monahan's full VAR(1) can fit a spurious near-unit root across scores that
+/// share one noise sequence, and its recolouring then inflates the variance many-fold), the
+/// Bartlett-weighted sum of `e`'s autocovariances up to the plug-in lag, recoloured by
+/// `S_ab = S^e_ab / ((1 - rho_a) (1 - rho_b))`. Returns it and the lag.
 pub fn long_run_variance(g: &DMatrix<f64>) -> Option<(DMatrix<f64>, usize)> {
     let (p, n) = g.shape();
     if n < 3 {
@@ -80,9 +83,22 @@ pub fn long_run_variance(g: &DMatrix<f64>) -> Option<(DMatrix<f64>, usize)> {
     }
     let now = g.columns(1, n - 1);
     let before = g.columns(0, n - 1);
-    let a = (now * before.transpose()) * (before * before.transpose()).try_inverse()?;
-    let a = capped(a);
-    let e = now - &a * before;
+    let rho: Vec<f64> = (0..p)
+        .map(|a| {
+            let xx = before.row(a).norm_squared();
+            if xx > 0.0 {
+                (now.row(a).dot(&before.row(a)) / xx).clamp(-MAX_PREWHITEN, MAX_PREWHITEN)
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let mut e = now.into_owned();
+    for (a, r) in rho.iter().enumerate() {
+        for t in 0..n - 1 {
+            e[(a, t)] -= r * before[(a, t)];
+        }
+    }
     let lag = bandwidth(&e);
     let m = e.ncols();
     let mut s = &e * e.transpose();
@@ -91,18 +107,12 @@ pub fn long_run_variance(g: &DMatrix<f64>) -> Option<(DMatrix<f64>, usize)> {
         let gamma = e.columns(l, m - l) * e.columns(0, m - l).transpose();
         s += (&gamma + gamma.transpose()) * w;
     }
-    let recolour = (DMatrix::identity(p, p) - a).try_inverse()?;
-    Some((&recolour * s * recolour.transpose(), lag))
-}
-
-/// `A` with its singular values capped at [`MAX_PREWHITEN`].
-fn capped(a: DMatrix<f64>) -> DMatrix<f64> {
-    let mut svd = a.clone().svd(true, true);
-    if svd.singular_values.max() <= MAX_PREWHITEN {
-        return a;
+    for a in 0..p {
+        for b in 0..p {
+            s[(a, b)] /= (1.0 - rho[a]) * (1.0 - rho[b]);
+        }
     }
-    svd.singular_values.apply(|s| *s = s.min(MAX_PREWHITEN));
-    svd.recompose().unwrap_or(a)
+    Some((s, lag))
 }
 
 /// Andrews' (1991) AR(1) plug-in lag for the Bartlett kernel: each row `a` of `e` fitted by

@@ -339,7 +339,7 @@ pub fn identify(
     let samples_used = fits.iter().map(|f| f.samples_used).min().unwrap_or(0);
     let method = format!(
         "filtered regression (2nd-order state-variable filter, {hz:.3} Hz, damping {FILTER_DAMPING}){}; \
-         Newey-West covariance (Bartlett kernel, VAR(1) prewhitened), bandwidth {} (v) and {} (w) samples",
+         Newey-West covariance (Bartlett kernel, AR(1) prewhitened), bandwidth {} (v) and {} (w) samples",
         if options.refine {
             format!(
                 " refined by output error (Levenberg-Marquardt, {} + {} iterations)",
