@@ -34,12 +34,18 @@ fn the_95_percent_intervals_cover_the_truth_in_90_to_99_percent_of_200_logs() {
             _ => 0.0,
         };
         let u = random_levels(n, dt, [0.12, 1.0], [0.3, 1.5], 1000 + seed);
-        let log = simulate(&s, dt, &u, &Noise::velocities(rho, 0.005, 0.01), 5000 + seed);
+        let log = simulate(
+            &s,
+            dt,
+            &u,
+            &Noise::velocities(rho, 0.005, 0.01),
+            5000 + seed,
+        );
         let id = identify(&log, &s, &options).unwrap_or_else(|e| panic!("log {seed}: {e}"));
         for (k, name) in NAMES.iter().enumerate() {
-            let e = id
-                .estimate(name)
-                .unwrap_or_else(|| panic!("log {seed}: {name} not estimated: {:?}", id.not_estimated));
+            let e = id.estimate(name).unwrap_or_else(|| {
+                panic!("log {seed}: {name} not estimated: {:?}", id.not_estimated)
+            });
             if e.interval[0] <= TRUTH[k] && TRUTH[k] <= e.interval[1] {
                 covered[k] += 1;
             }

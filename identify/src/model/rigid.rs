@@ -217,7 +217,10 @@ pub fn identify(
             present: log.signal_list(),
         })
     };
-    let v = signal(Signal::V, "the forward velocity the body's equation integrates")?;
+    let v = signal(
+        Signal::V,
+        "the forward velocity the body's equation integrates",
+    )?;
     let w = signal(Signal::W, "the yaw rate the body's equation integrates")?;
     let tau_r = signal(Signal::TauR, "the right wheel's torque, the body's input")?;
     let tau_l = signal(Signal::TauL, "the left wheel's torque, the body's input")?;
@@ -290,7 +293,8 @@ pub fn identify(
         });
     }
     let hz = FILTER_HZ.min(0.05 / log.dt());
-    let filter = StateVariableFilter::new(2.0 * std::f64::consts::PI * hz, FILTER_DAMPING, log.dt());
+    let filter =
+        StateVariableFilter::new(2.0 * std::f64::consts::PI * hz, FILTER_DAMPING, log.dt());
     let mut fits = Vec::new();
     for axis in &mut axes {
         fits.push(fit_axis(log, axis, &filter, options)?);
@@ -304,7 +308,10 @@ pub fn identify(
             excitation.push((name.to_string(), fit.excitation[i]));
             if let Some(&(_, se, interval)) = fit.free.iter().find(|f| f.0 == i) {
                 let fields = if i == 0 {
-                    vec![format!("{body}.nominal.{name}"), format!("{body}.actual.{name}")]
+                    vec![
+                        format!("{body}.nominal.{name}"),
+                        format!("{body}.actual.{name}"),
+                    ]
                 } else {
                     vec![format!("{body}.friction.{name}")]
                 };
@@ -441,43 +448,7 @@ fn fit_axis(
             .collect();
         let linear = least_squares(&regressors, &target)
             .map_err(|d| deficient(source, axis, &d, &excitation))?;
-        let mut theta: Vec<f64> = linear.theta.clone();
-        if free.first() == Some(&0) && theta[0] + axis.extra <= 0.0 {
-            return Err(negative(source, axis, theta[0]));
-        }
-        theta.push(y[0]);
-        let model = AxisModel {
-            axis,
-            free: free.clone(),
-            dt: log.dt(),
-        };
-        let (theta, covariance, simulated, condition_number, iterations, used) = if options.refine
-        {
-            let refined = refine(
-                &model,
-                &theta,
-                Settings {
-                    max_iterations: options.max_iterations,
-                    ..Settings::default()
-                },
-            )
-            .map_err(|f| failure(source, axis, f, &excitation))?;
-            let cov = sandwich(&refined.jacobian, &refined.residuals, 1);
-            (
-                refined.theta,
-                cov,
-                refined.simulation.outputs[0].clone(),
-                refined.condition_number,
-                refined.iterations,
-                y.len(),
-            )
-        } else {
-            let x = DMatrix::from_fn(target.len(), free.len(), |k, j| regressors[j].values[k]);
-            let cov = sandwich(&x, &linear.residuals, 1);
-            let sim = simulate(&model, &theta).outputs[0].clone();
-            (theta, cov, sim, linear.condition_number, 0, target.len())
-        };
-        let covariance = covariance.ok_or_else(|| IdentifyError::Fit {
+        let singular = || IdentifyError::Fit {
             source_name: source.into(),
             message: format!(
                 "the covariance of {} is singular; {}",
@@ -487,7 +458,57 @@ fn fit_axis(
                     .join(", "),
                 axis.motion
             ),
-        })?;
+        };
+        let x = DMatrix::from_fn(target.len(), free.len(), |k, j| regressors[j].values[k]);
+        let linear_covariance = sandwich(&x, &linear.residuals, 1).ok_or_else(singular)?;
+        if free.first() == Some(&0) {
+            let interval = linear_covariance.interval(0, linear.theta[0], options.confidence);
+            mass_rule(
+                source,
+                axis,
+                linear.theta[0],
+                interval,
+                options,
+                &excitation,
+            )?;
+        }
+        let mut theta: Vec<f64> = linear.theta.clone();
+        theta.push(y[0]);
+        let model = AxisModel {
+            axis,
+            free: free.clone(),
+            dt: log.dt(),
+        };
+        let (theta, covariance, simulated, condition_number, iterations, used) = if options.refine {
+            let refined = refine(
+                &model,
+                &theta,
+                Settings {
+                    max_iterations: options.max_iterations,
+                    ..Settings::default()
+                },
+            )
+            .map_err(|f| failure(source, axis, f, &excitation))?;
+            let cov = sandwich(&refined.jacobian, &refined.residuals, 1).ok_or_else(singular)?;
+            (
+                refined.theta,
+                cov,
+                refined.simulation.outputs[0].clone(),
+                refined.condition_number,
+                refined.iterations,
+                y.len(),
+            )
+        } else {
+            let sim = simulate(&model, &theta).outputs[0].clone();
+            (
+                theta,
+                linear_covariance,
+                sim,
+                linear.condition_number,
+                0,
+                target.len(),
+            )
+        };
         let intervals: Vec<(usize, f64, [f64; 2])> = free
             .iter()
             .enumerate()
@@ -518,26 +539,8 @@ fn fit_axis(
             axis.held[i] = Some(0.0);
             continue;
         }
-        if let Some(&(0, _, [lo, hi])) = intervals.first() {
-            if hi < 0.0 {
-                return Err(negative(source, axis, theta[0]));
-            }
-            if lo <= 0.0 {
-                return Err(IdentifyError::Unidentifiable {
-                    source_name: source.into(),
-                    parameters: axis.names[0].into(),
-                    reason: format!(
-                        "its {:.0}% interval [{lo:.4e}, {hi:.4e}] {} reaches zero (the log's \
-                         {}' RMS is {:.3e} {})",
-                        100.0 * options.confidence,
-                        axis.units[0],
-                        axis.signal,
-                        excitation[0],
-                        axis.accel_unit
-                    ),
-                    fix: axis.motion.into(),
-                });
-            }
+        if let Some(&(0, _, interval)) = intervals.first() {
+            mass_rule(source, axis, theta[0], interval, options, &excitation)?;
         }
         let mut full = [0.0; 3];
         for i in 0..3 {
@@ -564,6 +567,38 @@ fn fit_axis(
 fn t_ratio(theta: &[f64], free: &[usize], (i, se, _): &(usize, f64, [f64; 2])) -> f64 {
     let j = free.iter().position(|f| f == i).unwrap_or(0);
     theta[j].abs() / se.max(f64::MIN_POSITIVE)
+}
+
+/// The mass (or inertia) rule: refused as negative when its whole interval is below zero
+/// (a sign convention), as undetermined when the interval reaches zero.
+fn mass_rule(
+    source: &str,
+    axis: &Axis<'_>,
+    value: f64,
+    [lo, hi]: [f64; 2],
+    options: &Options,
+    excitation: &[f64; 3],
+) -> Result<(), IdentifyError> {
+    if hi < 0.0 {
+        return Err(negative(source, axis, value));
+    }
+    if lo > 0.0 {
+        return Ok(());
+    }
+    Err(IdentifyError::Unidentifiable {
+        source_name: source.into(),
+        parameters: axis.names[0].into(),
+        reason: format!(
+            "its estimate {value:.4e} {} has the {:.0}% interval [{lo:.4e}, {hi:.4e}], which \
+             reaches zero (the log's {}' RMS is {:.3e} {})",
+            axis.units[0],
+            100.0 * options.confidence,
+            axis.signal,
+            excitation[0],
+            axis.accel_unit
+        ),
+        fix: axis.motion.into(),
+    })
 }
 
 /// The refusal of a problem the regression does not determine.
