@@ -12,21 +12,14 @@ pub mod stage;
 pub mod wheels;
 
 use crate::error::IdentifyError;
-use crate::identification::{Diagnostics, Identification};
+use crate::identification::Identification;
 use crate::log::Log;
-use crate::method::filter::{Filtered, Hold, StateVariableFilter};
+use crate::method::filter::{Filtered, Hold};
 use crate::model::{Known, ModelKind};
 use crate::options::Options;
 use crate::signal::Signal;
 use replay::{Body, Replay};
-use stage::{check_fixed, estimate, held, output_fit, Stage, Unknown};
-
-/// `w_f`, the state-variable filter's corner (rad/s): 5 Hz, above a robot's motion and below
-/// the noise of a 1 kHz log.
-pub const FILTER_BANDWIDTH: f64 = 2.0 * std::f64::consts::PI * 5.0;
-
-/// `zeta`, the filter's damping (critical).
-pub const FILTER_DAMPING: f64 = 1.0;
+use stage::{check_fixed, estimate, held, output_fit, Found, Stage, Unknown, FILTER_HZ};
 
 /// The names `--fix` accepts, in the estimates' order.
 pub const NAMES: [&str; 7] = [
@@ -90,44 +83,6 @@ impl Motor {
     }
 }
 
-/// The body's own friction from the base (`friction` of a `differential_drive`): `F_f(v)`,
-/// `M_f(w)` (docs/model.md, "Friction"), zero when it has none.
-pub struct BodyFriction {
-    /// `(d_v, c_v, v_c)`.
-    pub v: [f64; 3],
-    /// `(d_w, c_w, w_c)`.
-    pub w: [f64; 3],
-}
-
-impl BodyFriction {
-    /// The base's, or none.
-    pub fn of(known: &Known) -> BodyFriction {
-        let f = |key: &str, default: f64| {
-            known
-                .number(&format!("{}.friction.{key}", known.body_path))
-                .unwrap_or(default)
-        };
-        BodyFriction {
-            v: [
-                f("viscous_v", 0.0),
-                f("coulomb_v", 0.0),
-                f("coulomb_speed_v", 0.01),
-            ],
-            w: [
-                f("viscous_w", 0.0),
-                f("coulomb_w", 0.0),
-                f("coulomb_speed_w", 0.05),
-            ],
-        }
-    }
-
-    /// `d x + c tanh(x / x_c)` and its derivative in `x`, for one axis's coefficients.
-    pub fn resist([d, c, x_c]: [f64; 3], x: f64) -> (f64, f64) {
-        let t = (x / x_c).tanh();
-        (d * x + c * t, d + c * (1.0 - t * t) / x_c)
-    }
-}
-
 /// The log's signals the model reads.
 struct Signals<'a> {
     voltage: [&'a [f64]; 2],
@@ -171,7 +126,7 @@ pub fn identify(
     check_fixed(options, &NAMES, ModelKind::DcMotor.name())?;
     let motor = Motor::of(known)?;
     let s = Signals::of(log, known)?;
-    let svf = StateVariableFilter::new(FILTER_BANDWIDTH, FILTER_DAMPING, log.dt());
+    let svf = stage::filter(log.dt());
     let start = svf.start_up();
     if start + 10 >= log.len() {
         return Err(IdentifyError::Unidentifiable {
@@ -255,19 +210,16 @@ pub fn identify(
     let combine = |a: &[f64], c: &[f64], sign: f64| -> Vec<f64> {
         a.iter().zip(c).map(|(a, c)| a + sign * c).collect()
     };
-    let friction = BodyFriction::of(known);
+    let friction = crate::model::rigid::friction(known)?;
     let tanh =
         |w: &[f64]| -> Vec<f64> { w.iter().map(|w| (w / motor.coulomb_speed).tanh()).collect() };
     let (t_r, t_l) = (tanh(&s.omega[0]), tanh(&s.omega[1]));
     let fv = f(s.v, Hold::Linear);
     let fw = f(s.w, Hold::Linear);
-    let resist_v: Vec<f64> =
-        s.v.iter()
-            .map(|v| r * BodyFriction::resist(friction.v, *v).0)
-            .collect();
+    let resist_v: Vec<f64> = s.v.iter().map(|v| r * friction.resist(*v, 0.0).0).collect();
     let resist_w: Vec<f64> =
         s.w.iter()
-            .map(|w| r / b * BodyFriction::resist(friction.w, *w).0)
+            .map(|w| r / b * friction.resist(0.0, *w).1)
             .collect();
     let (mut target, mut amps) = (Vec::with_capacity(2 * used), Vec::with_capacity(2 * used));
     let mut cols: [Vec<f64>; 4] = Default::default();
@@ -404,33 +356,23 @@ pub fn identify(
     not_estimated.extend(unestimated(known, &motor, log.dt()));
     let mut excitation = e.excitation.clone();
     excitation.extend(m.excitation.clone());
-    Ok(Identification {
-        model: ModelKind::DcMotor,
-        source: log.source().to_string(),
+    let found = Found {
         estimates,
-        time: (start..log.len()).map(|k| log.time(k)).collect(),
         fits,
-        diagnostics: Diagnostics {
-            samples: log.len(),
-            samples_used: used,
-            dt: log.dt(),
-            condition_number: e.fit.condition_number.max(m.fit.condition_number),
-            excitation,
-            method: format!(
-                "filtered regression (2nd-order SVF, {:.0} Hz, zeta {FILTER_DAMPING}) of the \
-                 armature (eq D1), then of the wheel torques' sum and difference (eqs D2) with \
-                 k_t = {}; Newey-West covariance, bandwidths {} and {}",
-                FILTER_BANDWIDTH / (2.0 * std::f64::consts::PI),
-                if kt_fixed { "the base's" } else { "k_e" },
-                e.covariance.bandwidth,
-                m.covariance.bandwidth
-            ),
-            iterations: 0,
-            bandwidth: e.covariance.bandwidth.max(m.covariance.bandwidth),
-        },
-        confidence: options.confidence,
         not_estimated,
-    })
+        condition_number: e.fit.condition_number.max(m.fit.condition_number),
+        excitation,
+        method: format!(
+            "filtered regression ({}) of the armature (eq D1), then of the wheel torques' sum \
+             and difference (eqs D2) with k_t = {}; Newey-West covariance, bandwidths {} and {}",
+            stage::describe(&svf),
+            if kt_fixed { "the base's" } else { "k_e" },
+            e.covariance.bandwidth,
+            m.covariance.bandwidth
+        ),
+        bandwidth: e.covariance.bandwidth.max(m.covariance.bandwidth),
+    };
+    Ok(found.identification(ModelKind::DcMotor, log, start, options))
 }
 
 /// What the model takes from the base, and why the log does not give it.
@@ -450,7 +392,7 @@ fn unestimated(known: &Known, motor: &Motor, dt: f64) -> Vec<(String, String)> {
                  filter's {:.0} Hz, too little to separate",
                 1e3 * l / r,
                 1e3 * dt,
-                FILTER_BANDWIDTH / (2.0 * std::f64::consts::PI)
+                FILTER_HZ
             )
         }
     };

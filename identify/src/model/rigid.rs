@@ -395,7 +395,7 @@ pub fn identify(
 }
 
 /// The base's friction table (`{body}.friction`), or the plant's defaults.
-fn friction(known: &Known) -> Result<Friction, IdentifyError> {
+pub(crate) fn friction(known: &Known) -> Result<Friction, IdentifyError> {
     let path = format!("{}.friction", known.body_path);
     let Some(table) = known.value(&path) else {
         return Ok(Friction::default());

@@ -8,13 +8,13 @@
 //! range without side slip: they are reported, not estimated.
 
 use crate::error::IdentifyError;
-use crate::identification::{Diagnostics, Identification};
+use crate::identification::Identification;
 use crate::log::Log;
-use crate::method::filter::{Hold, StateVariableFilter};
+use crate::method::filter::Hold;
 use crate::method::regression::rms;
 use crate::model::dc_motor::replay::{Body, Replay};
-use crate::model::dc_motor::stage::{check_fixed, held, Stage, Unknown};
-use crate::model::dc_motor::{wheels, FILTER_BANDWIDTH, FILTER_DAMPING};
+use crate::model::dc_motor::stage::{check_fixed, describe, filter, held, Found, Stage, Unknown};
+use crate::model::dc_motor::wheels;
 use crate::model::{Known, ModelKind};
 use crate::options::Options;
 use crate::signal::Signal;
@@ -54,7 +54,7 @@ pub fn identify(
     ];
     let v = wheels::require(log, known, Signal::V, body)?;
     let w = wheels::require(log, known, Signal::W, body)?;
-    let svf = StateVariableFilter::new(FILTER_BANDWIDTH, FILTER_DAMPING, log.dt());
+    let svf = filter(log.dt());
     let start = svf.start_up().min(log.len().saturating_sub(10));
     let used = log.len() - start;
     let (r, b, j) = (
@@ -166,31 +166,21 @@ pub fn identify(
     let fits = replay.fits(&solved.value);
     let mut not_estimated = held(&stage, &solved);
     not_estimated.extend(unestimated(known, j));
-    Ok(Identification {
-        model: ModelKind::Slip,
-        source: log.source().to_string(),
+    let found = Found {
         estimates,
-        time: (start..log.len()).map(|k| log.time(k)).collect(),
         fits,
-        diagnostics: Diagnostics {
-            samples: log.len(),
-            samples_used: used,
-            dt: log.dt(),
-            condition_number: solved.fit.condition_number,
-            excitation: solved.excitation.clone(),
-            method: format!(
-                "filtered regression (2nd-order SVF, {:.0} Hz, zeta {FILTER_DAMPING}) of each \
-                 wheel's torque balance (eq S1) and of their sum and difference (eqs S2); \
-                 Newey-West covariance, bandwidth {}",
-                FILTER_BANDWIDTH / (2.0 * std::f64::consts::PI),
-                solved.covariance.bandwidth
-            ),
-            iterations: 0,
-            bandwidth: solved.covariance.bandwidth,
-        },
-        confidence: options.confidence,
         not_estimated,
-    })
+        condition_number: solved.fit.condition_number,
+        excitation: solved.excitation.clone(),
+        method: format!(
+            "filtered regression ({}) of each wheel's torque balance (eq S1) and of their sum \
+             and difference (eqs S2); Newey-West covariance, bandwidth {}",
+            describe(&svf),
+            solved.covariance.bandwidth
+        ),
+        bandwidth: solved.covariance.bandwidth,
+    };
+    Ok(found.identification(ModelKind::Slip, log, start, options))
 }
 
 /// The refusal of a log that does not determine the slip stiffness.

@@ -4,10 +4,10 @@
 //! measured wheel speeds through the floor's linear traction (the slip model), simulated by
 //! [`crate::method::output_error::simulate`].
 
-use super::BodyFriction;
 use crate::identification::OutputFit;
 use crate::method::output_error::{simulate, Output, OutputErrorModel};
 use crate::signal::Signal;
+use wmr_plants::Friction;
 
 /// What drives the body.
 pub enum Body<'a> {
@@ -21,7 +21,7 @@ pub enum Body<'a> {
         /// `omega_c` (rad/s).
         coulomb_speed: f64,
         /// The body's friction (the base's).
-        friction: &'a BodyFriction,
+        friction: &'a Friction,
     },
     /// The floor's pull `C_x (r omega - v -+ b w)` at each wheel, the wheel speeds measured;
     /// parameters `(C_x, m, I)`.
@@ -111,8 +111,22 @@ impl OutputErrorModel for Replay<'_> {
                     (1.0 - t_r * t_r) / coulomb_speed,
                     (1.0 - t_l * t_l) / coulomb_speed,
                 );
-                let (f_v, df_v) = BodyFriction::resist(friction.v, v);
-                let (f_w, df_w) = BodyFriction::resist(friction.w, w);
+                let (f_v, f_w) = friction.resist(v, w);
+                let slope = |d: f64, c: f64, speed: f64, x: f64| {
+                    d + c * (1.0 - (x / speed).tanh().powi(2)) / speed
+                };
+                let df_v = slope(
+                    friction.viscous_v,
+                    friction.coulomb_v,
+                    friction.coulomb_speed_v,
+                    v,
+                );
+                let df_w = slope(
+                    friction.viscous_w,
+                    friction.coulomb_w,
+                    friction.coulomb_speed_w,
+                    w,
+                );
                 let (i_r, i_l) = (current[0][k], current[1][k]);
                 let sum =
                     torque_per_amp * (i_r + i_l) - b_m * (o_r + o_l) - c * (t_r + t_l) - r * f_v;

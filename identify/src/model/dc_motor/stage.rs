@@ -5,15 +5,87 @@
 //! covariance summed per sample over the equations, and the estimates with their intervals.
 
 use crate::error::IdentifyError;
-use crate::identification::{Estimate, OutputFit};
+use crate::identification::{Diagnostics, Estimate, Identification, OutputFit};
 use crate::log::Log;
 use crate::method::covariance::{sandwich, Covariance};
+use crate::method::filter::StateVariableFilter;
 use crate::method::quantile::student_t;
 use crate::method::regression::{least_squares, rms, LinearFit, Regressor};
-use crate::model::Known;
+use crate::model::{Known, ModelKind};
 use crate::options::Options;
 use crate::signal::Signal;
 use nalgebra::DMatrix;
+
+/// The filter's corner (Hz): above a drive's motion, below a 1 kHz log's noise; never above
+/// a tenth of the log's Nyquist frequency (`0.05 / dt`).
+pub const FILTER_HZ: f64 = 5.0;
+
+/// The filter's damping (critical).
+pub const FILTER_DAMPING: f64 = 1.0;
+
+/// The state-variable filter (docs/model.md eq I1) the DC-motor and slip models apply on the
+/// log's step `dt`.
+pub fn filter(dt: f64) -> StateVariableFilter {
+    let hz = FILTER_HZ.min(0.05 / dt);
+    StateVariableFilter::new(2.0 * std::f64::consts::PI * hz, FILTER_DAMPING, dt)
+}
+
+/// The filter in words, for [`Diagnostics::method`].
+pub fn describe(svf: &StateVariableFilter) -> String {
+    format!(
+        "2nd-order state-variable filter, {:.3} Hz, damping {FILTER_DAMPING}",
+        svf.bandwidth() / (2.0 * std::f64::consts::PI)
+    )
+}
+
+/// What a model found, before it becomes an [`Identification`].
+pub struct Found {
+    /// The estimates.
+    pub estimates: Vec<Estimate>,
+    /// The output fits.
+    pub fits: Vec<OutputFit>,
+    /// The parameters not estimated, with why.
+    pub not_estimated: Vec<(String, String)>,
+    /// The largest condition number of the stages' scaled regressors.
+    pub condition_number: f64,
+    /// Each regressor's RMS, by parameter.
+    pub excitation: Vec<(String, f64)>,
+    /// The method, in words.
+    pub method: String,
+    /// The largest Newey-West lag window.
+    pub bandwidth: usize,
+}
+
+impl Found {
+    /// The identification of `model` from `log`, its samples from `start` on used.
+    pub fn identification(
+        self,
+        model: ModelKind,
+        log: &Log,
+        start: usize,
+        options: &Options,
+    ) -> Identification {
+        Identification {
+            model,
+            source: log.source().to_string(),
+            estimates: self.estimates,
+            time: (start..log.len()).map(|k| log.time(k)).collect(),
+            fits: self.fits,
+            diagnostics: Diagnostics {
+                samples: log.len(),
+                samples_used: log.len() - start,
+                dt: log.dt(),
+                condition_number: self.condition_number,
+                excitation: self.excitation,
+                method: self.method,
+                iterations: 0,
+                bandwidth: self.bandwidth,
+            },
+            confidence: options.confidence,
+            not_estimated: self.not_estimated,
+        }
+    }
+}
 
 /// An unknown of a stage: what it is, where it is written, and its regressor.
 pub struct Unknown {
