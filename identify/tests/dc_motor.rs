@@ -22,6 +22,22 @@ fn pi_drive() -> Scenario {
     )
 }
 
+/// The same drive commanded in volts (`control = "voltage"`): the law's input is the
+/// armature voltage, held over each step. (A torque law refuses such a plant, so the base
+/// loads with the PI drive and then takes this plant.)
+fn voltage_drive() -> Scenario {
+    let mut s = pi_drive();
+    s.plant = toml::from_str(
+        "type = \"actuated\"\n\
+         body = { type = \"differential_drive\", \
+           nominal = { mass = 4.0, inertia = 3.75, wheel_radius = 0.03, half_track = 0.15 }, \
+           actual = { mass = 6.0, inertia = 5.0, wheel_radius = 0.03, half_track = 0.15 } }\n\
+         actuator = { type = \"dc_motor\", control = \"voltage\" }\n",
+    )
+    .unwrap();
+    s
+}
+
 /// `n` samples of `dt` of two sums of sines on the torques' sum and difference (N m):
 /// speeds through both signs at several accelerations, the wheels reversing.
 fn sines(n: usize, dt: f64, scale: f64) -> Vec<[f64; 2]> {
@@ -220,4 +236,20 @@ fn a_fixed_parameter_is_held_at_the_base_value_and_reported() {
         e.contains("--fix") && e.contains("`friction`") && e.contains("coulomb_friction"),
         "{e}"
     );
+}
+
+#[test]
+fn a_voltage_driven_motor_is_identified_within_2_percent() {
+    // The armature's time constant L / R = 0.67 ms: the plant's step is 0.1 ms (dt R / L =
+    // 0.15), the log's too.
+    let s = voltage_drive();
+    let dt = 1e-4;
+    let volts: Vec<[f64; 2]> = sines(200_000, dt, 1.0)
+        .into_iter()
+        .map(|[a, b]| [25.0 * a, 25.0 * b])
+        .collect();
+    let log = simulate(&s, dt, &volts, &noise(), 7);
+    let id = identify(&log, &s, &Options::default()).unwrap();
+    assert_within(&id, &MOTOR, 0.02);
+    assert_within(&id, &[("mass", 6.0), ("inertia", 5.0)], 0.02);
 }
