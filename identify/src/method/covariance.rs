@@ -10,7 +10,7 @@
 //! Monahan, Econometrica 60(4), 1992, with a diagonal VAR(1)), its lag window from Andrews' AR(1) plug-in rule (Andrews,
 //! Econometrica 59(3), 1991, eq 6.4 with the Bartlett kernel's `1.1447 (alpha T)^(1/3)`).
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 
 /// The largest prewhitening AR(1) coefficient (Andrews, Monahan 1992, sec. 3: a nearly
 /// unit-root fit would make the recolouring explode).
@@ -81,13 +81,15 @@ pub fn long_run_variance(g: &DMatrix<f64>) -> Option<(DMatrix<f64>, usize)> {
     if n < 3 {
         return None;
     }
-    let now = g.columns(1, n - 1);
-    let before = g.columns(0, n - 1);
+    // Samples as rows: each score a contiguous column.
+    let g = g.transpose();
+    let now = g.rows(1, n - 1);
+    let before = g.rows(0, n - 1);
     let rho: Vec<f64> = (0..p)
         .map(|a| {
-            let xx = before.row(a).norm_squared();
+            let xx = before.column(a).norm_squared();
             if xx > 0.0 {
-                (now.row(a).dot(&before.row(a)) / xx).clamp(-MAX_PREWHITEN, MAX_PREWHITEN)
+                (now.column(a).dot(&before.column(a)) / xx).clamp(-MAX_PREWHITEN, MAX_PREWHITEN)
             } else {
                 0.0
             }
@@ -95,16 +97,14 @@ pub fn long_run_variance(g: &DMatrix<f64>) -> Option<(DMatrix<f64>, usize)> {
         .collect();
     let mut e = now.into_owned();
     for (a, r) in rho.iter().enumerate() {
-        for t in 0..n - 1 {
-            e[(a, t)] -= r * before[(a, t)];
-        }
+        e.column_mut(a).axpy(-r, &before.column(a), 1.0);
     }
     let lag = bandwidth(&e);
-    let m = e.ncols();
-    let mut s = &e * e.transpose();
+    let m = e.nrows();
+    let mut s = e.tr_mul(&e);
     for l in 1..=lag.min(m.saturating_sub(1)) {
         let w = 1.0 - l as f64 / (lag as f64 + 1.0);
-        let gamma = e.columns(l, m - l) * e.columns(0, m - l).transpose();
+        let gamma = e.rows(l, m - l).tr_mul(&e.rows(0, m - l));
         s += (&gamma + gamma.transpose()) * w;
     }
     for a in 0..p {
@@ -115,22 +115,22 @@ pub fn long_run_variance(g: &DMatrix<f64>) -> Option<(DMatrix<f64>, usize)> {
     Some((s, lag))
 }
 
-/// Andrews' (1991) AR(1) plug-in lag for the Bartlett kernel: each row `a` of `e` fitted by
+/// Andrews' (1991) AR(1) plug-in lag for the Bartlett kernel: each column `a` of `e` (one
+/// row per sample) fitted by
 /// an AR(1) with coefficient `rho_a`, weighted by the inverse of its innovation variance
 /// squared (so the rule does not depend on the parameters' units),
 /// `alpha = sum 4 rho^2 / ((1 - rho)^6 (1 + rho)^2) / sum 1 / (1 - rho)^4`,
 /// lag `= floor(1.1447 (alpha T)^(1/3))`.
 pub fn bandwidth(e: &DMatrix<f64>) -> usize {
-    let (p, n) = e.shape();
+    let (n, p) = e.shape();
     if n < 3 {
         return 0;
     }
     let (mut num, mut den) = (0.0, 0.0);
     for a in 0..p {
-        let row: DVector<f64> = e.row(a).transpose();
-        let x = row.rows(0, n - 1);
-        let y = row.rows(1, n - 1);
-        let xx = x.dot(&x);
+        let x = e.view((0, a), (n - 1, 1));
+        let y = e.view((1, a), (n - 1, 1));
+        let xx = x.norm_squared();
         if !(xx > 0.0) {
             continue;
         }

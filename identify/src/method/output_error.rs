@@ -147,8 +147,9 @@ pub fn simulate<M: OutputErrorModel + ?Sized>(model: &M, theta: &[f64]) -> Simul
 pub struct Settings {
     /// The most Levenberg-Marquardt steps.
     pub max_iterations: usize,
-    /// Converged when a step changes every scaled parameter by less than this relative
-    /// amount (and the cost by less than its square).
+    /// Converged when a step moves each parameter's fit `|delta_i| sqrt((J'J)_ii)` by less
+    /// than this fraction of the residual norm `sqrt(cost)` (about `tolerance sqrt(N)` of
+    /// its standard error), or lowers the cost by less than `tolerance^2` of it.
     pub tolerance: f64,
 }
 
@@ -156,7 +157,7 @@ impl Default for Settings {
     fn default() -> Self {
         Settings {
             max_iterations: 50,
-            tolerance: 1e-9,
+            tolerance: 1e-6,
         }
     }
 }

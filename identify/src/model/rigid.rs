@@ -459,10 +459,15 @@ fn fit_axis(
                 axis.motion
             ),
         };
-        let x = DMatrix::from_fn(target.len(), free.len(), |k, j| regressors[j].values[k]);
-        let linear_covariance = sandwich(&x, &linear.residuals, 1).ok_or_else(singular)?;
-        if free.first() == Some(&0) {
-            let interval = linear_covariance.interval(0, linear.theta[0], options.confidence);
+        // The regression's own covariance (its residuals are filtered, so its lag window is
+        // long): for the intervals when not refined, and for the mass rule when the
+        // regression's mass is not positive (the refinement cannot start from there).
+        let linear_covariance = || {
+            let x = DMatrix::from_fn(target.len(), free.len(), |k, j| regressors[j].values[k]);
+            sandwich(&x, &linear.residuals, 1).ok_or_else(singular)
+        };
+        if free.first() == Some(&0) && linear.theta[0] <= 0.0 {
+            let interval = linear_covariance()?.interval(0, linear.theta[0], options.confidence);
             mass_rule(
                 source,
                 axis,
@@ -502,7 +507,7 @@ fn fit_axis(
             let sim = simulate(&model, &theta).outputs[0].clone();
             (
                 theta,
-                linear_covariance,
+                linear_covariance()?,
                 sim,
                 linear.condition_number,
                 0,
