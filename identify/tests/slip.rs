@@ -85,6 +85,11 @@ fn the_slip_stiffness_mass_and_inertia_are_identified_within_2_percent() {
                 id.not_estimated
             );
         }
+        // The identified scenario loads with the stiffness in its traction table.
+        let out = wmr_identify::identified(&s, &id).unwrap();
+        let written = out.scenario.tree()["plant"]["traction"]["slip_stiffness"].as_float();
+        assert_eq!(written, Some(c.value));
+        assert!(out.varied.iter().any(|(n, _)| n == "slip_stiffness"));
         // The body replayed on the measured wheel speeds follows the measured velocities.
         let fit = id.fits.iter().find(|f| f.signal == Signal::V).unwrap();
         assert!(fit.residual_rms < 0.01, "{}", fit.residual_rms);
