@@ -162,4 +162,7 @@ fn a_log_without_wheel_speeds_or_torques_is_refused_naming_the_column() {
         );
         assert!(e.to_string().contains(&format!("`{name}`")), "{e}");
     }
+    // 0.2 s at 10 kHz: shorter than the 5 Hz filter's start-up (0.54 s).
+    let e = identify(&log, &s, &slip()).unwrap_err().to_string();
+    assert!(e.contains("start-up") && e.contains("log at least"), "{e}");
 }

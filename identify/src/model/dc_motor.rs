@@ -127,18 +127,7 @@ pub fn identify(
     let motor = Motor::of(known)?;
     let s = Signals::of(log, known)?;
     let svf = stage::filter(log.dt());
-    let start = svf.start_up();
-    if start + 10 >= log.len() {
-        return Err(IdentifyError::Unidentifiable {
-            source_name: log.source().to_string(),
-            parameters: NAMES.join(", "),
-            reason: format!(
-                "the log's {} samples do not outlast the filter's start-up of {start}",
-                log.len()
-            ),
-            fix: "log at least a few seconds of motion".into(),
-        });
-    }
+    let start = stage::start(&svf, log, &NAMES)?;
     let f = |x: &[f64], hold: Hold| -> Filtered { svf.apply(x, hold) };
     let used = log.len() - start;
     let (n, r, b) = (motor.gear, known.wheel_radius, known.half_track);

@@ -14,7 +14,7 @@ use crate::method::filter::Hold;
 use crate::method::regression::rms;
 use crate::model::dc_motor::replay::{Body, Replay};
 use crate::model::dc_motor::stage::{check_fixed, describe, filter, held, Found, Stage, Unknown};
-use crate::model::dc_motor::wheels;
+use crate::model::dc_motor::{stage, wheels};
 use crate::model::{Known, ModelKind};
 use crate::options::Options;
 use crate::signal::Signal;
@@ -55,7 +55,7 @@ pub fn identify(
     let v = wheels::require(log, known, Signal::V, body)?;
     let w = wheels::require(log, known, Signal::W, body)?;
     let svf = filter(log.dt());
-    let start = svf.start_up().min(log.len().saturating_sub(10));
+    let start = stage::start(&svf, log, &NAMES)?;
     let used = log.len() - start;
     let (r, b, j) = (
         known.wheel_radius,

@@ -30,6 +30,31 @@ pub fn filter(dt: f64) -> StateVariableFilter {
     StateVariableFilter::new(2.0 * std::f64::consts::PI * hz, FILTER_DAMPING, dt)
 }
 
+/// The first sample the fit uses: the filter's start-up (its response to its start decayed,
+/// [`StateVariableFilter::start_up`]); refused, naming the model's parameters `names`, when
+/// the log does not outlast it by [`crate::log::MIN_SAMPLES`].
+pub fn start(svf: &StateVariableFilter, log: &Log, names: &[&str]) -> Result<usize, IdentifyError> {
+    let start = svf.start_up();
+    if start + crate::log::MIN_SAMPLES > log.len() {
+        return Err(IdentifyError::Unidentifiable {
+            source_name: log.source().to_string(),
+            parameters: names.join(", "),
+            reason: format!(
+                "the log's {} samples ({:.3} s) do not outlast the filter's start-up of {start} \
+                 samples by {}",
+                log.len(),
+                log.len() as f64 * log.dt(),
+                crate::log::MIN_SAMPLES
+            ),
+            fix: format!(
+                "log at least {:.1} s of motion",
+                (start + 10 * crate::log::MIN_SAMPLES) as f64 * log.dt()
+            ),
+        });
+    }
+    Ok(start)
+}
+
 /// The filter in words, for [`Diagnostics::method`].
 pub fn describe(svf: &StateVariableFilter) -> String {
     format!(
