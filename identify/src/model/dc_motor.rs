@@ -387,6 +387,18 @@ fn unestimated(known: &Known, motor: &Motor, dt: f64) -> Vec<(String, String)> {
     };
     out.push(("inductance".to_string(), inductance));
     out.push((
+        "voltage_limit".to_string(),
+        "the base's: it only clamps the armature voltage, and the model reads the voltage the \
+         log holds"
+            .to_string(),
+    ));
+    out.push((
+        "coulomb_speed".to_string(),
+        "the base's: the Coulomb friction's smoothing enters the regressor tanh(omega / \
+         omega_c) nonlinearly"
+            .to_string(),
+    ));
+    out.push((
         "gear_ratio".to_string(),
         "the base's: only N k_e and N k_t enter the equations".to_string(),
     ));
