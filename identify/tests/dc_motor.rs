@@ -142,7 +142,8 @@ fn a_pi_driven_motor_and_its_rolling_body_are_identified_within_2_percent() {
 #[test]
 fn the_realistic_robot_on_slipping_wheels_is_identified_within_2_percent() {
     // realistic-asmdc's plant: the motors under ideal current control on a slip_drive body
-    // (C_x = 500 N s/m, mu = 0.5); its wheel speeds are measured.
+    // (C_x = 500 N s/m, mu = 0.5); its wheel speeds are measured, its v and w apart from
+    // them.
     let s = wmr_scenarios::builtin("realistic-asmdc").unwrap();
     let dt = 1e-3;
     let noise = noise().and(Signal::OmegaR, 1e-2).and(Signal::OmegaL, 1e-2);
@@ -156,10 +157,10 @@ fn the_realistic_robot_on_slipping_wheels_is_identified_within_2_percent() {
         .find(|(n, _)| n == "inductance")
         .unwrap();
     assert!(why.contains("ideal current control"), "{why}");
-    assert!(id
-        .not_estimated
-        .iter()
-        .any(|(n, w)| n == "slip_stiffness" && w.contains("--model slip")));
+    // The wheels' balance with the floor's pull (eq D4) gives the slip stiffness too.
+    assert_within(&id, &[("slip_stiffness", 500.0)], 0.02);
+    let c = id.estimate("slip_stiffness").unwrap();
+    assert_eq!(c.fields, ["plant.body.traction.slip_stiffness"]);
 }
 
 #[test]
@@ -252,4 +253,45 @@ fn a_voltage_driven_motor_is_identified_within_2_percent() {
     let id = identify(&log, &s, &Options::default()).unwrap();
     assert_within(&id, &MOTOR, 0.02);
     assert_within(&id, &[("mass", 6.0), ("inertia", 5.0)], 0.02);
+}
+
+#[test]
+fn odometry_on_slipping_wheels_is_refused_naming_the_bodys_parameters_and_the_fix() {
+    // v and w from the wheel speeds carry the wheels' motion, not the slipping body's (fitted
+    // anyway, the inertia came out 65% low): refused.
+    let s = wmr_scenarios::builtin("realistic-asmdc").unwrap();
+    let dt = 1e-3;
+    let log = simulate(&s, dt, &sines(5_000, dt, 1.0), &Noise::none(), 8);
+    let (o_r, o_l) = (
+        log.get(Signal::OmegaR).unwrap(),
+        log.get(Signal::OmegaL).unwrap(),
+    );
+    let v: Vec<f64> = o_r
+        .iter()
+        .zip(o_l)
+        .map(|(a, b)| 0.03 * (a + b) / 2.0)
+        .collect();
+    let w: Vec<f64> = o_r
+        .iter()
+        .zip(o_l)
+        .map(|(a, b)| 0.03 * (a - b) / 0.3)
+        .collect();
+    let mut columns: Vec<(Signal, Vec<f64>)> = log
+        .signals()
+        .filter(|s| *s != Signal::V && *s != Signal::W)
+        .map(|s| (s, log.get(s).unwrap_or_default().to_vec()))
+        .collect();
+    columns.extend([(Signal::V, v), (Signal::W, w)]);
+    let odometry = Log::uniform(log.source(), 0.0, dt, columns).unwrap();
+    let e = identify(&odometry, &s, &Options::default()).unwrap_err();
+    assert!(
+        matches!(&e, IdentifyError::Unidentifiable { parameters, .. }
+            if parameters.contains("mass") && parameters.contains("slip_stiffness")),
+        "{e}"
+    );
+    let text = e.to_string();
+    assert!(
+        text.contains("odometry") && text.contains("motion capture"),
+        "{text}"
+    );
 }

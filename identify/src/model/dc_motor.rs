@@ -210,30 +210,76 @@ pub fn identify(
         s.w.iter()
             .map(|w| r / b * friction.resist(0.0, *w).1)
             .collect();
-    let (mut target, mut amps) = (Vec::with_capacity(2 * used), Vec::with_capacity(2 * used));
-    let mut cols: [Vec<f64>; 4] = Default::default();
-    for (eq, sign) in [(0, 1.0), (1, -1.0)] {
-        let i = f(&combine(s.current[0], s.current[1], sign), current_hold);
-        let w = f(&combine(&s.omega[0], &s.omega[1], sign), Hold::Linear);
-        let t = f(&combine(&t_r, &t_l, sign), Hold::Linear);
-        let body = f(if eq == 0 { &resist_v } else { &resist_w }, Hold::Linear);
-        for k in start..log.len() {
-            amps.push(n * i.value[k]);
-            target.push(n * k_t * i.value[k] - j * w.derivative[k] - body.value[k]);
-            let (mass, inertia) = if eq == 0 {
-                (r * fv.derivative[k], 0.0)
-            } else {
-                (0.0, r / b * fw.derivative[k])
-            };
-            for (c, x) in cols.iter_mut().zip([mass, inertia, w.value[k], t.value[k]]) {
-                c.push(x);
-            }
+    // For a slipping body, each wheel's balance with the floor's pull too (eq D4).
+    let slips = wheels::body_slips(known);
+    let slip = wheels::slip(known, [&s.omega[0], &s.omega[1]], s.v, s.w);
+    if slips {
+        if let Some(why) = wheels::odometry(known, &slip, s.v, s.w) {
+            return Err(IdentifyError::Unidentifiable {
+                source_name: log.source().to_string(),
+                parameters: "viscous_friction, coulomb_friction, mass, inertia, slip_stiffness"
+                    .into(),
+                reason: format!(
+                    "the body is a slip_drive, whose equations need its own velocity, but {why}"
+                ),
+                fix: crate::model::slip::FIX.into(),
+            });
         }
     }
-    let [c_m, c_i, c_b, c_c] = cols;
-    let mechanical = Stage {
-        target,
-        unknowns: vec![
+    let build = |with_slip: bool| -> (Stage, Vec<f64>) {
+        let rows = if with_slip { 4 } else { 2 };
+        let (mut target, mut amps) = (
+            Vec::with_capacity(rows * used),
+            Vec::with_capacity(rows * used),
+        );
+        let mut cols: [Vec<f64>; 5] = Default::default();
+        for eq in 0..rows {
+            let (i, w, t, body) = match eq {
+                0 | 1 => {
+                    let sign = if eq == 0 { 1.0 } else { -1.0 };
+                    let body = if eq == 0 { &resist_v } else { &resist_w };
+                    (
+                        combine(s.current[0], s.current[1], sign),
+                        combine(&s.omega[0], &s.omega[1], sign),
+                        combine(&t_r, &t_l, sign),
+                        Some(f(body, Hold::Linear)),
+                    )
+                }
+                _ => {
+                    let side = eq - 2;
+                    let t = if side == 0 { &t_r } else { &t_l };
+                    (
+                        s.current[side].to_vec(),
+                        s.omega[side].clone(),
+                        t.clone(),
+                        None,
+                    )
+                }
+            };
+            let (i, w, t) = (
+                f(&i, current_hold),
+                f(&w, Hold::Linear),
+                f(&t, Hold::Linear),
+            );
+            let pull = (eq >= 2).then(|| f(&slip[eq - 2], Hold::Linear));
+            for k in start..log.len() {
+                amps.push(n * i.value[k]);
+                let resist = body.as_ref().map_or(0.0, |x| x.value[k]);
+                target.push(n * k_t * i.value[k] - j * w.derivative[k] - resist);
+                let (mass, inertia, c_x) = match (eq, &pull) {
+                    (0, _) => (r * fv.derivative[k], 0.0, 0.0),
+                    (1, _) => (0.0, r / b * fw.derivative[k], 0.0),
+                    (_, Some(p)) => (0.0, 0.0, r * p.value[k]),
+                    _ => (0.0, 0.0, 0.0),
+                };
+                let row = [w.value[k], t.value[k], mass, inertia, c_x];
+                for (c, x) in cols.iter_mut().zip(row) {
+                    c.push(x);
+                }
+            }
+        }
+        let [c_b, c_c, c_m, c_i, c_x] = cols;
+        let mut unknowns = vec![
             unknown(
                 "viscous_friction",
                 "N m s/rad",
@@ -250,12 +296,48 @@ pub fn identify(
             ),
             Unknown::body(known, "mass", "kg", c_m),
             Unknown::body(known, "inertia", "kg m^2", c_i),
-        ],
-        equations: 2,
-        fix: "drive with accelerations and turns at several speeds, and reverse (the Coulomb \
-              friction needs the wheels to change direction)",
+        ];
+        if with_slip {
+            unknowns.push(Unknown::slip_stiffness(known, c_x));
+        }
+        let stage = Stage {
+            target,
+            unknowns,
+            equations: rows,
+            fix: "drive with accelerations and turns at several speeds, and reverse (the \
+                  Coulomb friction needs the wheels to change direction)",
+        };
+        (stage, amps)
     };
-    let m = mechanical.solve(log, known, options)?;
+    let fix_slip = options.fixed.iter().any(|x| x == "slip_stiffness");
+    let mut dropped = None;
+    let with_slip = if slips && !fix_slip {
+        let (stage, amps) = build(true);
+        match stage.solve(log, known, options) {
+            Ok(m) => match stage::determined(&m, 4) {
+                Ok(()) => Some((stage, amps, m)),
+                Err(why) => {
+                    dropped = Some(why);
+                    None
+                }
+            },
+            Err(IdentifyError::Unidentifiable { reason, .. }) => {
+                dropped = Some(reason);
+                None
+            }
+            Err(e) => return Err(e),
+        }
+    } else {
+        None
+    };
+    let (mechanical, amps, m) = match with_slip {
+        Some(fit) => fit,
+        None => {
+            let (stage, amps) = build(false);
+            let m = stage.solve(log, known, options)?;
+            (stage, amps, m)
+        }
+    };
 
     // The mechanical estimates inherit k_t's error (the delta method): d theta / d k_t is the
     // least-squares fit of N F i on the free columns.
@@ -343,6 +425,21 @@ pub fn identify(
         ));
     }
     not_estimated.extend(unestimated(known, &motor, log.dt()));
+    if slips && mechanical.unknowns.len() == 4 {
+        let why = if fix_slip {
+            format!(
+                "held at the base's {}.traction.slip_stiffness (--fix)",
+                known.body_path
+            )
+        } else {
+            format!(
+                "the wheels' torque balance (eq D4) does not determine it: {}. Fix: {}",
+                dropped.unwrap_or_default(),
+                crate::model::slip::FIX
+            )
+        };
+        not_estimated.push(("slip_stiffness".into(), why));
+    }
     let mut excitation = e.excitation.clone();
     excitation.extend(m.excitation.clone());
     let found = Found {
@@ -413,14 +510,6 @@ fn unestimated(known: &Known, motor: &Motor, dt: f64) -> Vec<(String, String)> {
             "body friction".to_string(),
             "the base's: the body's friction on v and w acts as the motors' friction on omega \
              = (v +- b w) / r, so the log determines only their sum"
-                .to_string(),
-        ));
-    }
-    if wheels::body_slips(known) {
-        out.push((
-            "slip_stiffness".to_string(),
-            "the dc_motor model reads the slip through the measured wheel speeds; identify \
-             the floor with --model slip and --columns tau_r=wheel_torque_r,tau_l=wheel_torque_l"
                 .to_string(),
         ));
     }

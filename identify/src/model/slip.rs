@@ -22,13 +22,8 @@ use crate::signal::Signal;
 /// The names `--fix` accepts, in the estimates' order.
 pub const NAMES: [&str; 3] = ["slip_stiffness", "mass", "inertia"];
 
-/// The largest relative standard error of `C_x` accepted: beyond it (a 95% interval wider
-/// than about +-20%) the slip velocity is too small against its noise to determine the
-/// stiffness, and the log is refused.
-pub const MAX_RELATIVE_ERROR: f64 = 0.1;
-
 /// What would make the log determine the slip stiffness.
-const FIX: &str = "drive harder accelerations and braking (the slip velocity grows with the \
+pub const FIX: &str = "drive harder accelerations and braking (the slip velocity grows with the \
                    floor's pull, F / C_x), or log on a slipperier floor; v and w must be \
                    measured apart from the wheels (motion capture, an IMU-fused estimate): \
                    odometry's v = r (omega_r + omega_l) / 2 has no slip in it";
@@ -65,15 +60,7 @@ pub fn identify(
     let hold = Hold::of(Signal::TauR);
 
     // Eq S1 per wheel, eqs S2 for the sum and the difference: 4 equations per sample.
-    let slip: Vec<Vec<f64>> = [1.0, -1.0]
-        .iter()
-        .zip(omega)
-        .map(|(sign, o)| {
-            (0..log.len())
-                .map(|k| r * o[k] - v[k] - sign * b * w[k])
-                .collect()
-        })
-        .collect();
+    let slip = wheels::slip(known, omega, v, w);
     let combine = |a: &[f64], c: &[f64], sign: f64| -> Vec<f64> {
         a.iter().zip(c).map(|(a, c)| a + sign * c).collect()
     };
@@ -107,51 +94,31 @@ pub fn identify(
         }
     }
     let [c_x, c_m, c_i] = cols;
-    let traction = format!("{}.traction.slip_stiffness", known.body_path);
     let slip_rms = rms(&c_x[..2 * used]) / r;
     let stage = Stage {
         target,
         unknowns: vec![
-            Unknown {
-                name: "slip_stiffness",
-                unit: "N s/m",
-                fields: vec![traction.clone()],
-                montecarlo: Some("slip_stiffness".into()),
-                base: traction,
-                column: c_x,
-            },
+            Unknown::slip_stiffness(known, c_x),
             Unknown::body(known, "mass", "kg", c_m),
             Unknown::body(known, "inertia", "kg m^2", c_i),
         ],
         equations: 4,
         fix: FIX,
     };
-    let speed = rms(v).max(rms(w) * b);
-    if !options.fixed.iter().any(|f| f == "slip_stiffness") && slip_rms <= 1e-9 * speed {
+    if !options.fixed.iter().any(|f| f == "slip_stiffness") {
+        if let Some(why) = wheels::odometry(known, &slip, v, w) {
+            return Err(refusal(log, why));
+        }
+    }
+    let solved = stage.solve(log, known, options)?;
+    if let Err(why) = stage::determined(&solved, 0) {
         return Err(refusal(
             log,
             format!(
-                "the slip velocity r omega - (v +- b w) is zero to rounding (its filtered RMS \
-                 is {slip_rms:.3e} m/s against speeds of {speed:.3e} m/s): the log's v and w \
-                 were computed from the wheel speeds"
+                "the filtered slip velocity's RMS is {slip_rms:.3e} m/s, at the level of its \
+                 noise: {why}"
             ),
         ));
-    }
-    let solved = stage.solve(log, known, options)?;
-    if let Some(fi) = solved.free_index(0) {
-        let (c, se) = (solved.value[0], solved.covariance.std_error(fi));
-        if !(c > 0.0 && se <= MAX_RELATIVE_ERROR * c) {
-            return Err(refusal(
-                log,
-                format!(
-                    "the filtered slip velocity's RMS is {slip_rms:.3e} m/s, at the level of \
-                     its noise: C_x = {c:.4e} N s/m with a standard error of {se:.3e} ({:.0}%, \
-                     at most {:.0}% is accepted)",
-                    100.0 * se / c.abs(),
-                    100.0 * MAX_RELATIVE_ERROR
-                ),
-            ));
-        }
     }
     let estimates = solved.estimates(&stage, used as f64 - 3.0, options);
     let replay = Replay {

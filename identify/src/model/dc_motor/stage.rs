@@ -146,6 +146,45 @@ impl Unknown {
     }
 }
 
+impl Unknown {
+    /// The floor's longitudinal slip stiffness `C_x` (`{body}.traction.slip_stiffness`, Monte
+    /// Carlo name `slip_stiffness`).
+    pub fn slip_stiffness(known: &Known, column: Vec<f64>) -> Unknown {
+        let field = format!("{}.traction.slip_stiffness", known.body_path);
+        Unknown {
+            name: "slip_stiffness",
+            unit: "N s/m",
+            fields: vec![field.clone()],
+            montecarlo: Some("slip_stiffness".into()),
+            base: field,
+            column,
+        }
+    }
+}
+
+/// The largest relative standard error of a slip stiffness accepted: beyond it (a 95%
+/// interval wider than about +-20%) the slip velocity is too small against its noise to
+/// determine the stiffness.
+pub const MAX_RELATIVE_ERROR: f64 = 0.1;
+
+/// Whether unknown `i` of `solved` (a slip stiffness) is determined: estimated, positive,
+/// its standard error at most [`MAX_RELATIVE_ERROR`] of it; else why not.
+pub fn determined(solved: &Solved, i: usize) -> Result<(), String> {
+    let Some(fi) = solved.free_index(i) else {
+        return Ok(());
+    };
+    let (c, se) = (solved.value[i], solved.covariance.std_error(fi));
+    if c > 0.0 && se <= MAX_RELATIVE_ERROR * c {
+        return Ok(());
+    }
+    Err(format!(
+        "C_x = {c:.4e} N s/m with a standard error of {se:.3e} ({:.0}%, at most {:.0}% is \
+         accepted)",
+        100.0 * se / c.abs(),
+        100.0 * MAX_RELATIVE_ERROR
+    ))
+}
+
 /// A stage's equations: the target and the unknowns, `equations` per sample.
 pub struct Stage {
     /// The target, equation-major like the columns.

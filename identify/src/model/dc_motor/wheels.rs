@@ -5,6 +5,7 @@
 
 use crate::error::IdentifyError;
 use crate::log::Log;
+use crate::method::rms;
 use crate::model::Known;
 use crate::signal::Signal;
 
@@ -78,4 +79,31 @@ pub fn speeds(log: &Log, known: &Known, why: &str) -> Result<[Vec<f64>; 2], Iden
             .collect()
     };
     Ok([side(1.0), side(-1.0)])
+}
+
+/// Each wheel's slip `r omega_s - (v +- b w)` (m/s, right then left): minus the longitudinal
+/// slip velocity of its contact point (docs/model.md, "Wheel slip").
+pub fn slip(known: &Known, omega: [&[f64]; 2], v: &[f64], w: &[f64]) -> [Vec<f64>; 2] {
+    let (r, b) = (known.wheel_radius, known.half_track);
+    let side = |o: &[f64], sign: f64| -> Vec<f64> {
+        (0..v.len())
+            .map(|k| r * o[k] - v[k] - sign * b * w[k])
+            .collect()
+    };
+    [side(omega[0], 1.0), side(omega[1], -1.0)]
+}
+
+/// Why the log's `v`, `w` are the wheels' own odometry, if they are: the slip is zero to
+/// rounding (below `1e-9` of the speeds), as `v = r (omega_r + omega_l) / 2`, `w = r (omega_r
+/// - omega_l) / (2 b)` make it.
+pub fn odometry(known: &Known, slip: &[Vec<f64>; 2], v: &[f64], w: &[f64]) -> Option<String> {
+    let size = rms(&slip[0]).max(rms(&slip[1]));
+    let speed = rms(v).max(rms(w) * known.half_track);
+    (size <= 1e-9 * speed).then(|| {
+        format!(
+            "the slip r omega - (v +- b w) is zero to rounding (RMS {size:.3e} m/s against \
+             speeds of {speed:.3e} m/s): the log's v and w were computed from the wheel speeds \
+             (odometry), so they carry the wheels' motion, not the slipping body's"
+        )
+    })
 }
