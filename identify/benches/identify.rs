@@ -5,14 +5,14 @@
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-use common::{random_levels, rigid_plant, scenario, simulate, Noise};
+use common::{random_levels, rigid_truth, simulate, Noise};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::time::Duration;
 use wmr_identify::{identify, Options};
 
 fn rigid(c: &mut Criterion) {
-    let s = scenario(&rigid_plant(6.0, 5.0, Some([1.0, 0.2, 0.5, 0.1])));
+    let s = rigid_truth();
     let dt = 1e-3;
     let u = random_levels(60_000, dt, [0.12, 1.0], [0.3, 1.5], 1);
     let log = simulate(&s, dt, &u, &Noise::velocities(0.9, 0.01, 0.02), 2);

@@ -5,24 +5,13 @@
 
 mod common;
 
-use common::{random_levels, rigid_plant, scenario, simulate, Noise};
+use common::{random_levels, rigid_truth, simulate, Noise, RIGID_TRUTH as TRUTH};
+use wmr_identify::model::rigid::NAMES;
 use wmr_identify::{identify, Options};
-
-/// `[mass, inertia, viscous_v, viscous_w, coulomb_v, coulomb_w]` of the simulated robot.
-const TRUTH: [f64; 6] = [6.0, 5.0, 1.0, 0.2, 0.5, 0.1];
-const NAMES: [&str; 6] = [
-    "mass",
-    "inertia",
-    "viscous_v",
-    "viscous_w",
-    "coulomb_v",
-    "coulomb_w",
-];
 
 #[test]
 fn the_95_percent_intervals_cover_the_truth_in_90_to_99_percent_of_200_logs() {
-    let [m, i, dv, dw, cv, cw] = TRUTH;
-    let s = scenario(&rigid_plant(m, i, Some([dv, dw, cv, cw])));
+    let s = rigid_truth();
     let (dt, n, logs) = (0.005, 4000, 200u64);
     let options = Options::default();
     let mut covered = [0usize; 6];

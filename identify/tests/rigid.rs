@@ -3,17 +3,9 @@
 
 mod common;
 
-use common::{rigid_plant, scenario, simulate, Noise};
+use common::{rigid_plant, rigid_truth, scenario, simulate, Noise, RIGID_TRUTH as TRUTH};
+use wmr_identify::model::rigid::NAMES;
 use wmr_identify::{identify, IdentifyError, Log, Options, Signal};
-
-const NAMES: [&str; 6] = [
-    "mass",
-    "inertia",
-    "viscous_v",
-    "viscous_w",
-    "coulomb_v",
-    "coulomb_w",
-];
 
 #[test]
 fn the_simulated_log_follows_the_frictionless_closed_form() {
@@ -29,9 +21,6 @@ fn the_simulated_log_follows_the_frictionless_closed_form() {
     assert!((w[999] - 2.0 * 0.15 * 0.05 * 0.999 / (0.03 * 5.0)).abs() < 1e-12);
     assert_eq!(log.get(Signal::TauL).unwrap()[3], -0.05);
 }
-
-/// The truth of the logs below: `[mass, inertia, viscous_v, viscous_w, coulomb_v, coulomb_w]`.
-const TRUTH: [f64; 6] = [6.0, 5.0, 1.0, 0.2, 0.5, 0.1];
 
 /// A 30 s log at 1 kHz of the plant of `TRUTH` (or frictionless), random-level torques,
 /// velocity noise of correlation `rho`.
@@ -120,8 +109,7 @@ fn the_regression_alone_is_within_1_percent_without_noise() {
     // With noise, tanh of the noisy velocity and the noise in the regressors bias the
     // regression (the output-error refinement removes that); without, only the filter's
     // discretisation is left.
-    let [m, i, dv, dw, cv, cw] = TRUTH;
-    let s = scenario(&rigid_plant(m, i, Some([dv, dw, cv, cw])));
+    let s = rigid_truth();
     let u = common::random_levels(30_000, 1e-3, [0.12, 1.0], [0.3, 1.5], 8);
     let log = simulate(&s, 1e-3, &u, &Noise::none(), 0);
     let options = Options {
@@ -179,45 +167,36 @@ fn a_missing_column_is_named() {
     }
 }
 
-#[test]
-fn constant_torques_are_refused_naming_mass() {
-    let s = scenario(&rigid_plant(6.0, 5.0, Some([1.0, 0.2, 0.5, 0.1])));
-    let log = simulate(
-        &s,
-        1e-3,
-        &vec![[0.08, 0.02]; 20_000],
-        &Noise::velocities(0.0, 0.01, 0.02),
-        3,
-    );
-    let e = identify(&log, &s, &Options::default()).unwrap_err();
+/// Asserts that identifying `log` of the robot of `TRUTH` is refused as unidentifiable,
+/// naming `parameter` and a fix that says `motion`.
+fn assert_unidentifiable(log: &Log, parameter: &str, motion: &str) {
+    let e = identify(log, &rigid_truth(), &Options::default()).unwrap_err();
     println!("{e}");
     match &e {
         IdentifyError::Unidentifiable {
             parameters, fix, ..
         } => {
-            assert!(parameters.contains("mass"), "{e}");
-            assert!(fix.contains("accelerate and brake"), "{e}");
+            assert!(parameters.contains(parameter), "{e}");
+            assert!(fix.contains(motion), "{e}");
         }
         other => panic!("{other}"),
     }
 }
 
 #[test]
+fn constant_torques_are_refused_naming_mass() {
+    let noise = Noise::velocities(0.0, 0.01, 0.02);
+    let log = simulate(&rigid_truth(), 1e-3, &vec![[0.08, 0.02]; 20_000], &noise, 3);
+    assert_unidentifiable(&log, "mass", "accelerate and brake");
+}
+
+#[test]
 fn no_turning_is_refused_naming_inertia() {
-    let s = scenario(&rigid_plant(6.0, 5.0, Some([1.0, 0.2, 0.5, 0.1])));
-    let u: Vec<[f64; 2]> = common::random_levels(20_000, 1e-3, [0.12, 0.0], [0.3, 1.5], 4);
-    let log = simulate(&s, 1e-3, &u, &Noise::velocities(0.0, 0.01, 0.02), 5);
-    let e = identify(&log, &s, &Options::default()).unwrap_err();
-    println!("{e}");
-    match &e {
-        IdentifyError::Unidentifiable {
-            parameters, fix, ..
-        } => {
-            assert!(parameters.contains("inertia"), "{e}");
-            assert!(fix.contains("turn both ways"), "{e}");
-        }
-        other => panic!("{other}"),
-    }
+    // Equal torques on both wheels: the yaw axis has no input.
+    let u = common::random_levels(20_000, 1e-3, [0.12, 0.0], [0.3, 1.5], 4);
+    let noise = Noise::velocities(0.0, 0.01, 0.02);
+    let log = simulate(&rigid_truth(), 1e-3, &u, &noise, 5);
+    assert_unidentifiable(&log, "inertia", "turn both ways");
 }
 
 #[test]

@@ -131,14 +131,14 @@ pub fn bandwidth(e: &DMatrix<f64>) -> usize {
         let x = e.view((0, a), (n - 1, 1));
         let y = e.view((1, a), (n - 1, 1));
         let xx = x.norm_squared();
-        if !(xx > 0.0) {
+        if xx <= 0.0 || xx.is_nan() {
             continue;
         }
         let rho = (x.dot(&y) / xx).clamp(-MAX_PREWHITEN, MAX_PREWHITEN);
         num += 4.0 * rho * rho / ((1.0 - rho).powi(6) * (1.0 + rho).powi(2));
         den += 1.0 / (1.0 - rho).powi(4);
     }
-    if !(den > 0.0) {
+    if den <= 0.0 || den.is_nan() {
         return 0;
     }
     let alpha = num / den;

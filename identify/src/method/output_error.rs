@@ -320,6 +320,9 @@ pub fn refine<M: OutputErrorModel + ?Sized>(
 mod tests {
     use super::*;
 
+    /// A slice of samples.
+    type S = [f64];
+
     /// `x' = -a x + b u_k`, `x_0 = c`: parameters (a, b, c).
     struct FirstOrder {
         u: Vec<f64>,
@@ -340,18 +343,10 @@ mod tests {
         fn dt(&self) -> f64 {
             self.dt
         }
-        fn rates(
-            &self,
-            t: &[f64],
-            x: &[f64],
-            k: usize,
-            dx: &mut [f64],
-            fx: &mut [f64],
-            ft: &mut [f64],
-        ) {
-            dx[0] = -t[0] * x[0] + t[1] * self.u[k];
+        fn rates(&self, t: &S, x: &S, k: usize, f: &mut S, fx: &mut S, p: &mut S) {
+            f[0] = -t[0] * x[0] + t[1] * self.u[k];
             fx[0] = -t[0];
-            ft.copy_from_slice(&[-x[0], self.u[k], 0.0]);
+            p.copy_from_slice(&[-x[0], self.u[k], 0.0]);
         }
         fn initial(&self, t: &[f64], x0: &mut [f64], s0: &mut [f64]) {
             x0[0] = t[2];

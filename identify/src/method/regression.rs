@@ -76,7 +76,7 @@ impl Scaled {
         let unexcited: Vec<String> = names
             .iter()
             .zip(&scale)
-            .filter(|(_, &s)| !(s > 1e-12 * largest && s > 0.0))
+            .filter(|(_, &s)| s <= 1e-12 * largest || s <= 0.0 || s.is_nan())
             .map(|(n, _)| n.to_string())
             .collect();
         if !unexcited.is_empty() {
@@ -92,7 +92,7 @@ impl Scaled {
         let svd = x.svd(true, true);
         let s = Scaled { scale, svd };
         let kappa = s.condition_number();
-        if !(kappa <= MAX_CONDITION) {
+        if kappa > MAX_CONDITION || kappa.is_nan() {
             let v_t = s.svd.v_t.as_ref().expect("the SVD was asked for V");
             let floor = s.svd.singular_values.max() / MAX_CONDITION;
             let mut parameters = Vec::new();
@@ -162,54 +162,28 @@ pub fn least_squares(columns: &[Regressor<'_>], target: &[f64]) -> Result<Linear
 mod tests {
     use super::*;
 
+    /// The regressors of `(name, column)` pairs.
+    fn regressors<'a>(named: &[(&'a str, &'a [f64])]) -> Vec<Regressor<'a>> {
+        named
+            .iter()
+            .map(|&(name, values)| Regressor { name, values })
+            .collect()
+    }
+
     #[test]
     fn an_exact_linear_relation_is_recovered_and_collinear_columns_are_named() {
         let a: Vec<f64> = (0..200).map(|k| (k as f64 * 0.1).sin()).collect();
         let b: Vec<f64> = (0..200).map(|k| 1e3 * (k as f64 * 0.37).cos()).collect();
         let y: Vec<f64> = a.iter().zip(&b).map(|(a, b)| 2.5 * a - 4e-3 * b).collect();
-        let cols = [
-            Regressor {
-                name: "a",
-                values: &a,
-            },
-            Regressor {
-                name: "b",
-                values: &b,
-            },
-        ];
-        let fit = least_squares(&cols, &y).unwrap();
+        let fit = least_squares(&regressors(&[("a", &a), ("b", &b)]), &y).unwrap();
         assert!((fit.theta[0] - 2.5).abs() < 1e-12 && (fit.theta[1] + 4e-3).abs() < 1e-15);
         assert!((fit.excitation[1] - 1e3 / 2f64.sqrt()).abs() < 30.0);
         // c = 3 a: the direction (3, -1)/sqrt(10) in scaled terms is undetermined.
         let c: Vec<f64> = a.iter().map(|a| 3.0 * a).collect();
-        let cols = [
-            Regressor {
-                name: "a",
-                values: &a,
-            },
-            Regressor {
-                name: "b",
-                values: &b,
-            },
-            Regressor {
-                name: "c",
-                values: &c,
-            },
-        ];
-        let e = least_squares(&cols, &y).unwrap_err();
+        let e = least_squares(&regressors(&[("a", &a), ("b", &b), ("c", &c)]), &y).unwrap_err();
         assert_eq!(e.parameters, ["a", "c"]);
         let zero = vec![0.0; 200];
-        let cols = [
-            Regressor {
-                name: "a",
-                values: &a,
-            },
-            Regressor {
-                name: "z",
-                values: &zero,
-            },
-        ];
-        let e = least_squares(&cols, &y).unwrap_err();
+        let e = least_squares(&regressors(&[("a", &a), ("z", &zero)]), &y).unwrap_err();
         assert_eq!(
             (e.parameters, e.condition_number),
             (vec!["z".to_string()], f64::INFINITY)

@@ -145,30 +145,22 @@ impl OutputErrorModel for AxisModel<'_, '_> {
         self.dt
     }
 
-    fn rates(
-        &self,
-        theta: &[f64],
-        x: &[f64],
-        k: usize,
-        dx: &mut [f64],
-        fx: &mut [f64],
-        ft: &mut [f64],
-    ) {
-        let [m, d, c] = self.full(theta);
+    fn rates(&self, p: &[f64], x: &[f64], k: usize, f: &mut [f64], fx: &mut [f64], fp: &mut [f64]) {
+        let [m, d, c] = self.full(p);
         let mass = m + self.axis.extra;
         let y = x[0];
         let th = (y / self.axis.speed).tanh();
         let rate = (self.axis.force[k] - d * y - c * th) / mass;
-        dx[0] = rate;
+        f[0] = rate;
         fx[0] = -(d + c * (1.0 - th * th) / self.axis.speed) / mass;
         for (j, &i) in self.free.iter().enumerate() {
-            ft[j] = match i {
+            fp[j] = match i {
                 0 => -rate / mass,
                 1 => -y / mass,
                 _ => -th / mass,
             };
         }
-        ft[self.free.len()] = 0.0;
+        fp[self.free.len()] = 0.0;
     }
 
     fn initial(&self, theta: &[f64], x0: &mut [f64], s0: &mut [f64]) {
@@ -272,10 +264,10 @@ pub fn identify(
             .collect();
         let mut base_values = [0.0; 3];
         let mut held = [None; 3];
-        for i in 0..3 {
-            base_values[i] = base(names[i])?;
-            if options.fixed.iter().any(|f| f == names[i]) {
-                held[i] = Some(base_values[i]);
+        for ((value, hold), name) in base_values.iter_mut().zip(&mut held).zip(names) {
+            *value = base(name)?;
+            if options.fixed.iter().any(|f| f == name) {
+                *hold = Some(*value);
             }
         }
         axes.push(Axis {
@@ -431,9 +423,9 @@ fn fit_axis(
         let target: Vec<f64> = (start..y.len())
             .map(|k| {
                 let mut t = fu[k] - axis.extra * fy.derivative[k];
-                for i in 0..3 {
-                    if let Some(v) = axis.held[i] {
-                        t -= v * columns[i][k - start];
+                for (held, column) in axis.held.iter().zip(&columns) {
+                    if let Some(v) = held {
+                        t -= v * column[k - start];
                     }
                 }
                 t
@@ -547,15 +539,8 @@ fn fit_axis(
         if let Some(&(0, _, interval)) = intervals.first() {
             mass_rule(source, axis, theta[0], interval, options, &excitation)?;
         }
-        let mut full = [0.0; 3];
-        for i in 0..3 {
-            full[i] = axis.held[i].unwrap_or(0.0);
-        }
-        for (j, &i) in free.iter().enumerate() {
-            full[i] = theta[j];
-        }
         return Ok(AxisFit {
-            theta: full,
+            theta: model.full(&theta),
             free: intervals,
             simulated,
             condition_number,

@@ -43,6 +43,17 @@ pub fn rigid_plant(mass: f64, inertia: f64, friction: Option<[f64; 4]>) -> Strin
     t
 }
 
+/// The robot with friction of the rigid model's tests and bench:
+/// `[mass, inertia, viscous_v, viscous_w, coulomb_v, coulomb_w]` (kg, kg m^2, N s/m,
+/// N m s/rad, N, N m), in the order of `wmr_identify::model::rigid::NAMES`.
+pub const RIGID_TRUTH: [f64; 6] = [6.0, 5.0, 1.0, 0.2, 0.5, 0.1];
+
+/// The scenario of [`RIGID_TRUTH`]'s robot.
+pub fn rigid_truth() -> Scenario {
+    let [m, i, dv, dw, cv, cw] = RIGID_TRUTH;
+    scenario(&rigid_plant(m, i, Some([dv, dw, cv, cw])))
+}
+
 /// Measurement noise: stationary AR(1) `e_k = rho e_k-1 + sqrt(1 - rho^2) sigma n_k` (white
 /// for `rho = 0`), independent per signal, of standard deviation `sigma` on each listed
 /// signal.
