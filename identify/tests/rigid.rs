@@ -244,6 +244,17 @@ fn fixed_parameters_are_held_and_unknown_names_refused() {
             );
         }
     }
+    // Every forward parameter held: the forward axis has nothing to estimate.
+    let options = Options {
+        fixed: vec!["mass".into(), "viscous_v".into(), "coulomb_v".into()],
+        ..Options::default()
+    };
+    let id = identify(&log, &s, &options).unwrap();
+    let names: Vec<&str> = id.estimates.iter().map(|e| e.name.as_str()).collect();
+    assert_eq!(names, ["inertia", "viscous_w", "coulomb_w"]);
+    // Held at the truth, the forward simulation leaves only the noise (0.01 m/s).
+    let rms = id.fits[0].residual_rms;
+    assert!((rms / 0.01 - 1.0).abs() < 0.1, "{rms}");
     let options = Options {
         fixed: vec!["drag".into()],
         ..Options::default()

@@ -153,6 +153,16 @@ pub struct Settings {
     pub tolerance: f64,
 }
 
+impl Settings {
+    /// The defaults with the iteration limit of `options` ([`crate::Options::max_iterations`]).
+    pub fn of(options: &crate::Options) -> Settings {
+        Settings {
+            max_iterations: options.max_iterations,
+            ..Settings::default()
+        }
+    }
+}
+
 impl Default for Settings {
     fn default() -> Self {
         Settings {

@@ -74,9 +74,8 @@ struct Axis<'a> {
     extra: f64,
     /// `y_c`, the Coulomb smoothing speed.
     speed: f64,
-    /// The base's values, for the parameters held fixed.
-    base: [f64; 3],
-    /// Which parameters are held, with their values.
+    /// Which parameters are held, with their values (the base's for `--fix`, 0 for a
+    /// friction coefficient not distinguishable from zero).
     held: [Option<f64>; 3],
     /// The motion that determines `M`.
     motion: &'static str,
@@ -262,12 +261,10 @@ pub fn identify(
                 }
             })
             .collect();
-        let mut base_values = [0.0; 3];
         let mut held = [None; 3];
-        for ((value, hold), name) in base_values.iter_mut().zip(&mut held).zip(names) {
-            *value = base(name)?;
+        for (hold, name) in held.iter_mut().zip(names) {
             if options.fixed.iter().any(|f| f == name) {
-                *hold = Some(*value);
+                *hold = Some(base(name)?);
             }
         }
         axes.push(Axis {
@@ -279,7 +276,6 @@ pub fn identify(
             force,
             extra,
             speed,
-            base: base_values,
             held,
             motion,
         });
@@ -321,7 +317,8 @@ pub fn identify(
                     name.to_string(),
                     format!(
                         "held at the base scenario's value {} {} (--fix)",
-                        axis.base[i], axis.units[i]
+                        axis.held[i].unwrap_or(0.0),
+                        axis.units[i]
                     ),
                 ));
             }
@@ -431,6 +428,9 @@ fn fit_axis(
                 t
             })
             .collect();
+        if free.is_empty() {
+            return held_axis(log, axis, options, excitation, zeroed);
+        }
         let regressors: Vec<Regressor<'_>> = free
             .iter()
             .map(|&i| Regressor {
@@ -477,15 +477,8 @@ fn fit_axis(
             dt: log.dt(),
         };
         let (theta, covariance, simulated, condition_number, iterations, used) = if options.refine {
-            let refined = refine(
-                &model,
-                &theta,
-                Settings {
-                    max_iterations: options.max_iterations,
-                    ..Settings::default()
-                },
-            )
-            .map_err(|f| failure(source, axis, f, &excitation))?;
+            let refined = refine(&model, &theta, Settings::of(options))
+                .map_err(|f| failure(source, axis, f, &excitation))?;
             let cov = sandwich(&refined.jacobian, &refined.residuals, 1).ok_or_else(singular)?;
             (
                 refined.theta,
@@ -551,6 +544,41 @@ fn fit_axis(
             zeroed,
         });
     }
+}
+
+/// The fit of an axis whose parameters are all held: only its initial velocity is fitted
+/// (when refining), for the simulated output.
+fn held_axis(
+    log: &Log,
+    axis: &Axis<'_>,
+    options: &Options,
+    excitation: [f64; 3],
+    zeroed: Vec<(String, String)>,
+) -> Result<AxisFit, IdentifyError> {
+    let model = AxisModel {
+        axis,
+        free: Vec::new(),
+        dt: log.dt(),
+    };
+    let start = [axis.measured[0]];
+    let (theta, condition_number, iterations) = if options.refine {
+        let refined = refine(&model, &start, Settings::of(options))
+            .map_err(|f| failure(log.source(), axis, f, &excitation))?;
+        (refined.theta, refined.condition_number, refined.iterations)
+    } else {
+        (start.to_vec(), 1.0, 0)
+    };
+    Ok(AxisFit {
+        theta: model.full(&theta),
+        free: Vec::new(),
+        simulated: simulate(&model, &theta).outputs.swap_remove(0),
+        condition_number,
+        bandwidth: 0,
+        iterations,
+        samples_used: axis.measured.len(),
+        excitation,
+        zeroed,
+    })
 }
 
 /// `|estimate| / standard error` of a free parameter (the friction rule's ordering).
