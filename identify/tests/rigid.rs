@@ -266,3 +266,25 @@ fn fixed_parameters_are_held_and_unknown_names_refused() {
         "{e}"
     );
 }
+
+#[test]
+fn the_identified_scenario_carries_the_estimates_into_a_base_without_friction() {
+    // The log's robot has friction; the base (the same robot as far as geometry goes) has
+    // none: the estimates create its `friction` table.
+    let (_, log) = log(true, 0.0, 13);
+    let base = scenario(&rigid_plant(4.0, 3.75, None));
+    let id = identify(&log, &base, &Options::default()).unwrap();
+    let out = wmr_identify::identified(&base, &id).unwrap();
+    let tree = out.scenario.tree();
+    for (k, name) in NAMES.iter().enumerate() {
+        let value = id.estimate(name).unwrap().value;
+        assert!((value / TRUTH[k] - 1.0).abs() < 0.02, "{name}: {value}");
+        for field in &id.estimate(name).unwrap().fields {
+            let written = field
+                .split('.')
+                .try_fold(&tree, |t, key| t.get(key))
+                .and_then(toml::Value::as_float);
+            assert_eq!(written, Some(value), "{field}");
+        }
+    }
+}
