@@ -1,4 +1,4 @@
-//! The state-variable filter (docs/model.md, "Identification", eq I1): a second-order
+//! The state-variable filter (docs/model.md, "Identification", eq I2): a second-order
 //! low-pass `F(s) = w_f^2 / (s^2 + 2 zeta w_f s + w_f^2)` whose two states are `F x` and
 //! `s F x`, the filtered signal and its filtered derivative, so a regression can use
 //! derivatives of noisy signals without differentiating the noise (Young, "Parameter

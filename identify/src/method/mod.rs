@@ -1,7 +1,7 @@
 //! The estimation methods the models share: a state-variable filter applied to both sides of
 //! a linear regression, least squares with excitation diagnostics, an output-error
 //! Levenberg-Marquardt refinement, and an autocorrelation-consistent (sandwich) covariance.
-//! docs/model.md, "Identification", gives the equations (I1-I6).
+//! docs/model.md, "Identification", gives the equations (I1-I7).
 //!
 //! A model uses them in order: [`filter::StateVariableFilter`] on each signal of its
 //! equation, [`regression::least_squares`] on the filtered columns for a first estimate (a

@@ -1,5 +1,5 @@
-//! The rigid differential drive with friction (docs/model.md, eqs 10-11, "Friction" eqs F1-F2,
-//! "Identification" eqs I2-I7): with the wheel radius `r`, half-track `b` and wheel inertia
+//! The rigid differential drive with friction (docs/model.md, eqs 10-11, "Friction" eqs F1-F3,
+//! "Identification" eqs I1-I7): with the wheel radius `r`, half-track `b` and wheel inertia
 //! `J` known from the base scenario,
 //!
 //! ```text
@@ -12,13 +12,13 @@
 //! (`coulomb_speed_v`, `coulomb_speed_w`) taken from the base's `friction` table (or the
 //! plant's defaults). For each axis:
 //!
-//! 1. the filtered regression (eq I2): the state-variable filter on both sides,
+//! 1. the filtered regression (eq I3): the state-variable filter on both sides,
 //!    `M (s F y) + d (F y) + c F tanh(y / y_c) = F u`, solved by scaled least squares; an
 //!    unexcited or ill-conditioned problem is refused, naming the parameters and the motion
 //!    that fixes it;
 //! 2. the output-error refinement (eq I4): the axis simulated on the log's inputs from the
 //!    estimated initial velocity, `(M, d, c, y_0)` by Levenberg-Marquardt;
-//! 3. the sandwich covariance of the refined estimate (eq I5) and its Student-t intervals;
+//! 3. the sandwich covariance of the refined estimate (eqs I5-I7) and its Student-t intervals;
 //! 4. a friction coefficient whose interval reaches zero is held at 0 and the axis refitted
 //!    (the weakest first, one at a time; reported in `not_estimated`); a mass or inertia
 //!    whose interval reaches zero is refused as undetermined, a negative one as a sign
