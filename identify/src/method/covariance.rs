@@ -171,4 +171,28 @@ mod tests {
         }
         assert!((ratio - 1.0).abs() < 0.05, "{ratio}");
     }
+
+    #[test]
+    fn with_white_errors_the_sandwich_is_the_classical_covariance() {
+        // y = X b + e with iid e of sigma 0.3, over two outputs of 3000 samples: the
+        // sandwich tends to sigma^2 (X'X)^-1.
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(5);
+        let (n, sigma) = (6000, 0.3);
+        let x = DMatrix::from_fn(n, 2, |i, j| {
+            ((i as f64) * (0.013 + 0.02 * j as f64)).sin() + j as f64
+        });
+        let e: Vec<f64> = (0..n)
+            .map(|_| {
+                let z: f64 = StandardNormal.sample(&mut rng);
+                sigma * z
+            })
+            .collect();
+        let c = sandwich(&x, &e, 2).unwrap();
+        let classical = x.tr_mul(&x).try_inverse().unwrap() * (sigma * sigma);
+        for i in 0..2 {
+            let ratio = c.std_error(i) / classical[(i, i)].sqrt();
+            assert!((ratio - 1.0).abs() < 0.1, "{i}: {ratio}");
+        }
+        assert_eq!(c.samples, 3000);
+    }
 }
