@@ -23,7 +23,7 @@ pub const FILTER_HZ: f64 = 5.0;
 /// The filter's damping (critical).
 pub const FILTER_DAMPING: f64 = 1.0;
 
-/// The state-variable filter (docs/model.md eq I1) the DC-motor and slip models apply on the
+/// The state-variable filter (docs/model.md eq I2) the DC-motor and slip models apply on the
 /// log's step `dt`.
 pub fn filter(dt: f64) -> StateVariableFilter {
     let hz = FILTER_HZ.min(0.05 / dt);
