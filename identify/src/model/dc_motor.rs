@@ -1,10 +1,11 @@
 //! The DC-motor drive: an `actuated` plant with a `dc_motor` actuator (docs/model.md,
-//! "Identification of DC motors and slip", eqs D1-D3). From the armature voltages and
+//! "Identification of DC motors and slip", eqs D1-D4). From the armature voltages and
 //! currents and the wheel speeds, the motors' resistance `R` and back-EMF constant `k_e`
 //! (eq D1, both motors alike); with `k_t = k_e` (SI units, the ideal motor: what fixes the
 //! scale that the mass would otherwise share with `k_t`), the motors' viscous and Coulomb
 //! friction at the wheel and the body's mass and inertia from the wheel torques the currents
-//! give (eqs D2). The gear ratio, the inductance, the drive train's inertia, the Coulomb
+//! give (eqs D2), and for a `slip_drive` body the floor's slip stiffness from each wheel's
+//! balance (eq D4). The gear ratio, the inductance, the drive train's inertia, the Coulomb
 //! speed and the body's own friction are the base's.
 
 pub mod replay;
