@@ -20,7 +20,7 @@ use crate::model::{Known, ModelKind};
 use crate::options::Options;
 use crate::signal::Signal;
 use replay::{Body, Replay};
-use stage::{check_fixed, estimate, held, output_fit, Found, Stage, Unknown, FILTER_HZ};
+use stage::{check_fixed, estimate, held, output_fit, Found, Stage, Unknown};
 
 /// The names `--fix` accepts, in the estimates' order.
 pub const NAMES: [&str; 7] = [
@@ -425,7 +425,12 @@ pub fn identify(
             format!("held at the base's plant.actuator.torque_constant = {k_t:e} N m/A (--fix)"),
         ));
     }
-    not_estimated.extend(unestimated(known, &motor, log.dt()));
+    not_estimated.extend(unestimated(
+        known,
+        &motor,
+        log.dt(),
+        svf.bandwidth() / (2.0 * std::f64::consts::PI),
+    ));
     if slips && mechanical.unknowns.len() == 4 {
         let why = if fix_slip {
             format!(
@@ -463,7 +468,7 @@ pub fn identify(
 }
 
 /// What the model takes from the base, and why the log does not give it.
-fn unestimated(known: &Known, motor: &Motor, dt: f64) -> Vec<(String, String)> {
+fn unestimated(known: &Known, motor: &Motor, dt: f64, hz: f64) -> Vec<(String, String)> {
     let mut out = vec![];
     let inductance = match motor.inductance {
         None => "ideal current control has no armature dynamics: the log's voltage is R i + \
@@ -479,7 +484,7 @@ fn unestimated(known: &Known, motor: &Motor, dt: f64) -> Vec<(String, String)> {
                  filter's {:.0} Hz, too little to separate",
                 1e3 * l / r,
                 1e3 * dt,
-                FILTER_HZ
+                hz
             )
         }
     };
