@@ -1,13 +1,168 @@
 //! CSV logs: `wmr`'s own `trace.csv` or any CSV with a header and a [`ColumnMap`].
+//!
+//! Line 1 is the header; every other line a sample. The time is the column `t` (or the
+//! one `--columns t=NAME` names). Each [`Signal`] is read from the column the map names
+//! for it, else from the header name equal to its name (so `wmr`'s `trace.csv` needs no
+//! map: `t, x, y, phi, v, w`, `voltage_r/l`, `i_r/l`, `omega_r/l` where the run has them),
+//! except that `tau_r`, `tau_l` are read from `tau_applied_r`, `tau_applied_l` where the
+//! header has them: a trace of an actuated plant writes there the torque the plant received
+//! after saturation and delay, and in `tau_r`, `tau_l` the laws' command before them. Other
+//! columns are not read (a trace's references, errors and diagnostics). Then
+//! [`Log::from_samples`] checks and resamples the rows; messages give the file's line.
 
+use crate::log::columns::{csv_keys, is_topic_key, TIME_KEY};
+use crate::log::resample::{Column, Stream};
 use crate::log::{ColumnMap, Log, LogError};
+use crate::signal::Signal;
 use std::path::Path;
 
 /// Reads the CSV at `path`.
 pub fn read(path: &Path, columns: &ColumnMap) -> Result<Log, LogError> {
-    let _ = columns;
-    Err(LogError::Io {
-        source_name: path.display().to_string(),
-        message: "not yet implemented".into(),
-    })
+    let source = wmr_core::error::printable(&path.display().to_string());
+    let io = |message: String| LogError::Io {
+        source_name: source.clone(),
+        message,
+    };
+    let mut reader = ::csv::ReaderBuilder::new()
+        .trim(::csv::Trim::All)
+        .from_path(path)
+        .map_err(|e| io(format!("cannot be read ({e}); check the path")))?;
+    let header: Vec<String> = reader
+        .headers()
+        .map_err(|e| io(format!("line 1, the header, cannot be read: {e}")))?
+        .iter()
+        .map(String::from)
+        .collect();
+    let (time, picked) = pick(&source, &header, columns)?;
+    let mut stream = Stream {
+        row_name: "line".into(),
+        rows: Vec::new(),
+        time: Vec::new(),
+        columns: picked
+            .iter()
+            .map(|&(signal, j)| Column {
+                signal,
+                name: header[j].clone(),
+                values: Vec::new(),
+            })
+            .collect(),
+    };
+    for record in reader.records() {
+        let record = record.map_err(|e| io(record_error(&e, header.len())))?;
+        let line = record.position().map_or(0, |p| p.line() as usize);
+        let number = |j: usize| -> Result<f64, LogError> {
+            let text = record.get(j).unwrap_or("");
+            text.parse::<f64>().map_err(|_| LogError::Value {
+                source_name: source.clone(),
+                place: format!("line {line}"),
+                column: wmr_core::error::printable(&header[j]),
+                message: if text.is_empty() {
+                    "is empty; give a number or remove the row".into()
+                } else {
+                    format!(
+                        "is `{}`, not a number; write a decimal number (e.g. 0.25, -1e-3)",
+                        wmr_core::error::printable(text)
+                    )
+                },
+            })
+        };
+        stream.rows.push(line);
+        stream.time.push(number(time)?);
+        for (c, &(_, j)) in stream.columns.iter_mut().zip(&picked) {
+            c.values.push(number(j)?);
+        }
+    }
+    Log::from_samples(&source, vec![stream])
+}
+
+/// The header's index of the time, and of each signal read with the signal;
+/// refused when the map names a column the header lacks, an MCAP topic, or a column the
+/// header has twice.
+fn pick(
+    source: &str,
+    header: &[String],
+    map: &ColumnMap,
+) -> Result<(usize, Vec<(Signal, usize)>), LogError> {
+    let refused = |message: String| LogError::Columns {
+        source_name: source.into(),
+        message,
+    };
+    let listed = || {
+        header
+            .iter()
+            .map(|h| wmr_core::error::printable(h))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let find = |name: &str, key: &str| -> Result<Option<usize>, LogError> {
+        let mut at = header.iter().enumerate().filter(|(_, h)| *h == name);
+        match (at.next(), at.next()) {
+            (Some((j, _)), None) => Ok(Some(j)),
+            (None, _) => Ok(None),
+            (Some(_), Some(_)) => Err(refused(format!(
+                "the header has the column `{}` (for `{key}`) twice; rename one",
+                wmr_core::error::printable(name)
+            ))),
+        }
+    };
+    if let Some((key, _)) = map.entries().iter().find(|(k, _)| is_topic_key(k)) {
+        return Err(refused(format!(
+            "--columns key `{key}` names an MCAP topic, but this is a CSV file; its keys are \
+             {}",
+            csv_keys()
+        )));
+    }
+    for (key, name) in map.entries() {
+        if find(name, key)?.is_none() {
+            return Err(refused(format!(
+                "--columns {key}={} names a column the header lacks; the header has: {}",
+                wmr_core::error::printable(name),
+                listed()
+            )));
+        }
+    }
+    let mapped = |name: &str| map.entries().iter().any(|(_, n)| n == name);
+    let time_name = map.get(TIME_KEY).unwrap_or(TIME_KEY);
+    let Some(time) = find(time_name, TIME_KEY)? else {
+        return Err(refused(format!(
+            "has no time column `{TIME_KEY}`; name it with --columns t=NAME (the header has: \
+             {})",
+            listed()
+        )));
+    };
+    let mut picked = Vec::new();
+    for signal in Signal::ALL {
+        let column = match map.get(signal.name()) {
+            Some(name) => find(name, signal.name())?,
+            None => {
+                let applied = match signal {
+                    Signal::TauR => Some("tau_applied_r"),
+                    Signal::TauL => Some("tau_applied_l"),
+                    _ => None,
+                };
+                let own = match applied.map(|a| find(a, signal.name())).transpose()? {
+                    Some(Some(j)) => Some(j),
+                    _ => find(signal.name(), signal.name())?,
+                };
+                own.filter(|&j| !mapped(&header[j]))
+            }
+        };
+        if let Some(j) = column {
+            picked.push((signal, j));
+        }
+    }
+    Ok((time, picked))
+}
+
+/// A record that cannot be read, in words: its line, and for a row of the wrong length the
+/// fields it has and the header's.
+fn record_error(e: &::csv::Error, fields: usize) -> String {
+    match e.kind() {
+        ::csv::ErrorKind::UnequalLengths { pos, len, .. } => format!(
+            "line {} has {len} fields where the header has {fields}; give every row the \
+             header's columns",
+            pos.as_ref().map_or(0, |p| p.line())
+        ),
+        _ => format!("{e}; repair the file"),
+    }
 }

@@ -2,8 +2,10 @@
 
 use thiserror::Error;
 
-/// A refused log. Rows count data samples from 1 (a CSV's header is line 1, its first data
-/// row line 2: messages give the line); for an MCAP, the message's index on its topic.
+/// A refused log. [`LogError::Column`] and [`LogError::Time`] give the row of an array from 0
+/// (a log built in memory); [`LogError::Value`] and [`LogError::Step`] give the place in a
+/// file as the user finds it there: a CSV's line (the header is line 1, the first data row
+/// line 2), an MCAP message's index on its topic (from 1, in log-time order).
 #[derive(Debug, Error)]
 pub enum LogError {
     /// The file could not be opened or read.
@@ -51,6 +53,28 @@ pub enum LogError {
     Columns {
         /// The file (or `--columns`).
         source_name: String,
+        /// What is wrong and the fix.
+        message: String,
+    },
+    /// A value of a file is unfit (not a number, NaN, infinite).
+    #[error("{source_name}: {place}, column `{column}` {message}")]
+    Value {
+        /// The file.
+        source_name: String,
+        /// Where, as the messages say it: `line 17` (a CSV), `` `/odom` message 17 `` (an MCAP).
+        place: String,
+        /// The column (or message field) as the user named it.
+        column: String,
+        /// What is wrong and the fix.
+        message: String,
+    },
+    /// The time of a file is unfit (not finite, not increasing, a gap).
+    #[error("{source_name}: {place}, time: {message}")]
+    Step {
+        /// The file.
+        source_name: String,
+        /// Where, as the messages say it: `line 17` (a CSV), `` `/odom` message 17 `` (an MCAP).
+        place: String,
         /// What is wrong and the fix.
         message: String,
     },
