@@ -252,71 +252,91 @@ fn good(k: usize) -> String {
     format!("{},{},0.5", 0.01 * k as f64, 0.1 * k as f64)
 }
 
-/// A 150-row CSV of `t,odom_v,effort` with row `k` replaced by `bad` where `change` says.
-fn broken(change: impl Fn(usize) -> Option<String>) -> String {
-    csv("t,odom_v,effort", 150, |k| {
-        change(k).unwrap_or_else(|| good(k))
+/// A 150-row CSV of `t,odom_v,effort` with row `k` (the file's line `k + 2`) replaced by
+/// `bad`.
+fn broken(k: usize, bad: &str) -> String {
+    csv("t,odom_v,effort", 150, |j| {
+        if j == k {
+            bad.to_string()
+        } else {
+            good(j)
+        }
     })
 }
 
 #[test]
-fn a_value_that_is_not_a_number_is_refused_with_its_line_column_and_text() {
-    // Row k = 5 is the file's line 7 (the header is line 1).
-    let m = refusal(
-        "text.csv",
-        &broken(|k| (k == 5).then(|| "0.05,fast,0.5".into())),
-        "v=odom_v",
-    );
-    assert_names(
-        &m,
-        &["text.csv", "line 7", "`odom_v`", "`fast`", "not a number"],
-    );
-    let m = refusal(
-        "empty.csv",
-        &broken(|k| (k == 9).then(|| "0.09,,0.5".into())),
-        "v=odom_v",
-    );
-    assert_names(&m, &["empty.csv", "line 11", "`odom_v`", "empty"]);
-}
-
-#[test]
-fn nan_and_inf_values_are_refused_with_their_line_and_column() {
-    for (bad, shown) in [("NaN", "NaN"), ("inf", "inf"), ("-inf", "-inf")] {
-        let m = refusal(
+fn a_bad_row_is_refused_naming_the_file_line_and_column() {
+    // (file, row k, its text, --columns, what the refusal must name)
+    let cases: [(&str, usize, &str, &str, &[&str]); 9] = [
+        (
+            "text.csv",
+            5,
+            "0.05,fast,0.5",
+            "v=odom_v",
+            &["line 7", "`odom_v`", "`fast`", "not a number"],
+        ),
+        (
+            "empty.csv",
+            9,
+            "0.09,,0.5",
+            "v=odom_v",
+            &["line 11", "`odom_v`", "empty"],
+        ),
+        (
             "nan.csv",
-            &broken(|k| (k == 40).then(|| format!("0.4,{bad},0.5"))),
+            40,
+            "0.4,NaN,0.5",
             "v=odom_v,tau_r=effort",
-        );
-        assert_names(
-            &m,
-            &["nan.csv", "line 42", "`odom_v`", shown, "remove or repair"],
-        );
+            &["line 42", "`odom_v`", "NaN", "remove or repair"],
+        ),
+        (
+            "inf.csv",
+            40,
+            "0.4,1,inf",
+            "v=odom_v,tau_r=effort",
+            &["line 42", "`effort`", "inf"],
+        ),
+        (
+            "minus_inf.csv",
+            41,
+            "0.41,-inf,1",
+            "v=odom_v",
+            &["line 43", "`odom_v`", "-inf"],
+        ),
+        (
+            "nan_t.csv",
+            3,
+            "NaN,1,0.5",
+            "v=odom_v",
+            &["line 5", "time", "NaN"],
+        ),
+        (
+            "back.csv",
+            20,
+            "0.15,1,0.5",
+            "v=odom_v",
+            &["line 22", "t = 0.15", "t = 0.19", "line 21", "sort"],
+        ),
+        (
+            "repeat.csv",
+            20,
+            "0.19,1,0.5",
+            "v=odom_v",
+            &["line 22", "not after"],
+        ),
+        (
+            "short.csv",
+            30,
+            "0.3,1",
+            "v=odom_v",
+            &["line 32", "2 fields", "header has 3"],
+        ),
+    ];
+    for (name, k, bad, columns, parts) in cases {
+        let m = refusal(name, &broken(k, bad), columns);
+        assert_names(&m, &[name]);
+        assert_names(&m, parts);
     }
-    let m = refusal(
-        "nan_t.csv",
-        &broken(|k| (k == 3).then(|| "NaN,1,0.5".into())),
-        "v=odom_v",
-    );
-    assert_names(&m, &["nan_t.csv", "line 5", "time", "NaN"]);
-}
-
-#[test]
-fn time_that_does_not_increase_is_refused_naming_both_lines() {
-    let m = refusal(
-        "back.csv",
-        &broken(|k| (k == 20).then(|| "0.15,1,0.5".into())),
-        "v=odom_v",
-    );
-    assert_names(
-        &m,
-        &["back.csv", "line 22", "0.15", "0.19", "line 21", "sort"],
-    );
-    let m = refusal(
-        "repeat.csv",
-        &broken(|k| (k == 20).then(|| "0.19,1,0.5".into())),
-        "v=odom_v",
-    );
-    assert_names(&m, &["line 22", "not after"]);
 }
 
 #[test]
@@ -359,22 +379,12 @@ fn too_few_rows_are_refused_with_the_count() {
 }
 
 #[test]
-fn a_row_of_the_wrong_length_is_refused_with_its_line() {
-    let m = refusal(
-        "short.csv",
-        &broken(|k| (k == 30).then(|| "0.3,1".into())),
-        "v=odom_v",
-    );
-    assert_names(&m, &["short.csv", "line 32", "2 fields", "header has 3"]);
-}
-
-#[test]
 fn a_map_naming_a_column_the_header_lacks_is_refused_listing_the_header() {
-    let m = refusal("lacks.csv", &broken(|_| None), "v=odom_vel");
+    let m = refusal("lacks.csv", &broken(0, &good(0)), "v=odom_vel");
     assert_names(&m, &["lacks.csv", "v=odom_vel", "t, odom_v, effort"]);
     let m = refusal("no_t.csv", &csv("time,v", 100, |k| format!("{k},1")), "");
     assert_names(&m, &["no_t.csv", "`t`", "--columns t=NAME", "time, v"]);
-    let m = refusal("topic.csv", &broken(|_| None), "odom=/odom");
+    let m = refusal("topic.csv", &broken(0, &good(0)), "odom=/odom");
     assert_names(&m, &["topic.csv", "`odom`", "MCAP", "tau_r"]);
     let m = refusal("twice.csv", &csv("t,v,v", 100, good), "");
     assert_names(&m, &["twice.csv", "`v`", "twice"]);

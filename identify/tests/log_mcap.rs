@@ -49,10 +49,13 @@ fn joints(k: usize) -> [f64; 4] {
     [2.0 - k / 128.0, k / 128.0, k / 1024.0, -k / 1024.0]
 }
 
-fn column(log: &Log, signal: Signal, f: impl Fn(usize) -> f64) {
-    let got = log.get(signal).unwrap_or_else(|| panic!("no {signal}"));
-    let want: Vec<f64> = (0..log.len()).map(f).collect();
-    assert_eq!(got, want.as_slice(), "{signal}");
+/// Checks that each signal's sample `k` is exactly `f(k)`.
+fn columns(log: &Log, expect: &[(Signal, fn(usize) -> f64)]) {
+    for &(signal, f) in expect {
+        let got = log.get(signal).unwrap_or_else(|| panic!("no {signal}"));
+        let want: Vec<f64> = (0..log.len()).map(f).collect();
+        assert_eq!(got, want.as_slice(), "{signal}");
+    }
 }
 
 #[test]
@@ -67,53 +70,63 @@ fn the_fixtures_are_zstd_compressed() {
     }
 }
 
-#[test]
-fn a_bag_of_odometry_joints_efforts_and_twist_reads_back_exactly() {
-    let log = read("robot.mcap", "").unwrap();
-    assert_eq!(log.len(), 150);
-    // Twist and Float64MultiArray have no header: every topic is on log_time, from 0.
-    assert_eq!(log.time(0), 0.0);
-    assert!((log.dt() - 0.02).abs() < 1e-15, "dt {}", log.dt());
-    assert_eq!(
-        log.signal_list(),
-        "x, y, phi, v, w, tau_r, tau_l, omega_r, omega_l, v_cmd, w_cmd"
-    );
-    column(&log, Signal::X, |k| odom(k)[0]);
-    column(&log, Signal::Y, |k| odom(k)[1]);
-    column(&log, Signal::V, |k| odom(k)[3]);
-    column(&log, Signal::W, |k| odom(k)[4]);
-    // The efforts from /wheel_efforts [right, left], not the joint states' report.
-    column(&log, Signal::TauR, |k| 1.0 + k as f64 / 64.0);
-    column(&log, Signal::TauL, |k| -1.0 + k as f64 / 128.0);
-    // The joints are named left_wheel, right_wheel in that order.
-    column(&log, Signal::OmegaR, |k| joints(k)[0]);
-    column(&log, Signal::OmegaL, |k| joints(k)[1]);
-    column(&log, Signal::VCmd, |k| k as f64 / 2048.0);
-    column(&log, Signal::WCmd, |k| -(k as f64) / 4096.0);
-    // The yaw through its quaternion, unwrapped past pi (k = 103).
-    let phi = log.get(Signal::Phi).unwrap();
-    for (k, p) in phi.iter().enumerate() {
-        assert!((p - odom(k)[2]).abs() < 1e-12, "phi at {k}: {p}");
-    }
-}
+/// What `robot.mcap` holds: Twist and Float64MultiArray have no header, so every topic is
+/// on log_time; the efforts come from /wheel_efforts [right, left], not the joint states'
+/// report; the joints are named left_wheel, right_wheel in that order.
+const ROBOT: &[(Signal, fn(usize) -> f64)] = &[
+    (Signal::X, |k| odom(k)[0]),
+    (Signal::Y, |k| odom(k)[1]),
+    (Signal::V, |k| odom(k)[3]),
+    (Signal::W, |k| odom(k)[4]),
+    (Signal::TauR, |k| 1.0 + k as f64 / 64.0),
+    (Signal::TauL, |k| -1.0 + k as f64 / 128.0),
+    (Signal::OmegaR, |k| joints(k)[0]),
+    (Signal::OmegaL, |k| joints(k)[1]),
+    (Signal::VCmd, |k| k as f64 / 2048.0),
+    (Signal::WCmd, |k| -(k as f64) / 4096.0),
+];
+
+/// What `stamped.mcap` holds: log_time is 2-4 ms after each header stamp, so read on it the
+/// samples would be resampled and differ from the values written; with no effort topic, the
+/// joint states' efforts are read.
+const STAMPED: &[(Signal, fn(usize) -> f64)] = &[
+    (Signal::V, |k| odom(k)[3]),
+    (Signal::TauR, |k| joints(k)[2]),
+    (Signal::TauL, |k| joints(k)[3]),
+    (Signal::OmegaR, |k| joints(k)[0]),
+];
 
 #[test]
-fn header_stamps_are_the_time_when_every_topic_has_them() {
-    // log_time is 2-4 ms after each stamp: read on it, the samples would be resampled and
-    // differ from the values written.
-    let log = read("stamped.mcap", "").unwrap();
-    assert_eq!(log.len(), 120);
-    assert_eq!(log.time(0), 0.0);
-    assert!((log.dt() - 0.01).abs() < 1e-15, "dt {}", log.dt());
-    assert_eq!(
-        log.signal_list(),
-        "x, y, phi, v, w, tau_r, tau_l, omega_r, omega_l"
-    );
-    column(&log, Signal::V, |k| odom(k)[3]);
-    // With no effort topic, the joint states' efforts are read.
-    column(&log, Signal::TauR, |k| joints(k)[2]);
-    column(&log, Signal::TauL, |k| joints(k)[3]);
-    column(&log, Signal::OmegaR, |k| joints(k)[0]);
+fn the_bags_read_back_exactly_on_their_time() {
+    let bags = [
+        (
+            "robot.mcap",
+            150,
+            0.02,
+            "x, y, phi, v, w, tau_r, tau_l, omega_r, omega_l, v_cmd, w_cmd",
+            ROBOT,
+        ),
+        (
+            "stamped.mcap",
+            120,
+            0.01,
+            "x, y, phi, v, w, tau_r, tau_l, omega_r, omega_l",
+            STAMPED,
+        ),
+    ];
+    for (name, len, dt, signals, expect) in bags {
+        let log = read(name, "").unwrap();
+        assert_eq!(log.len(), len, "{name}");
+        assert_eq!(log.time(0), 0.0, "{name}");
+        assert!((log.dt() - dt).abs() < 1e-15, "{name}: dt {}", log.dt());
+        assert_eq!(log.signal_list(), signals, "{name}");
+        columns(&log, expect);
+        // The yaw through its quaternion, unwrapped past pi (k = 103 in robot.mcap).
+        let phi = log.get(Signal::Phi).unwrap();
+        for (k, p) in phi.iter().enumerate() {
+            assert!((p - odom(k)[2]).abs() < 1e-12, "{name}: phi at {k}: {p}");
+        }
+    }
 }
 
 #[test]
@@ -130,9 +143,9 @@ fn two_odometry_topics_are_refused_naming_both_and_the_map_that_picks_one() {
         ],
     );
     let log = read("two_odom.mcap", "odom=/odom_filtered").unwrap();
-    column(&log, Signal::V, |k| odom(k)[3] + 1.0);
+    columns(&log, &[(Signal::V, |k| odom(k)[3] + 1.0)]);
     let log = read("two_odom.mcap", "odom=/odom").unwrap();
-    column(&log, Signal::V, |k| odom(k)[3]);
+    columns(&log, &[(Signal::V, |k| odom(k)[3])]);
 }
 
 #[test]

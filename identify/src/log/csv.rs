@@ -1,6 +1,7 @@
 //! CSV logs: `wmr`'s own `trace.csv` or any CSV with a header and a [`ColumnMap`].
 //!
-//! Line 1 is the header; every other line a sample. The time is the column `t` (or the
+//! Line 1 is the header; every other line a sample (spaces around names and numbers are
+//! dropped). The time is the column `t` (or the
 //! one `--columns t=NAME` names). Each [`Signal`] is read from the column the map names
 //! for it, else from the header name equal to its name (so `wmr`'s `trace.csv` needs no
 //! map: `t, x, y, phi, v, w`, `voltage_r/l`, `i_r/l`, `omega_r/l` where the run has them),
@@ -24,14 +25,14 @@ pub fn read(path: &Path, columns: &ColumnMap) -> Result<Log, LogError> {
         message,
     };
     let mut reader = ::csv::ReaderBuilder::new()
-        .trim(::csv::Trim::All)
+        .buffer_capacity(1 << 16)
         .from_path(path)
         .map_err(|e| io(format!("cannot be read ({e}); check the path")))?;
     let header: Vec<String> = reader
         .headers()
         .map_err(|e| io(format!("line 1, the header, cannot be read: {e}")))?
         .iter()
-        .map(String::from)
+        .map(|h| h.trim().to_string())
         .collect();
     let (time, picked) = pick(&source, &header, columns)?;
     let mut stream = Stream {
@@ -47,11 +48,17 @@ pub fn read(path: &Path, columns: &ColumnMap) -> Result<Log, LogError> {
             })
             .collect(),
     };
-    for record in reader.records() {
-        let record = record.map_err(|e| io(record_error(&e, header.len())))?;
+    // One record reused, and only the fields read decoded: a trace has ~50 columns.
+    let mut record = ::csv::ByteRecord::new();
+    while reader
+        .read_byte_record(&mut record)
+        .map_err(|e| io(record_error(&e, header.len())))?
+    {
         let line = record.position().map_or(0, |p| p.line() as usize);
         let number = |j: usize| -> Result<f64, LogError> {
-            let text = record.get(j).unwrap_or("");
+            let bytes = record.get(j).unwrap_or_default();
+            let text = String::from_utf8_lossy(bytes);
+            let text = text.trim();
             text.parse::<f64>().map_err(|_| LogError::Value {
                 source_name: source.clone(),
                 place: format!("line {line}"),

@@ -155,15 +155,23 @@ def stamped(path):
         w.finish()
 
 
-def two_odom(path):
+def odometry_only(path, topics):
+    """100 messages of each of `topics`, {topic: message k at ns}, every 20 ms from 2 s."""
     with open(path, "wb") as f:
         w = Writer(f)
         s_odom = w.register_msgdef("nav_msgs/msg/Odometry", ODOMETRY)
         for k in range(100):
             ns = 2_000_000_000 + 20_000_000 * k
-            w.write_message("/odom", s_odom, odometry(k, ns), log_time=ns)
-            w.write_message("/odom_filtered", s_odom, odometry(k, ns, shift=1.0), log_time=ns)
+            for topic, message in topics.items():
+                w.write_message(topic, s_odom, message(k, ns), log_time=ns)
         w.finish()
+
+
+def nan_at_42(k, ns):
+    msg = odometry(k, ns)
+    if k == 42:
+        msg["twist"]["twist"]["linear"]["x"] = math.nan
+    return msg
 
 
 def unknown(path):
@@ -178,23 +186,11 @@ def unknown(path):
         w.finish()
 
 
-def nan_odom(path):
-    with open(path, "wb") as f:
-        w = Writer(f)
-        s_odom = w.register_msgdef("nav_msgs/msg/Odometry", ODOMETRY)
-        for k in range(100):
-            ns = 1_000_000_000 + 20_000_000 * k
-            msg = odometry(k, ns)
-            if k == 42:
-                msg["twist"]["twist"]["linear"]["x"] = math.nan
-            w.write_message("/odom", s_odom, msg, log_time=ns)
-        w.finish()
-
-
 if __name__ == "__main__":
     out = Path(sys.argv[1] if len(sys.argv) > 1 else ".")
     robot(out / "robot.mcap")
     stamped(out / "stamped.mcap")
-    two_odom(out / "two_odom.mcap")
+    odometry_only(out / "two_odom.mcap",
+                  {"/odom": odometry, "/odom_filtered": lambda k, ns: odometry(k, ns, 1.0)})
     unknown(out / "unknown.mcap")
-    nan_odom(out / "nan_odom.mcap")
+    odometry_only(out / "nan_odom.mcap", {"/odom": nan_at_42})

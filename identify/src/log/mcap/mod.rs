@@ -2,7 +2,7 @@
 //!
 //! The file is read with the `mcap` crate (chunks compressed with zstd or lz4 included);
 //! the messages, CDR-encoded ([`cdr`]), are decoded by [`messages`]. A topic is chosen by
-//! its schema, for each of the [`TOPIC_KEYS`](crate::log::columns::TOPIC_KEYS):
+//! its schema, for each of the [`TOPIC_KEYS`]:
 //!
 //! | key | schema | signals |
 //! | --- | --- | --- |
@@ -375,7 +375,7 @@ fn decode(
                     if i == 0 {
                         has[f] = !array.is_empty();
                     }
-                    if has[f] != !array.is_empty() {
+                    if has[f] == array.is_empty() {
                         return Err(bad(format!(
                             "has {} `{what}` values where message 1 has {}; log the same \
                              fields in every message",
