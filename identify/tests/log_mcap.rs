@@ -49,8 +49,11 @@ fn joints(k: usize) -> [f64; 4] {
     [2.0 - k / 128.0, k / 128.0, k / 1024.0, -k / 1024.0]
 }
 
+/// A signal and its value at message `k`.
+type Expect = (Signal, fn(usize) -> f64);
+
 /// Checks that each signal's sample `k` is exactly `f(k)`.
-fn columns(log: &Log, expect: &[(Signal, fn(usize) -> f64)]) {
+fn columns(log: &Log, expect: &[Expect]) {
     for &(signal, f) in expect {
         let got = log.get(signal).unwrap_or_else(|| panic!("no {signal}"));
         let want: Vec<f64> = (0..log.len()).map(f).collect();
@@ -73,7 +76,7 @@ fn the_fixtures_are_zstd_compressed() {
 /// What `robot.mcap` holds: Twist and Float64MultiArray have no header, so every topic is
 /// on log_time; the efforts come from /wheel_efforts [right, left], not the joint states'
 /// report; the joints are named left_wheel, right_wheel in that order.
-const ROBOT: &[(Signal, fn(usize) -> f64)] = &[
+const ROBOT: &[Expect] = &[
     (Signal::X, |k| odom(k)[0]),
     (Signal::Y, |k| odom(k)[1]),
     (Signal::V, |k| odom(k)[3]),
@@ -89,7 +92,7 @@ const ROBOT: &[(Signal, fn(usize) -> f64)] = &[
 /// What `stamped.mcap` holds: log_time is 2-4 ms after each header stamp, so read on it the
 /// samples would be resampled and differ from the values written; with no effort topic, the
 /// joint states' efforts are read.
-const STAMPED: &[(Signal, fn(usize) -> f64)] = &[
+const STAMPED: &[Expect] = &[
     (Signal::V, |k| odom(k)[3]),
     (Signal::TauR, |k| joints(k)[2]),
     (Signal::TauL, |k| joints(k)[3]),
