@@ -306,3 +306,249 @@ fn yaw_of_a_quaternion_matches_its_angle() {
     let (x, y, z, w) = (cz * sx, sz * sx, sz * cx, cz * cx);
     assert!((messages::yaw(x, y, z, w) - 0.5).abs() < 1e-14);
 }
+
+/// A second CDR writer (XCDR1 little endian, by the rules in `cdr`'s documentation), for
+/// the bags of the refusal tests.
+#[derive(Default)]
+struct Enc(Vec<u8>);
+
+impl Enc {
+    fn pad(&mut self, n: usize) {
+        while !self.0.len().is_multiple_of(n) {
+            self.0.push(0);
+        }
+    }
+    fn u32(mut self, x: u32) -> Self {
+        self.pad(4);
+        self.0.extend(x.to_le_bytes());
+        self
+    }
+    fn f64(mut self, x: f64) -> Self {
+        self.pad(8);
+        self.0.extend(x.to_le_bytes());
+        self
+    }
+    fn string(self, s: &str) -> Self {
+        let mut e = self.u32(s.len() as u32 + 1);
+        e.0.extend(s.as_bytes());
+        e.0.push(0);
+        e
+    }
+    fn f64s(self, xs: &[f64]) -> Self {
+        xs.iter().fold(self, |e, &x| e.f64(x))
+    }
+    fn header(self, stamp_ns: u64) -> Self {
+        self.u32((stamp_ns / 1_000_000_000) as u32)
+            .u32((stamp_ns % 1_000_000_000) as u32)
+            .string("odom")
+    }
+    fn payload(self) -> Vec<u8> {
+        [vec![0, 1, 0, 0], self.0].concat()
+    }
+}
+
+/// An odometry at `stamp_ns` with forward speed `v`, the rest zero (the quaternion 1).
+fn odometry_cdr(stamp_ns: u64, v: f64) -> Vec<u8> {
+    let pose = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+    Enc::default()
+        .header(stamp_ns)
+        .string("base_link")
+        .f64s(&pose)
+        .f64s(&[0.0; 36])
+        .f64s(&[v, 0.0, 0.0, 0.0, 0.0, 0.0])
+        .f64s(&[0.0; 36])
+        .payload()
+}
+
+fn joint_state_cdr(stamp_ns: u64, names: &[&str], velocity: &[f64]) -> Vec<u8> {
+    let e = names.iter().fold(
+        Enc::default().header(stamp_ns).u32(names.len() as u32),
+        |e, n| e.string(n),
+    );
+    e.u32(0)
+        .u32(velocity.len() as u32)
+        .f64s(velocity)
+        .u32(0)
+        .payload()
+}
+
+/// A topic of a test bag: name, schema, message encoding, messages (log_time ns, payload).
+type TestTopic = (
+    &'static str,
+    &'static str,
+    &'static str,
+    Vec<(u64, Vec<u8>)>,
+);
+
+/// A bag `name` in a folder of this test process, written by the `mcap` crate's writer.
+fn bag(name: &str, topics: Vec<TestTopic>) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("wmr-identify-log-mcap-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    let mut w = mcap::Writer::new(std::io::BufWriter::new(
+        std::fs::File::create(&path).unwrap(),
+    ))
+    .unwrap();
+    for (topic, schema, encoding, messages) in topics {
+        let s = w.add_schema(schema, "ros2msg", b"").unwrap();
+        let channel_id = w
+            .add_channel(s, topic, encoding, &Default::default())
+            .unwrap();
+        for (sequence, (log_time, data)) in messages.iter().enumerate() {
+            let header = mcap::records::MessageHeader {
+                channel_id,
+                sequence: sequence as u32,
+                log_time: *log_time,
+                publish_time: *log_time,
+            };
+            w.write_to_known_channel(&header, data).unwrap();
+        }
+    }
+    w.finish().unwrap();
+    path
+}
+
+/// `n` odometry messages every 10 ms from 1 s, message `k` stamped at `stamp(k)` (ns).
+fn odometry_topic(n: usize, stamp: impl Fn(u64) -> u64) -> TestTopic {
+    let messages = (0..n as u64)
+        .map(|k| {
+            (
+                1_000_000_000 + 10_000_000 * k,
+                odometry_cdr(stamp(k), k as f64),
+            )
+        })
+        .collect();
+    ("/odom", "nav_msgs/msg/Odometry", "cdr", messages)
+}
+
+fn joint_topic(n: usize, message: impl Fn(u64, u64) -> Vec<u8>) -> TestTopic {
+    let messages = (0..n as u64)
+        .map(|k| {
+            let ns = 1_000_000_000 + 10_000_000 * k;
+            (ns, message(k, ns))
+        })
+        .collect();
+    (
+        "/joint_states",
+        "sensor_msgs/msg/JointState",
+        "cdr",
+        messages,
+    )
+}
+
+fn bag_refusal(name: &str, topics: Vec<TestTopic>) -> String {
+    match Log::read(&bag(name, topics), &ColumnMap::default()) {
+        Ok(_) => panic!("{name}: accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_stamps_are_refused_naming_the_topic_and_message() {
+    let stamp = |k: u64| 1_000_000_000 + 10_000_000 * k;
+    let m = bag_refusal(
+        "gap.mcap",
+        vec![odometry_topic(150, |k| {
+            stamp(k) + if k >= 119 { 1_000_000_000 } else { 0 }
+        })],
+    );
+    assert_names(
+        &m,
+        &[
+            "gap.mcap",
+            "`/odom` message 120",
+            "gap",
+            "`/odom` message 119",
+        ],
+    );
+    let m = bag_refusal(
+        "back.mcap",
+        vec![odometry_topic(150, |k| {
+            if k == 49 {
+                stamp(40)
+            } else {
+                stamp(k)
+            }
+        })],
+    );
+    assert_names(&m, &["back.mcap", "`/odom` message 50", "not after"]);
+    let m = bag_refusal("few.mcap", vec![odometry_topic(50, stamp)]);
+    assert_names(&m, &["few.mcap", "50 samples", "at least 100"]);
+}
+
+#[test]
+fn unstamped_odometry_is_read_on_log_time() {
+    let path = bag("unstamped.mcap", vec![odometry_topic(150, |_| 0)]);
+    let log = Log::read(&path, &ColumnMap::default()).unwrap();
+    assert_eq!(log.len(), 150);
+    assert!((log.dt() - 0.01).abs() < 1e-15, "dt {}", log.dt());
+    columns(&log, &[(Signal::V, |k| k as f64)]);
+}
+
+#[test]
+fn bad_messages_are_refused_naming_the_topic_message_and_the_fix() {
+    let stamp = |k: u64| 1_000_000_000 + 10_000_000 * k;
+    let odometry = || odometry_topic(150, stamp);
+    let m = bag_refusal(
+        "names.mcap",
+        vec![
+            odometry(),
+            joint_topic(150, |_, ns| {
+                joint_state_cdr(ns, &["left", "right"], &[1.0, 2.0])
+            }),
+        ],
+    );
+    assert_names(
+        &m,
+        &[
+            "names.mcap",
+            "`/joint_states` message 1",
+            "[left, right]",
+            "right_wheel",
+        ],
+    );
+    let m = bag_refusal(
+        "missing_velocity.mcap",
+        vec![
+            odometry(),
+            joint_topic(150, |k, ns| {
+                let v: &[f64] = if k == 6 { &[] } else { &[1.0, 2.0] };
+                joint_state_cdr(ns, &["right_wheel", "left_wheel"], v)
+            }),
+        ],
+    );
+    assert_names(
+        &m,
+        &["`/joint_states` message 7", "`velocity`", "every message"],
+    );
+    let three = Enc::default()
+        .u32(0)
+        .u32(0)
+        .u32(3)
+        .f64s(&[1.0, 2.0, 3.0])
+        .payload();
+    let m = bag_refusal(
+        "three.mcap",
+        vec![
+            odometry(),
+            (
+                "/efforts",
+                "std_msgs/msg/Float64MultiArray",
+                "cdr",
+                vec![(1_000_000_000, three)],
+            ),
+        ],
+    );
+    assert_names(
+        &m,
+        &[
+            "three.mcap",
+            "`/efforts` message 1",
+            "3 values",
+            "[right, left]",
+        ],
+    );
+    let (topic, schema, _, messages) = odometry();
+    let m = bag_refusal("ros1.mcap", vec![(topic, schema, "ros1", messages)]);
+    assert_names(&m, &["ros1.mcap", "/odom", "`ros1`", "not `cdr`"]);
+}
