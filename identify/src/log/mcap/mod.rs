@@ -284,7 +284,118 @@ struct Decoded {
     log_times: Vec<u64>,
 }
 
-/// Decodes the messages of `topic`, taken for `key`.
+/// The signals read for `key`, each with its message field.
+fn fields(key: &str) -> &'static [(Signal, &'static str)] {
+    match key {
+        "odom" => &[
+            (Signal::X, "pose.pose.position.x"),
+            (Signal::Y, "pose.pose.position.y"),
+            (Signal::Phi, "pose.pose.orientation (yaw)"),
+            (Signal::V, "twist.twist.linear.x"),
+            (Signal::W, "twist.twist.angular.z"),
+        ],
+        "joint_states" => &[
+            (Signal::OmegaR, "velocity[right_wheel]"),
+            (Signal::OmegaL, "velocity[left_wheel]"),
+            (Signal::TauR, "effort[right_wheel]"),
+            (Signal::TauL, "effort[left_wheel]"),
+        ],
+        "effort" => &[
+            (Signal::TauR, "data[0] (right)"),
+            (Signal::TauL, "data[1] (left)"),
+        ],
+        "wheel_speeds" => &[
+            (Signal::OmegaR, "data[0] (right)"),
+            (Signal::OmegaL, "data[1] (left)"),
+        ],
+        _ => &[(Signal::VCmd, "linear.x"), (Signal::WCmd, "angular.z")],
+    }
+}
+
+/// One message's stamp and the values of [`fields`]`(key)`; refused (in words) for a
+/// payload that does not decode, a `Float64MultiArray` of other than two values, or a
+/// joint state without the wheel joints. `has` says whether the joint states have
+/// velocities and efforts (set from the first message; later ones must agree).
+fn row(
+    key: &str,
+    payload: &[u8],
+    first: bool,
+    has: &mut [bool; 2],
+) -> Result<(Option<i128>, Vec<f64>), String> {
+    let mut c = Cdr::new(payload)?;
+    Ok(match kind_of(key) {
+        Kind::Odometry => {
+            let o = messages::odometry(&mut c)?;
+            (o.stamp, vec![o.x, o.y, o.yaw, o.v, o.w])
+        }
+        Kind::Twist => {
+            let (v, w) = messages::twist(&mut c)?;
+            (None, vec![v, w])
+        }
+        Kind::Float64MultiArray => {
+            let data = messages::float64_multi_array(&mut c)?;
+            if data.len() != 2 {
+                return Err(format!(
+                    "has {} values in `data`; `{key}` reads [right, left]",
+                    data.len()
+                ));
+            }
+            (None, data)
+        }
+        Kind::JointState => {
+            let j = messages::joint_state(&mut c)?;
+            (j.stamp, wheels(&j, first, has)?)
+        }
+    })
+}
+
+/// The right and left wheels' velocity, then effort, of a joint state (zero where `has`
+/// says the log has none).
+fn wheels(j: &messages::JointState, first: bool, has: &mut [bool; 2]) -> Result<Vec<f64>, String> {
+    let at = |wheel: &str| {
+        j.name.iter().position(|n| n == wheel).ok_or_else(|| {
+            format!(
+                "names the joints [{}], without `{wheel}`; name the wheel joints right_wheel \
+                 and left_wheel",
+                j.name.join(", ")
+            )
+        })
+    };
+    let (r, l) = (at("right_wheel")?, at("left_wheel")?);
+    let mut row = Vec::with_capacity(4);
+    for (f, (array, what)) in [(&j.velocity, "velocity"), (&j.effort, "effort")]
+        .into_iter()
+        .enumerate()
+    {
+        if first {
+            has[f] = !array.is_empty();
+        }
+        if has[f] == array.is_empty() {
+            return Err(format!(
+                "has {} `{what}` values where message 1 has {}; log the same fields in every \
+                 message",
+                array.len(),
+                if has[f] { "them" } else { "none" }
+            ));
+        }
+        if has[f] && array.len() != j.name.len() {
+            return Err(format!(
+                "has {} `{what}` values for {} joint names; give one per joint",
+                array.len(),
+                j.name.len()
+            ));
+        }
+        row.extend(if has[f] {
+            [array[r], array[l]]
+        } else {
+            [0.0; 2]
+        });
+    }
+    Ok(row)
+}
+
+/// Decodes the messages of `topic`, taken for `key` (a joint state's efforts are dropped
+/// when `efforts_taken`).
 fn decode(
     source: &str,
     key: &str,
@@ -292,113 +403,20 @@ fn decode(
     efforts_taken: bool,
 ) -> Result<Decoded, LogError> {
     let row_name = format!("`{}` message", topic.name);
-    let fields: Vec<(Signal, String)> = match key {
-        "odom" => vec![
-            (Signal::X, "pose.pose.position.x".into()),
-            (Signal::Y, "pose.pose.position.y".into()),
-            (Signal::Phi, "pose.pose.orientation (yaw)".into()),
-            (Signal::V, "twist.twist.linear.x".into()),
-            (Signal::W, "twist.twist.angular.z".into()),
-        ],
-        "joint_states" => vec![
-            (Signal::OmegaR, "velocity[right_wheel]".into()),
-            (Signal::OmegaL, "velocity[left_wheel]".into()),
-            (Signal::TauR, "effort[right_wheel]".into()),
-            (Signal::TauL, "effort[left_wheel]".into()),
-        ],
-        "effort" => vec![
-            (Signal::TauR, "data[0] (right)".into()),
-            (Signal::TauL, "data[1] (left)".into()),
-        ],
-        "wheel_speeds" => vec![
-            (Signal::OmegaR, "data[0] (right)".into()),
-            (Signal::OmegaL, "data[1] (left)".into()),
-        ],
-        _ => vec![
-            (Signal::VCmd, "linear.x".into()),
-            (Signal::WCmd, "angular.z".into()),
-        ],
-    };
+    let fields = fields(key);
     let n = topic.messages.len();
     let mut values: Vec<Vec<f64>> = vec![Vec::with_capacity(n); fields.len()];
     let mut stamps = Vec::with_capacity(n);
-    // For joint states: whether the first message has velocities, efforts.
     let mut has = [true, true];
     for (i, (_, payload)) in topic.messages.iter().enumerate() {
-        let bad = |message: String| LogError::Value {
-            source_name: source.into(),
-            place: format!("{row_name} {}", i + 1),
-            column: topic.schema.clone(),
-            message,
-        };
-        let mut c = Cdr::new(payload).map_err(&bad)?;
-        let row: Vec<f64> = match kind_of(key) {
-            Kind::Odometry => {
-                let o = messages::odometry(&mut c).map_err(&bad)?;
-                stamps.push(o.stamp);
-                vec![o.x, o.y, o.yaw, o.v, o.w]
-            }
-            Kind::Twist => {
-                let (v, w) = messages::twist(&mut c).map_err(&bad)?;
-                stamps.push(None);
-                vec![v, w]
-            }
-            Kind::Float64MultiArray => {
-                let data = messages::float64_multi_array(&mut c).map_err(&bad)?;
-                stamps.push(None);
-                if data.len() != 2 {
-                    return Err(bad(format!(
-                        "has {} values in `data`; `{key}` reads [right, left]",
-                        data.len()
-                    )));
-                }
-                data
-            }
-            Kind::JointState => {
-                let j = messages::joint_state(&mut c).map_err(&bad)?;
-                stamps.push(j.stamp);
-                let at = |wheel: &str| {
-                    j.name.iter().position(|n| n == wheel).ok_or_else(|| {
-                        bad(format!(
-                            "names the joints [{}], without `{wheel}`; name the wheel joints \
-                             right_wheel and left_wheel",
-                            j.name.join(", ")
-                        ))
-                    })
-                };
-                let (r, l) = (at("right_wheel")?, at("left_wheel")?);
-                let mut row = Vec::new();
-                for (f, (array, what)) in [(&j.velocity, "velocity"), (&j.effort, "effort")]
-                    .into_iter()
-                    .enumerate()
-                {
-                    if i == 0 {
-                        has[f] = !array.is_empty();
-                    }
-                    if has[f] == array.is_empty() {
-                        return Err(bad(format!(
-                            "has {} `{what}` values where message 1 has {}; log the same \
-                             fields in every message",
-                            array.len(),
-                            if has[f] { "them" } else { "none" }
-                        )));
-                    }
-                    if has[f] && array.len() != j.name.len() {
-                        return Err(bad(format!(
-                            "has {} `{what}` values for {} joint names; give one per joint",
-                            array.len(),
-                            j.name.len()
-                        )));
-                    }
-                    row.extend(if has[f] {
-                        [array[r], array[l]]
-                    } else {
-                        [0.0; 2]
-                    });
-                }
-                row
-            }
-        };
+        let (stamp, row) =
+            row(key, payload, i == 0, &mut has).map_err(|message| LogError::Value {
+                source_name: source.into(),
+                place: format!("{row_name} {}", i + 1),
+                column: topic.schema.clone(),
+                message,
+            })?;
+        stamps.push(stamp);
         for (column, x) in values.iter_mut().zip(row) {
             column.push(x);
         }
@@ -412,7 +430,7 @@ fn decode(
         .zip(values)
         .enumerate()
         .filter(|(f, _)| keep(*f))
-        .map(|(_, ((signal, field), values))| Column {
+        .map(|(_, (&(signal, field), values))| Column {
             signal,
             name: format!("{} {field}", topic.name),
             values,
