@@ -426,7 +426,7 @@ fn decode(
         _ => true,
     };
     let columns = fields
-        .into_iter()
+        .iter()
         .zip(values)
         .enumerate()
         .filter(|(f, _)| keep(*f))
