@@ -548,6 +548,28 @@ fn bad_messages_are_refused_naming_the_topic_message_and_the_fix() {
             "[right, left]",
         ],
     );
+    let two = Enc::default()
+        .u32(0)
+        .u32(0)
+        .u32(2)
+        .f64s(&[1.0, 2.0])
+        .payload();
+    let m = bag_refusal(
+        "one_effort.mcap",
+        vec![
+            odometry(),
+            (
+                "/efforts",
+                "std_msgs/msg/Float64MultiArray",
+                "cdr",
+                vec![(1_000_000_000, two)],
+            ),
+        ],
+    );
+    assert_names(
+        &m,
+        &["one_effort.mcap", "`/efforts` messages: 1", "at least 2"],
+    );
     let (topic, schema, _, messages) = odometry();
     let m = bag_refusal("ros1.mcap", vec![(topic, schema, "ros1", messages)]);
     assert_names(&m, &["ros1.mcap", "/odom", "`ros1`", "not `cdr`"]);

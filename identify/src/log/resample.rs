@@ -189,9 +189,8 @@ fn check(source: &str, stream: &Stream, least: usize) -> Result<(), LogError> {
             LogError::Columns {
                 source_name: source.into(),
                 message: format!(
-                    "{} samples of `{}`, too few to resample; log at least {least}",
-                    n,
-                    stream.row_name.trim_end_matches(" message")
+                    "{}s: {n}, too few to resample onto the base; log at least {least}",
+                    stream.row_name
                 ),
             }
         });
