@@ -2,10 +2,11 @@
 //!
 //! A file gives one or more [`Stream`]s, each on its own times (a CSV one, an MCAP one per
 //! topic). They are checked (finite, increasing time without a gap, finite values, at least
-//! [`MIN_SAMPLES`]) and put on one uniform base `t_k = t0 + k dt`: `dt` is the median step
-//! of the first stream (the odometry of an MCAP), `t0` the latest first time of the
-//! streams, and the base ends at the earliest last time. A first stream already uniform
-//! (every time within [`SNAP`] steps of `t0 + k dt`) keeps its own samples. On the base,
+//! [`MIN_SAMPLES`] samples in the first stream and two in the others) and put on one
+//! uniform base `t_k = t0 + k dt`: `dt` is the median step of the first stream (the
+//! odometry of an MCAP), `t0` the latest first time of the streams, and the base ends at
+//! the earliest last time. A first stream already uniform (every time within [`SNAP`]
+//! steps of `t0 + k dt`, `dt` its mean step) keeps its own samples and times. On the base,
 //! commands ([`Signal::is_command`]) are held from their latest sample (zero-order hold, as
 //! the robot applied them); measurements are interpolated linearly between the two samples
 //! around; `phi` is unwrapped (made continuous, steps within (-pi, pi]) first and stays
