@@ -459,3 +459,15 @@ fn an_angle_is_unwrapped_through_many_turns() {
     }
     assert!(phi[999] < -2.0 * PI * 31.0);
 }
+
+#[test]
+fn a_spreadsheet_export_with_a_bom_crlf_and_spaces_reads() {
+    let mut text = String::from("\u{feff}t, v ,w\r\n");
+    for k in 0..120 {
+        text.push_str(&format!("{} , {}, -{}\r\n", k as f64 * 0.01, k, 2 * k));
+    }
+    let log = Log::read(&file("excel.csv", &text), &ColumnMap::default()).unwrap();
+    assert_eq!(log.signal_list(), "v, w");
+    let want: Vec<f64> = (0..120).map(|k| -2.0 * k as f64).collect();
+    assert_eq!(log.get(Signal::W).unwrap(), want.as_slice());
+}
