@@ -89,14 +89,17 @@ const ROBOT: &[Expect] = &[
     (Signal::WCmd, |k| -(k as f64) / 4096.0),
 ];
 
-/// What `stamped.mcap` holds: log_time is 2-4 ms after each header stamp, so read on it the
-/// samples would be resampled and differ from the values written; with no effort topic, the
-/// joint states' efforts are read.
+/// What `stamped.mcap` holds: log_time is 2-4 ms after each header stamp (the odometry's,
+/// the joint states', the TwistStamped commands'), so read on it the samples would be
+/// resampled and differ from the values written; with no effort topic, the joint states'
+/// efforts are read.
 const STAMPED: &[Expect] = &[
     (Signal::V, |k| odom(k)[3]),
     (Signal::TauR, |k| joints(k)[2]),
     (Signal::TauL, |k| joints(k)[3]),
     (Signal::OmegaR, |k| joints(k)[0]),
+    (Signal::VCmd, |k| k as f64 / 2048.0),
+    (Signal::WCmd, |k| -(k as f64) / 4096.0),
 ];
 
 #[test]
@@ -113,7 +116,7 @@ fn the_bags_read_back_exactly_on_their_time() {
             "stamped.mcap",
             120,
             0.01,
-            "x, y, phi, v, w, tau_r, tau_l, omega_r, omega_l",
+            "x, y, phi, v, w, tau_r, tau_l, omega_r, omega_l, v_cmd, w_cmd",
             STAMPED,
         ),
     ];

@@ -27,7 +27,10 @@ pub const TOPIC_KEYS: [(&str, &str); 5] = [
         "wheel_speeds",
         "std_msgs/msg/Float64MultiArray [right, left] wheel speeds: omega_r, omega_l",
     ),
-    ("cmd_vel", "geometry_msgs/msg/Twist: v_cmd, w_cmd"),
+    (
+        "cmd_vel",
+        "geometry_msgs/msg/Twist or TwistStamped: v_cmd, w_cmd",
+    ),
 ];
 
 /// `key=name` pairs as the user wrote them (`t=time,v=odom_v,...`; for an MCAP

@@ -15,8 +15,9 @@ numbers and compare them exactly; the yaw goes through a quaternion (the test al
   (names in the order left_wheel, right_wheel), /wheel_efforts
   std_msgs/msg/Float64MultiArray [right, left], /cmd_vel geometry_msgs/msg/Twist; 150
   messages each, log_time 1 s + 20 ms k (the header stamps equal it).
-- stamped.mcap: /odom and /joint_states (with efforts) only, 120 messages, header stamps
-  5 s + 10 ms k, log_time 2, 3 or 4 ms later (k mod 3): the stamps must be the time.
+- stamped.mcap: /odom, /joint_states (with efforts) and /cmd_vel
+  geometry_msgs/msg/TwistStamped, 120 messages, header stamps 5 s + 10 ms k, log_time 2, 3
+  or 4 ms later (k mod 3): the stamps must be the time.
 - two_odom.mcap: /odom and /odom_filtered, both nav_msgs/msg/Odometry, 100 messages.
 - unknown.mcap: /chatter std_msgs/msg/String and /imu_temp std_msgs/msg/Float64 only.
 - nan_odom.mcap: /odom, 100 messages, twist.twist.linear.x NaN in message k = 42 (the 43rd).
@@ -62,6 +63,10 @@ FLOAT64_MULTI_ARRAY = (
     + SEP + "MSG: std_msgs/MultiArrayDimension\nstring label\nuint32 size\nuint32 stride\n"
 )
 TWIST_TOP = "geometry_msgs/Vector3 linear\ngeometry_msgs/Vector3 angular\n" + SEP + VECTOR3
+TWIST_STAMPED = (
+    "std_msgs/Header header\ngeometry_msgs/Twist twist\n" + SEP + HEADER + SEP + TWIST + SEP +
+    VECTOR3
+)
 
 
 def value_odom(k, shift=0.0):
@@ -146,12 +151,19 @@ def stamped(path):
         w = Writer(f)
         s_odom = w.register_msgdef("nav_msgs/msg/Odometry", ODOMETRY)
         s_js = w.register_msgdef("sensor_msgs/msg/JointState", JOINT_STATE)
+        s_ts = w.register_msgdef("geometry_msgs/msg/TwistStamped", TWIST_STAMPED)
         for k in range(120):
             ns = 5_000_000_000 + 10_000_000 * k
             late = ns + (2 + k % 3) * 1_000_000
             w.write_message("/odom", s_odom, odometry(k, ns), log_time=late, sequence=k)
             w.write_message("/joint_states", s_js, joints(k, ns), log_time=late + 1000,
                             sequence=k)
+            lin, ang = value_twist(k)
+            w.write_message("/cmd_vel", s_ts,
+                            {"header": {"stamp": stamp(ns), "frame_id": "base_link"},
+                             "twist": {"linear": {"x": lin, "y": 0.0, "z": 0.0},
+                                       "angular": {"x": 0.0, "y": 0.0, "z": ang}}},
+                            log_time=late + 2000, sequence=k)
         w.finish()
 
 

@@ -16,15 +16,18 @@ pub enum Kind {
     Float64MultiArray,
     /// `geometry_msgs/msg/Twist`.
     Twist,
+    /// `geometry_msgs/msg/TwistStamped`.
+    TwistStamped,
 }
 
 impl Kind {
     /// Every kind read.
-    pub const ALL: [Kind; 4] = [
+    pub const ALL: [Kind; 5] = [
         Kind::Odometry,
         Kind::JointState,
         Kind::Float64MultiArray,
         Kind::Twist,
+        Kind::TwistStamped,
     ];
 
     /// The schema name.
@@ -34,6 +37,7 @@ impl Kind {
             Kind::JointState => "sensor_msgs/msg/JointState",
             Kind::Float64MultiArray => "std_msgs/msg/Float64MultiArray",
             Kind::Twist => "geometry_msgs/msg/Twist",
+            Kind::TwistStamped => "geometry_msgs/msg/TwistStamped",
         }
     }
 
@@ -42,11 +46,6 @@ impl Kind {
         Kind::ALL
             .into_iter()
             .find(|k| k.name() == name || k.name().replacen("/msg/", "/", 1) == name)
-    }
-
-    /// Whether its messages start with a `std_msgs/Header` (a stamp).
-    pub fn has_header(self) -> bool {
-        matches!(self, Kind::Odometry | Kind::JointState)
     }
 }
 
@@ -153,4 +152,10 @@ pub fn twist(c: &mut Cdr) -> Result<(f64, f64), String> {
     c.skip_f64s(4, "linear")?;
     let w = c.f64("angular.z")?;
     Ok((v, w))
+}
+
+/// Decodes a `geometry_msgs/msg/TwistStamped`: its stamp and `(twist.linear.x,
+/// twist.angular.z)`.
+pub fn twist_stamped(c: &mut Cdr) -> Result<(Option<i128>, (f64, f64)), String> {
+    Ok((header(c)?, twist(c)?))
 }

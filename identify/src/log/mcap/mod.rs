@@ -10,7 +10,7 @@
 //! | `joint_states` | `sensor_msgs/msg/JointState` | `omega_r`, `omega_l` (velocity), `tau_r`, `tau_l` (effort) of the joints named `right_wheel`, `left_wheel` |
 //! | `effort` | `std_msgs/msg/Float64MultiArray` | `tau_r`, `tau_l` from `data = [right, left]` |
 //! | `wheel_speeds` | `std_msgs/msg/Float64MultiArray` | `omega_r`, `omega_l` from `data = [right, left]` |
-//! | `cmd_vel` | `geometry_msgs/msg/Twist` | `v_cmd` (`linear.x`), `w_cmd` (`angular.z`) |
+//! | `cmd_vel` | `geometry_msgs/msg/Twist` or `TwistStamped` | `v_cmd` (`linear.x`), `w_cmd` (`angular.z`) |
 //!
 //! A key the `--columns` map gives (`odom=/odom`) takes that topic; a key it does not give
 //! takes the one topic of its schema that no other key took, and several such topics are
@@ -75,14 +75,28 @@ impl Topic {
     }
 }
 
-/// The schema each topic key takes.
-fn kind_of(key: &str) -> Kind {
+/// The schemas each topic key takes.
+fn kinds(key: &str) -> &'static [Kind] {
     match key {
-        "odom" => Kind::Odometry,
-        "joint_states" => Kind::JointState,
-        "cmd_vel" => Kind::Twist,
-        _ => Kind::Float64MultiArray,
+        "odom" => &[Kind::Odometry],
+        "joint_states" => &[Kind::JointState],
+        "cmd_vel" => &[Kind::Twist, Kind::TwistStamped],
+        _ => &[Kind::Float64MultiArray],
     }
+}
+
+/// The kind of a topic of schema `schema`, if `key` takes it.
+fn taken(key: &str, schema: &str) -> Option<Kind> {
+    Kind::of(schema).filter(|k| kinds(key).contains(k))
+}
+
+/// The schemas `key` takes, in words.
+fn schemas(key: &str) -> String {
+    kinds(key)
+        .iter()
+        .map(|k| k.name())
+        .collect::<Vec<_>>()
+        .join(" or ")
 }
 
 /// Reads the MCAP at `path`.
@@ -126,7 +140,7 @@ pub fn read(path: &Path, columns: &ColumnMap) -> Result<Log, LogError> {
     }
     let Some(base) = ["odom", "joint_states"]
         .iter()
-        .find_map(|b| chosen.iter().position(|(k, _)| k == b))
+        .find_map(|b| chosen.iter().position(|(k, _, _)| k == b))
     else {
         return Err(refused(format!(
             "has no {} nor {} topic to give the time base and the velocities (taken: {}); \
@@ -135,13 +149,13 @@ pub fn read(path: &Path, columns: &ColumnMap) -> Result<Log, LogError> {
             Kind::JointState.name(),
             chosen
                 .iter()
-                .map(|(_, t)| t.shown())
+                .map(|(_, t, _)| t.shown())
                 .collect::<Vec<_>>()
                 .join(", ")
         )));
     };
     let mut decoded = Vec::new();
-    for (key, topic) in &chosen {
+    for (key, topic, kind) in &chosen {
         if topic.encoding != "cdr" {
             return Err(refused(format!(
                 "topic {} is encoded as `{}`, not `cdr`: only ROS 2 bags are read; convert \
@@ -150,8 +164,8 @@ pub fn read(path: &Path, columns: &ColumnMap) -> Result<Log, LogError> {
                 topic.encoding
             )));
         }
-        let efforts_taken = chosen.iter().any(|(k, _)| k == "effort");
-        decoded.push(decode(&source, key, topic, efforts_taken)?);
+        let efforts_taken = chosen.iter().any(|(k, _, _)| k == "effort");
+        decoded.push(decode(&source, key, topic, *kind, efforts_taken)?);
     }
     let stamped = decoded.iter().all(|d| d.stamps.iter().all(Option::is_some));
     let times: Vec<Vec<i128>> = decoded
@@ -220,14 +234,16 @@ fn topics(path: &Path, source: &str) -> Result<Vec<Topic>, LogError> {
     Ok(topics)
 }
 
-/// The topic each key takes (see the [module](self)), in [`TOPIC_KEYS`] order; refused (in
-/// words) for a named topic that is absent or of another schema, or several topics a key
-/// could take.
-fn choose<'t>(topics: &'t [Topic], map: &ColumnMap) -> Result<Vec<(String, &'t Topic)>, String> {
+/// The topic each key takes (see the [module](self)), with its kind, in [`TOPIC_KEYS`]
+/// order; refused (in words) for a named topic that is absent or of another schema, or
+/// several topics a key could take.
+fn choose<'t>(
+    topics: &'t [Topic],
+    map: &ColumnMap,
+) -> Result<Vec<(String, &'t Topic, Kind)>, String> {
     let named: Vec<&str> = map.entries().iter().map(|(_, t)| t.as_str()).collect();
     let mut chosen = Vec::new();
     for (key, _) in TOPIC_KEYS {
-        let kind = kind_of(key);
         if let Some(name) = map.get(key) {
             let Some(topic) = topics.iter().find(|t| t.name == name) else {
                 return Err(format!(
@@ -239,33 +255,34 @@ fn choose<'t>(topics: &'t [Topic], map: &ColumnMap) -> Result<Vec<(String, &'t T
                         .join(", ")
                 ));
             };
-            if Kind::of(&topic.schema) != Some(kind) {
+            let Some(kind) = taken(key, &topic.schema) else {
                 return Err(format!(
                     "--columns {key}={name}: the topic is {}, where `{key}` reads {}",
                     topic.shown(),
-                    kind.name()
+                    schemas(key)
                 ));
-            }
-            chosen.push((key.to_string(), topic));
+            };
+            chosen.push((key.to_string(), topic, kind));
         } else if key != "wheel_speeds" {
-            let free: Vec<&Topic> = topics
+            let free: Vec<(&Topic, Kind)> = topics
                 .iter()
-                .filter(|t| Kind::of(&t.schema) == Some(kind) && !named.contains(&t.name.as_str()))
+                .filter(|t| !named.contains(&t.name.as_str()))
+                .filter_map(|t| Some((t, taken(key, &t.schema)?)))
                 .collect();
             match free.as_slice() {
                 [] => {}
-                [one] => chosen.push((key.to_string(), *one)),
+                [(one, kind)] => chosen.push((key.to_string(), *one, *kind)),
                 several => {
                     return Err(format!(
                         "has {} {} topics ({}); pick one with --columns {key}={}",
                         several.len(),
-                        kind.name(),
+                        schemas(key),
                         several
                             .iter()
-                            .map(|t| t.name.as_str())
+                            .map(|(t, _)| t.name.as_str())
                             .collect::<Vec<_>>()
                             .join(", "),
-                        several[0].name
+                        several[0].0.name
                     ))
                 }
             }
@@ -318,12 +335,13 @@ fn fields(key: &str) -> &'static [(Signal, &'static str)] {
 /// velocities and efforts (set from the first message; later ones must agree).
 fn row(
     key: &str,
+    kind: Kind,
     payload: &[u8],
     first: bool,
     has: &mut [bool; 2],
 ) -> Result<(Option<i128>, Vec<f64>), String> {
     let mut c = Cdr::new(payload)?;
-    Ok(match kind_of(key) {
+    Ok(match kind {
         Kind::Odometry => {
             let o = messages::odometry(&mut c)?;
             (o.stamp, vec![o.x, o.y, o.yaw, o.v, o.w])
@@ -331,6 +349,10 @@ fn row(
         Kind::Twist => {
             let (v, w) = messages::twist(&mut c)?;
             (None, vec![v, w])
+        }
+        Kind::TwistStamped => {
+            let (stamp, (v, w)) = messages::twist_stamped(&mut c)?;
+            (stamp, vec![v, w])
         }
         Kind::Float64MultiArray => {
             let data = messages::float64_multi_array(&mut c)?;
@@ -394,12 +416,13 @@ fn wheels(j: &messages::JointState, first: bool, has: &mut [bool; 2]) -> Result<
     Ok(row)
 }
 
-/// Decodes the messages of `topic`, taken for `key` (a joint state's efforts are dropped
-/// when `efforts_taken`).
+/// Decodes the messages of `topic`, of `kind`, taken for `key` (a joint state's efforts are
+/// dropped when `efforts_taken`).
 fn decode(
     source: &str,
     key: &str,
     topic: &Topic,
+    kind: Kind,
     efforts_taken: bool,
 ) -> Result<Decoded, LogError> {
     let row_name = format!("`{}` message", topic.name);
@@ -410,7 +433,7 @@ fn decode(
     let mut has = [true, true];
     for (i, (_, payload)) in topic.messages.iter().enumerate() {
         let (stamp, row) =
-            row(key, payload, i == 0, &mut has).map_err(|message| LogError::Value {
+            row(key, kind, payload, i == 0, &mut has).map_err(|message| LogError::Value {
                 source_name: source.into(),
                 place: format!("{row_name} {}", i + 1),
                 column: topic.schema.clone(),
