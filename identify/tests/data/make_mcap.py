@@ -123,60 +123,14 @@ def joints(k, ns):
     }
 
 
-def robot(path):
-    with open(path, "wb") as f:
-        w = Writer(f)
-        s_odom = w.register_msgdef("nav_msgs/msg/Odometry", ODOMETRY)
-        s_js = w.register_msgdef("sensor_msgs/msg/JointState", JOINT_STATE)
-        s_eff = w.register_msgdef("std_msgs/msg/Float64MultiArray", FLOAT64_MULTI_ARRAY)
-        s_tw = w.register_msgdef("geometry_msgs/msg/Twist", TWIST_TOP)
-        for k in range(150):
-            ns = 1_000_000_000 + 20_000_000 * k
-            w.write_message("/odom", s_odom, odometry(k, ns), log_time=ns, sequence=k)
-            w.write_message("/joint_states", s_js, joints(k, ns), log_time=ns, sequence=k)
-            right, left = value_efforts(k)
-            layout = {"dim": [{"label": "wheels", "size": 2, "stride": 2}], "data_offset": 0}
-            w.write_message("/wheel_efforts", s_eff, {"layout": layout, "data": [right, left]},
-                            log_time=ns, sequence=k)
-            lin, ang = value_twist(k)
-            w.write_message("/cmd_vel", s_tw,
-                            {"linear": {"x": lin, "y": 0.0, "z": 0.0},
-                             "angular": {"x": 0.0, "y": 0.0, "z": ang}},
-                            log_time=ns, sequence=k)
-        w.finish()
+def twist(k):
+    lin, ang = value_twist(k)
+    return {"linear": {"x": lin, "y": 0.0, "z": 0.0}, "angular": {"x": 0.0, "y": 0.0, "z": ang}}
 
 
-def stamped(path):
-    with open(path, "wb") as f:
-        w = Writer(f)
-        s_odom = w.register_msgdef("nav_msgs/msg/Odometry", ODOMETRY)
-        s_js = w.register_msgdef("sensor_msgs/msg/JointState", JOINT_STATE)
-        s_ts = w.register_msgdef("geometry_msgs/msg/TwistStamped", TWIST_STAMPED)
-        for k in range(120):
-            ns = 5_000_000_000 + 10_000_000 * k
-            late = ns + (2 + k % 3) * 1_000_000
-            w.write_message("/odom", s_odom, odometry(k, ns), log_time=late, sequence=k)
-            w.write_message("/joint_states", s_js, joints(k, ns), log_time=late + 1000,
-                            sequence=k)
-            lin, ang = value_twist(k)
-            w.write_message("/cmd_vel", s_ts,
-                            {"header": {"stamp": stamp(ns), "frame_id": "base_link"},
-                             "twist": {"linear": {"x": lin, "y": 0.0, "z": 0.0},
-                                       "angular": {"x": 0.0, "y": 0.0, "z": ang}}},
-                            log_time=late + 2000, sequence=k)
-        w.finish()
-
-
-def odometry_only(path, topics):
-    """100 messages of each of `topics`, {topic: message k at ns}, every 20 ms from 2 s."""
-    with open(path, "wb") as f:
-        w = Writer(f)
-        s_odom = w.register_msgdef("nav_msgs/msg/Odometry", ODOMETRY)
-        for k in range(100):
-            ns = 2_000_000_000 + 20_000_000 * k
-            for topic, message in topics.items():
-                w.write_message(topic, s_odom, message(k, ns), log_time=ns)
-        w.finish()
+def efforts(k):
+    layout = {"dim": [{"label": "wheels", "size": 2, "stride": 2}], "data_offset": 0}
+    return {"layout": layout, "data": list(value_efforts(k))}
 
 
 def nan_at_42(k, ns):
@@ -186,23 +140,66 @@ def nan_at_42(k, ns):
     return msg
 
 
-def unknown(path):
+def write_bag(path, schemas, n, messages):
+    """`n` rounds of `messages(k)`, a list of (topic, schema name, message, log_time ns);
+    `schemas` maps each schema name to its definition."""
     with open(path, "wb") as f:
         w = Writer(f)
-        s_str = w.register_msgdef("std_msgs/msg/String", "string data\n")
-        s_f = w.register_msgdef("std_msgs/msg/Float64", "float64 data\n")
-        for k in range(5):
-            ns = 1_000_000_000 * (k + 1)
-            w.write_message("/chatter", s_str, {"data": f"hello {k}"}, log_time=ns)
-            w.write_message("/imu_temp", s_f, {"data": 20.0 + k}, log_time=ns)
+        registered = {name: w.register_msgdef(name, text) for name, text in schemas.items()}
+        for k in range(n):
+            for topic, schema, message, log_time in messages(k):
+                w.write_message(topic, registered[schema], message, log_time=log_time,
+                                sequence=k)
         w.finish()
+
+
+ODOM = "nav_msgs/msg/Odometry"
+JS = "sensor_msgs/msg/JointState"
+F64A = "std_msgs/msg/Float64MultiArray"
+TW = "geometry_msgs/msg/Twist"
+TWS = "geometry_msgs/msg/TwistStamped"
+
+
+def robot(k):
+    ns = 1_000_000_000 + 20_000_000 * k
+    return [("/odom", ODOM, odometry(k, ns), ns), ("/joint_states", JS, joints(k, ns), ns),
+            ("/wheel_efforts", F64A, efforts(k), ns), ("/cmd_vel", TW, twist(k), ns)]
+
+
+def stamped(k):
+    ns = 5_000_000_000 + 10_000_000 * k
+    late = ns + (2 + k % 3) * 1_000_000
+    command = {"header": {"stamp": stamp(ns), "frame_id": "base_link"}, "twist": twist(k)}
+    return [("/odom", ODOM, odometry(k, ns), late),
+            ("/joint_states", JS, joints(k, ns), late + 1000),
+            ("/cmd_vel", TWS, command, late + 2000)]
+
+
+def odometry_only(topics):
+    """Message k of each of `topics` ({topic: message k at ns}), every 20 ms from 2 s."""
+    def messages(k):
+        ns = 2_000_000_000 + 20_000_000 * k
+        return [(topic, ODOM, message(k, ns), ns) for topic, message in topics.items()]
+    return messages
+
+
+def unknown(k):
+    ns = 1_000_000_000 * (k + 1)
+    return [("/chatter", "std_msgs/msg/String", {"data": f"hello {k}"}, ns),
+            ("/imu_temp", "std_msgs/msg/Float64", {"data": 20.0 + k}, ns)]
 
 
 if __name__ == "__main__":
     out = Path(sys.argv[1] if len(sys.argv) > 1 else ".")
-    robot(out / "robot.mcap")
-    stamped(out / "stamped.mcap")
-    odometry_only(out / "two_odom.mcap",
-                  {"/odom": odometry, "/odom_filtered": lambda k, ns: odometry(k, ns, 1.0)})
-    unknown(out / "unknown.mcap")
-    odometry_only(out / "nan_odom.mcap", {"/odom": nan_at_42})
+    write_bag(out / "robot.mcap",
+              {ODOM: ODOMETRY, JS: JOINT_STATE, F64A: FLOAT64_MULTI_ARRAY, TW: TWIST_TOP},
+              150, robot)
+    write_bag(out / "stamped.mcap", {ODOM: ODOMETRY, JS: JOINT_STATE, TWS: TWIST_STAMPED},
+              120, stamped)
+    write_bag(out / "two_odom.mcap", {ODOM: ODOMETRY}, 100,
+              odometry_only({"/odom": odometry,
+                             "/odom_filtered": lambda k, ns: odometry(k, ns, 1.0)}))
+    write_bag(out / "unknown.mcap",
+              {"std_msgs/msg/String": "string data\n", "std_msgs/msg/Float64": "float64 data\n"},
+              5, unknown)
+    write_bag(out / "nan_odom.mcap", {ODOM: ODOMETRY}, 100, odometry_only({"/odom": nan_at_42}))
