@@ -16,6 +16,7 @@ pub mod log;
 pub mod method;
 pub mod model;
 pub mod options;
+pub mod replay;
 pub mod report;
 pub mod scenario;
 pub mod signal;

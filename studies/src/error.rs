@@ -28,6 +28,9 @@ pub enum StudyError {
     /// read back; says which part and what to do.
     #[error("{0}")]
     Parts(String),
+    /// An identification refused (its log, base scenario, options or fit; names them).
+    #[error(transparent)]
+    Identify(#[from] wmr_identify::IdentifyError),
     /// The worker threads could not start.
     #[error("cannot start worker threads: {0}")]
     Threads(#[from] rayon::ThreadPoolBuildError),

@@ -13,6 +13,7 @@
 pub mod cli;
 pub mod compare;
 pub mod error;
+pub mod identify;
 pub mod montecarlo;
 pub mod paper;
 pub mod progress;

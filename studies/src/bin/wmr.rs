@@ -1,5 +1,5 @@
 //! The `wmr` program: run a scenario, show a built-in, list the plug-ins, Monte Carlo (whole,
-//! or in shards merged afterwards), tuning.
+//! or in shards merged afterwards), tuning, identification from a log.
 //!
 //! Exit status: 0 done; 1 the results are written but the run diverged or was degraded; 2 the
 //! input (a file, a flag, an `--out` that may not be replaced) was refused, nothing is
@@ -13,6 +13,8 @@ use std::sync::Arc;
 use wmr_batch::manifest::MANIFEST;
 use wmr_batch::{Flags, Shard, Study};
 use wmr_core::{MonteCarlo, Scenario};
+use wmr_identify::log::ColumnMap;
+use wmr_identify::{IdentifyError, ModelKind, Options};
 use wmr_report::{output, ResultDir};
 use wmr_scenarios::UnknownScenario;
 use wmr_studies::cli::{self, complain, say};
@@ -129,6 +131,41 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Identify a plant's parameters from a robot's log (a trace.csv, any CSV with
+    /// --columns, an MCAP bag); write DIR/identified.toml (the base scenario with the
+    /// estimates and a [montecarlo] set from their intervals), DIR/report.json, DIR/fit.svg,
+    /// DIR/residuals.svg and DIR/index.html. See docs/identify.md.
+    Identify {
+        /// The log: a CSV file with a header, or an MCAP file.
+        log: PathBuf,
+        /// The base scenario whose plant is identified (geometry taken as known): a built-in
+        /// name or a TOML path [default: paper-asmdc].
+        #[arg(long, default_value = "paper-asmdc")]
+        scenario: String,
+        /// The model: rigid, dc_motor or slip [default: from the base's plant].
+        #[arg(long)]
+        model: Option<String>,
+        /// Which of the log's columns (CSV) or topics (MCAP) hold which signal, e.g.
+        /// `t=time,v=odom_v,w=odom_w,tau_r=effort_r,tau_l=effort_l` [default: wmr's trace
+        /// names].
+        #[arg(long, value_name = "MAP")]
+        columns: Option<String>,
+        /// Parameters held at the base's values instead of estimated, e.g.
+        /// `coulomb_v,coulomb_w`.
+        #[arg(long, value_name = "A,B")]
+        fix: Option<String>,
+        /// Confidence level of the intervals, in (0, 1).
+        #[arg(long, default_value_t = 0.95)]
+        confidence: f64,
+        /// Output folder [default: out/LOG-identify, LOG the log's file name without its
+        /// extension].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Replace the --out folder even if it holds files wmr did not write (never the
+        /// current or home folder, nor one holding an input).
+        #[arg(long)]
+        force: bool,
+    },
     /// List every registered plug-in with its parameters and defaults, and the built-ins.
     List,
 }
@@ -187,6 +224,24 @@ fn main() -> ExitCode {
                 threads,
             };
             tune(&scenario, &flags, Out { dir: out, force }, progress)
+        }
+        Command::Identify {
+            log,
+            scenario,
+            model,
+            columns,
+            fix,
+            confidence,
+            out,
+            force,
+        } => {
+            let flags = IdentifyFlags {
+                model,
+                columns,
+                fix,
+                confidence,
+            };
+            identify(&log, &scenario, &flags, Out { dir: out, force })
         }
         Command::List => say(&cli::list()).err().unwrap_or(cli::DONE),
     };
@@ -461,4 +516,81 @@ fn tune(scenario: &str, flags: &TuneFlags, out: Out, progress: bool) -> u8 {
     } else {
         cli::DONE
     })
+}
+
+/// The flags of `wmr identify` that change the identification.
+struct IdentifyFlags {
+    model: Option<String>,
+    columns: Option<String>,
+    fix: Option<String>,
+    confidence: f64,
+}
+
+impl IdentifyFlags {
+    /// The identification's options and the column map; refused naming the flag.
+    fn parse(&self) -> Result<(Options, ColumnMap), IdentifyError> {
+        let model = self
+            .model
+            .as_deref()
+            .map(ModelKind::from_name)
+            .transpose()?;
+        let fixed = self
+            .fix
+            .as_deref()
+            .map(|list| {
+                list.split(',')
+                    .map(str::trim)
+                    .filter(|n| !n.is_empty())
+                    .map(String::from)
+                    .collect()
+            })
+            .unwrap_or_default();
+        let options = Options {
+            model,
+            confidence: self.confidence,
+            fixed,
+            ..Options::default()
+        };
+        options.validate().map_err(|e| match e {
+            IdentifyError::Option { message, .. } => IdentifyError::Option {
+                option: "--confidence".into(),
+                message,
+            },
+            other => other,
+        })?;
+        let columns = match &self.columns {
+            Some(text) => ColumnMap::parse(text)?,
+            None => ColumnMap::default(),
+        };
+        Ok((options, columns))
+    }
+}
+
+/// `wmr identify`: every input is read and the identification done before the output folder
+/// is begun, so a refusal (a flag, the scenario, the log, what the log cannot determine)
+/// writes nothing; then the five files are staged and committed together.
+fn identify(log: &std::path::Path, scenario: &str, flags: &IdentifyFlags, out: Out) -> u8 {
+    let started = std::time::Instant::now();
+    let result = (|| {
+        let (options, columns) = flags.parse()?;
+        let base = wmr_scenarios::load(scenario)?;
+        let results = wmr_studies::identify::run(log, &columns, base, &options)?;
+        let stem = log
+            .file_stem()
+            .map_or("log".into(), |s| s.to_string_lossy().into_owned());
+        let inputs = std::iter::once(log.to_path_buf()).chain(wmr_scenarios::scenario_file(scenario));
+        let dir = out.begin(
+            "wmr identify",
+            || PathBuf::from("out").join(format!("{stem}-identify")),
+            inputs,
+        )?;
+        wmr_studies::identify::write(&dir, &results)?;
+        wmr_studies::identify::page(&dir, &results, started)?;
+        let dir = dir.commit()?;
+        Ok::<_, StudyError>(results.text(&dir))
+    })();
+    match result {
+        Ok(text) => say(&text).err().unwrap_or(cli::DONE),
+        Err(e) => fail(&e),
+    }
 }
