@@ -247,11 +247,16 @@ mod tests {
         fn observe(&mut self, s: &Sample) {
             self.t.push(s.t);
             let p = &s.state.pose;
-            let rigid = [p.x, p.y, p.phi, s.state.nu[0], s.state.nu[1]];
-            let row = rigid
-                .iter()
-                .chain(&[s.applied[0], s.applied[1]])
-                .chain(s.internal);
+            let rigid = [
+                p.x,
+                p.y,
+                p.phi,
+                s.state.nu[0],
+                s.state.nu[1],
+                s.applied[0],
+                s.applied[1],
+            ];
+            let row = rigid.iter().chain(s.internal);
             for (c, &x) in self.columns.iter_mut().zip(row) {
                 c.push(x);
             }
@@ -260,8 +265,10 @@ mod tests {
 
     /// On the realistic robot's plant (DC motors behind a 20 ms delay, wheels that slip,
     /// internal wheel speeds and lateral velocity), the replay on the applied torques of a
-    /// closed-loop run of `wmr`'s simulator retraces that run: the same plant and integrator
-    /// held on the same inputs agree to rounding.
+    /// closed-loop run of `wmr`'s simulator retraces that run: from the run's start (the
+    /// same plant and integrator held on the same inputs) to rounding; from 0.5 s in, where
+    /// the log has the wheel speeds but not the lateral velocity (started at 0 by rolling
+    /// without slip), to within what that start costs (measured: 2.6e-6 in m/s, rad/s).
     #[test]
     fn retraces_the_simulators_run_of_a_slipping_robot() {
         let mut s = wmr_scenarios::builtin("realistic-asmdc").expect("a built-in");
@@ -281,16 +288,21 @@ mod tests {
         }
         let dt = rec.t[1] - rec.t[0];
         let log = Log::uniform("<simulated>", rec.t[0], dt, columns).expect("a valid log");
-        let from = 500;
-        let out = replay(&s, &log, from).expect("replays");
-        let mut worst = 0.0f64;
-        for sig in [Signal::V, Signal::W, Signal::OmegaR, Signal::OmegaL] {
-            let (a, b) = (out.get(sig).expect("replayed"), log.get(sig).expect("logged"));
-            for k in 0..a.len() {
-                worst = worst.max((a[k] - b[from + k]).abs());
+        for (from, tolerance) in [(0, 1e-12), (500, 1e-5)] {
+            let out = replay(&s, &log, from).expect("replays");
+            let mut worst = 0.0f64;
+            for sig in [Signal::V, Signal::W, Signal::OmegaR, Signal::OmegaL] {
+                let (a, b) = (out.get(sig).expect("replayed"), log.get(sig).expect("logged"));
+                assert_eq!(a.len(), log.len() - from);
+                for k in 0..a.len() {
+                    worst = worst.max((a[k] - b[from + k]).abs());
+                }
             }
+            assert!(
+                worst < tolerance,
+                "from sample {from}: the replay departs from the run by {worst:e}"
+            );
         }
-        assert!(worst < 1e-9, "replay departs from the run by {worst:e}");
     }
 
     #[test]

@@ -8,8 +8,15 @@ mod tuning;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use wmr_core::{Observer, Sample};
 use wmr_identify::log::ColumnMap;
-use wmr_identify::{Options, Signal};
+use wmr_identify::replay::replay;
+use wmr_identify::{
+    identified, Diagnostics, Estimate, Identification, Log, ModelKind, Options, OutputFit, Report,
+    Signal,
+};
+use wmr_report::ResultDir;
+use wmr_studies::identify::Results;
 use wmr_plants::{DifferentialDrive, Friction};
 use wmr_studies::builtin;
 
@@ -46,6 +53,7 @@ fn trace(dir: &Path) -> (PathBuf, PathBuf) {
     truth.name = "truth".into();
     truth.sim.t_end = 20.0;
     truth.disturbances.clear();
+    truth.windows = vec![wmr_core::Window::new("5-20s", 5.0, 20.0)];
     truth.plant = Box::new(DifferentialDrive {
         friction: Some(FRICTION),
         ..DifferentialDrive::default()
@@ -269,4 +277,161 @@ fn refusals_name_what_the_user_gave_and_write_nothing() {
     assert!(stderr.contains("mine") && stderr.contains("--force"), "{stderr}");
     assert_eq!(listing(&mine), ["notes.txt"]);
     assert_eq!(std::fs::read_to_string(mine.join("notes.txt")).unwrap(), "mine");
+}
+
+/// Each sample of a run: `t, x, y, phi, v, w, tau_r, tau_l`.
+#[derive(Default)]
+struct Rows(Vec<[f64; 8]>);
+
+impl Observer for Rows {
+    fn observe(&mut self, s: &Sample) {
+        let p = &s.state.pose;
+        self.0.push([
+            s.t,
+            p.x,
+            p.y,
+            p.phi,
+            s.state.nu[0],
+            s.state.nu[1],
+            s.u[0],
+            s.u[1],
+        ]);
+    }
+}
+
+/// An estimate of `name` written to the plant's nominal and actual fields.
+fn exact(name: &str, unit: &str, value: f64) -> Estimate {
+    Estimate {
+        name: name.into(),
+        unit: unit.into(),
+        value,
+        std_error: 0.01 * value,
+        interval: [0.98 * value, 1.02 * value],
+        fields: vec![format!("plant.nominal.{name}"), format!("plant.actual.{name}")],
+        montecarlo: Some(name.into()),
+    }
+}
+
+/// Every `data-pointer` of the page with the `data-value` next to it.
+fn page_numbers(page: &str) -> Vec<(String, String)> {
+    let attr = |cell: &str, name: &str| {
+        let key = format!("{name}=\"");
+        cell.find(&key).map(|i| {
+            let rest = &cell[i + key.len()..];
+            rest[..rest.find('"').expect("a closed attribute")].to_string()
+        })
+    };
+    page.split("<td ")
+        .skip(1)
+        .filter_map(|cell| {
+            let cell = &cell[..cell.find('>').expect("a closed tag")];
+            Some((attr(cell, "data-pointer")?, attr(cell, "data-value")?))
+        })
+        .collect()
+}
+
+/// The folder of an identification made by hand (the estimators aside) on a log simulated
+/// in the library (the readers aside): every file is there, identified.toml holds the
+/// estimates and their uncertainty set, every number of the page is report.json's at its
+/// pointer, and the replay at the fit's times retraces the simulated log (the identified
+/// scenario is the truth: the paper's plant, m = 6, I = 5, without the disturbance).
+#[test]
+fn the_folder_of_a_hand_made_identification_is_complete() {
+    let mut truth = builtin::builtin("paper-asmdc").expect("a built-in");
+    truth.sim.t_end = 5.0;
+    truth.disturbances.clear();
+    let mut rows = Rows::default();
+    truth.run(&mut rows).expect("the run completes");
+    let column = |j: usize| rows.0.iter().map(|r| r[j]).collect::<Vec<f64>>();
+    let signals = [
+        Signal::X,
+        Signal::Y,
+        Signal::Phi,
+        Signal::V,
+        Signal::W,
+        Signal::TauR,
+        Signal::TauL,
+    ];
+    let columns = signals.iter().enumerate().map(|(j, &s)| (s, column(j + 1))).collect();
+    let log = Log::uniform("<simulated>", 0.0, truth.sim.dt, columns).expect("a log");
+    let from = 1000;
+    let time: Vec<f64> = (from..log.len()).map(|k| log.time(k)).collect();
+    let fit = |s: Signal| {
+        let measured = log.get(s).expect("logged")[from..].to_vec();
+        let simulated: Vec<f64> = measured.iter().map(|m| m + 1e-4).collect();
+        OutputFit {
+            signal: s,
+            measured,
+            simulated,
+            residual_rms: 1e-4,
+        }
+    };
+    let identification = Identification {
+        model: ModelKind::Rigid,
+        source: "<simulated>".into(),
+        estimates: vec![exact("mass", "kg", MASS), exact("inertia", "kg m^2", INERTIA)],
+        time,
+        fits: vec![fit(Signal::V), fit(Signal::W)],
+        diagnostics: Diagnostics {
+            samples: log.len(),
+            samples_used: log.len() - from,
+            dt: log.dt(),
+            condition_number: 12.5,
+            excitation: vec![("mass".into(), 0.3), ("inertia".into(), 0.1)],
+            method: "by hand".into(),
+            iterations: 0,
+            bandwidth: 10,
+        },
+        confidence: 0.95,
+        not_estimated: vec![("viscous_v".into(), "the plant has no friction".into())],
+    };
+    let base = builtin::builtin("paper-asmdc").expect("a built-in");
+    let identified = identified(&base, &identification).expect("the estimates fit the base");
+    let replay = replay(&identified.scenario, &log, from).expect("replays");
+    let report = Report::new(&base.name, &identification, &identified);
+    let r = Results {
+        base,
+        log,
+        identification,
+        identified,
+        replay,
+        report,
+    };
+    for s in [Signal::V, Signal::W] {
+        let (a, b) = (r.replayed(s).expect("replayed"), r.log.get(s).expect("logged"));
+        assert_eq!(a.len(), b.len() - from);
+        let worst = a.iter().zip(&b[from..]).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-9, "{s}: the replay departs from the run by {worst:e}");
+    }
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let out = dir.path().join("out");
+    let folder = ResultDir::options("test").begin(&out).expect("begun");
+    wmr_studies::identify::write(&folder, &r).expect("written");
+    wmr_studies::identify::page(&folder, &r, std::time::Instant::now()).expect("the page");
+    folder.commit().expect("committed");
+    let written = listing(&out);
+    for file in ["fit.svg", "identified.toml", "index.html", "report.json", "residuals.svg"] {
+        assert!(written.iter().any(|f| f == file), "{file} missing from {written:?}");
+    }
+    let scenario = wmr_core::Scenario::from_file(&out.join("identified.toml")).expect("loads");
+    let tree = scenario.tree();
+    assert_eq!(tree["plant"]["actual"]["inertia"].as_float(), Some(INERTIA));
+    assert_eq!(tree["plant"]["nominal"]["mass"].as_float(), Some(MASS));
+    let set = &tree["montecarlo"]["parameters"]["mass"]["uniform"];
+    let factor = |i: usize| set[i].as_float().expect("a factor");
+    assert!((factor(0) - 0.98).abs() < 1e-12 && (factor(1) - 1.02).abs() < 1e-12, "{set}");
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let page = std::fs::read_to_string(out.join("index.html")).expect("index.html");
+    let numbers = page_numbers(&page);
+    assert!(numbers.len() >= 20, "{} numbers on the page", numbers.len());
+    for (pointer, value) in numbers {
+        let json = report.pointer(&pointer).unwrap_or_else(|| panic!("no {pointer}"));
+        let json = json.as_f64().unwrap_or_else(|| panic!("{pointer}: {json}"));
+        assert_eq!(value.parse::<f64>().unwrap(), json, "{pointer}");
+    }
+    for svg in ["fit.svg", "residuals.svg"] {
+        let text = std::fs::read_to_string(out.join(svg)).expect("a figure");
+        assert!(text.starts_with("<svg") && text.ends_with("</svg>"), "{svg}");
+    }
 }
