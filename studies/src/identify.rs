@@ -47,6 +47,11 @@ pub fn run(
     options: &Options,
 ) -> Result<Results, StudyError> {
     let log = Log::read(path, columns).map_err(IdentifyError::from)?;
+    of_log(log, base, options)
+}
+
+/// [`run`] on a log already read.
+pub fn of_log(log: Log, base: Scenario, options: &Options) -> Result<Results, StudyError> {
     let identification = wmr_identify::identify(&log, &base, options)?;
     let identified = identified(&base, &identification)?;
     let from = identification

@@ -5,11 +5,13 @@
 
 mod tuning;
 
+use rand::rngs::ChaCha8Rng;
+use rand::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use wmr_core::{Observer, Sample};
-use wmr_identify::log::ColumnMap;
 use wmr_identify::replay::replay;
 use wmr_identify::{
     identified, Diagnostics, Estimate, Identification, Log, ModelKind, Options, OutputFit, Report,
@@ -45,10 +47,8 @@ fn text(p: &Path) -> &str {
     p.to_str().expect("a UTF-8 path")
 }
 
-/// `dir/truth/trace.csv` of `wmr run` on the truth, and the base scenario file
-/// `dir/base.toml` (the paper's plant, cut short, with small [montecarlo] and [tune]
-/// tables).
-fn trace(dir: &Path) -> (PathBuf, PathBuf) {
+/// The truth as a scenario.
+fn truth() -> wmr_core::Scenario {
     let mut truth = builtin::builtin("paper-asmdc").expect("a built-in");
     truth.name = "truth".into();
     truth.sim.t_end = 20.0;
@@ -58,8 +58,15 @@ fn trace(dir: &Path) -> (PathBuf, PathBuf) {
         friction: Some(FRICTION),
         ..DifferentialDrive::default()
     });
+    truth
+}
+
+/// `dir/truth/trace.csv` of `wmr run` on the truth, and the base scenario file
+/// `dir/base.toml` (the paper's plant, cut short, with small [montecarlo] and [tune]
+/// tables).
+fn trace(dir: &Path) -> (PathBuf, PathBuf) {
     let file = dir.join("truth.toml");
-    std::fs::write(&file, truth.to_toml()).expect("written");
+    std::fs::write(&file, truth().to_toml()).expect("written");
     let out = dir.join("truth");
     let o = wmr(&["run", text(&file), "--out", text(&out)]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -162,36 +169,85 @@ fn a_wmr_trace_becomes_a_scenario_that_montecarlo_and_tune_accept() {
     assert!(tune.status.success(), "{}", String::from_utf8_lossy(&tune.stderr));
 }
 
+/// `log` with seeded white Gaussian noise of standard deviation `sigma[0]` on `v` and
+/// `sigma[1]` on `w`.
+fn noisy(log: &Log, sigma: [f64; 2], seed: u64) -> Log {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let columns = log
+        .signals()
+        .map(|s| {
+            let c = log.get(s).expect("held").to_vec();
+            let sd = match s {
+                Signal::V => sigma[0],
+                Signal::W => sigma[1],
+                _ => return (s, c),
+            };
+            let noisy = c
+                .iter()
+                .map(|x| {
+                    let n: f64 = StandardNormal.sample(&mut rng);
+                    x + sd * n
+                })
+                .collect::<Vec<f64>>();
+            (s, noisy)
+        })
+        .collect();
+    Log::uniform("<noisy>", 0.0, log.dt(), columns).expect("a log")
+}
+
 /// The replay of the identified scenario's own plant (`wmr_identify::replay`, wmr's
 /// `derivative` under RK4) and the model's output-error simulation (`OutputFit::simulated`)
-/// are two implementations of the same identified model on the same inputs: on the truth's
-/// log they agree to within a small fraction of the signal's range.
+/// are two implementations of the same identified model on the same inputs. Each axis'
+/// velocity dynamics `M y' = u - d y - c tanh(y / y_c)` has a right side decreasing in `y`,
+/// so two solutions on the same inputs never move apart: the two may differ by where they
+/// start (the replay from the measured velocity at the first fitted sample, the model from
+/// its estimated initial velocity) and by rounding, never by more. On the noiseless log
+/// they start together and agree to rounding (measured: 9e-16 m/s, rad/s); on a log with
+/// velocity noise they differ by at most their difference at the start. The estimates are
+/// within 2% of the truth on both logs.
 #[test]
 fn the_replayed_plant_agrees_with_the_models_simulation() {
-    let dir = tempfile::tempdir().expect("a temporary folder");
-    let (trace, _) = trace(dir.path());
-    let base = builtin::builtin("paper-asmdc").expect("a built-in");
-    let r = wmr_studies::identify::run(&trace, &ColumnMap::default(), base, &Options::default())
-        .expect("identified");
-    for fit in &r.identification.fits {
-        let replayed = r.replayed(fit.signal).expect("the plant replays every fitted output");
-        let (lo, hi) = fit
-            .measured
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
-        let worst = replayed
-            .iter()
-            .zip(&fit.simulated)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        assert!(
-            worst < 1e-3 * (hi - lo),
-            "{}: replay and model differ by {worst:e} over a range {:e}",
-            fit.signal,
-            hi - lo
-        );
+    let clean = simulated(&truth());
+    let logs = [
+        (noisy(&clean, [0.005, 0.01], 7), false),
+        (clean, true),
+    ];
+    for (log, exact) in logs {
+        let base = builtin::builtin("paper-asmdc").expect("a built-in");
+        let source = log.source().to_string();
+        let r = wmr_studies::identify::of_log(log, base, &Options::default())
+            .expect("identified");
+        for (name, truth) in [("mass", MASS), ("inertia", INERTIA)] {
+            let e = r.identification.estimate(name).expect("estimated");
+            println!("{source}: {name} = {:.6e} +- {:.2e} {}", e.value, e.std_error, e.unit);
+            assert!((e.value - truth).abs() < 0.02 * truth, "{source}: {name} {}", e.value);
+        }
+        for fit in &r.identification.fits {
+            let replayed = r.replayed(fit.signal).expect("the plant replays every output");
+            let (lo, hi) = fit
+                .measured
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+            let gap: Vec<f64> = replayed
+                .iter()
+                .zip(&fit.simulated)
+                .map(|(a, b)| (a - b).abs())
+                .collect();
+            let worst = gap.iter().copied().fold(0.0, f64::max);
+            let rounding = 1e-9 * (hi - lo);
+            println!(
+                "{source}: {}: replay - model at most {worst:e} (at the start {:e}), range {:e}",
+                fit.signal,
+                gap[0],
+                hi - lo
+            );
+            assert!(worst <= gap[0] + rounding, "{source}: {}: {worst:e}", fit.signal);
+            if exact {
+                assert!(worst <= rounding, "{source}: {}: {worst:e}", fit.signal);
+            }
+        }
+        assert!(r.identification.fits.iter().any(|f| f.signal == Signal::V));
     }
-    assert!(r.identification.fits.iter().any(|f| f.signal == Signal::V));
 }
 
 /// Runs `wmr identify` with `args` in `dir`, whose listing must not change; returns stderr
@@ -299,6 +355,29 @@ impl Observer for Rows {
     }
 }
 
+/// The log of a run of `truth` simulated in the library (the readers aside): pose, `v`,
+/// `w` and the torques.
+fn simulated(truth: &wmr_core::Scenario) -> Log {
+    let mut rows = Rows::default();
+    truth.run(&mut rows).expect("the run completes");
+    let column = |j: usize| rows.0.iter().map(|r| r[j]).collect::<Vec<f64>>();
+    let signals = [
+        Signal::X,
+        Signal::Y,
+        Signal::Phi,
+        Signal::V,
+        Signal::W,
+        Signal::TauR,
+        Signal::TauL,
+    ];
+    let columns = signals
+        .iter()
+        .enumerate()
+        .map(|(j, &s)| (s, column(j + 1)))
+        .collect();
+    Log::uniform("<simulated>", 0.0, truth.sim.dt, columns).expect("a log")
+}
+
 /// An estimate of `name` written to the plant's nominal and actual fields.
 fn exact(name: &str, unit: &str, value: f64) -> Estimate {
     Estimate {
@@ -340,20 +419,7 @@ fn the_folder_of_a_hand_made_identification_is_complete() {
     let mut truth = builtin::builtin("paper-asmdc").expect("a built-in");
     truth.sim.t_end = 5.0;
     truth.disturbances.clear();
-    let mut rows = Rows::default();
-    truth.run(&mut rows).expect("the run completes");
-    let column = |j: usize| rows.0.iter().map(|r| r[j]).collect::<Vec<f64>>();
-    let signals = [
-        Signal::X,
-        Signal::Y,
-        Signal::Phi,
-        Signal::V,
-        Signal::W,
-        Signal::TauR,
-        Signal::TauL,
-    ];
-    let columns = signals.iter().enumerate().map(|(j, &s)| (s, column(j + 1))).collect();
-    let log = Log::uniform("<simulated>", 0.0, truth.sim.dt, columns).expect("a log");
+    let log = simulated(&truth);
     let from = 1000;
     let time: Vec<f64> = (from..log.len()).map(|k| log.time(k)).collect();
     let fit = |s: Signal| {
