@@ -197,12 +197,21 @@ mod tests {
         for (k, &t) in out.time.iter().enumerate() {
             let v = 0.4 * t / (r * m);
             let w = b * 0.2 * t / (r * i);
-            assert!((out.get(Signal::V).unwrap()[k] - v).abs() < 1e-12, "v at {t}");
-            assert!((out.get(Signal::W).unwrap()[k] - w).abs() < 1e-12, "w at {t}");
+            assert!(
+                (out.get(Signal::V).unwrap()[k] - v).abs() < 1e-12,
+                "v at {t}"
+            );
+            assert!(
+                (out.get(Signal::W).unwrap()[k] - w).abs() < 1e-12,
+                "w at {t}"
+            );
         }
         // The wheel speeds of rolling without slip, `(v +- b w) / r`.
         let k = 999;
-        let (v, w) = (out.get(Signal::V).unwrap()[k], out.get(Signal::W).unwrap()[k]);
+        let (v, w) = (
+            out.get(Signal::V).unwrap()[k],
+            out.get(Signal::W).unwrap()[k],
+        );
         assert!((out.get(Signal::OmegaR).unwrap()[k] - (v + b * w) / r).abs() < 1e-12);
     }
 
@@ -226,8 +235,14 @@ mod tests {
         for (k, &t) in out.time.iter().enumerate() {
             let v = f / dv * (1.0 - (-dv * t / m).exp());
             let w = moment / dw * (1.0 - (-dw * t / i).exp());
-            assert!((out.get(Signal::V).unwrap()[k] - v).abs() < 1e-9, "v at {t}");
-            assert!((out.get(Signal::W).unwrap()[k] - w).abs() < 1e-9, "w at {t}");
+            assert!(
+                (out.get(Signal::V).unwrap()[k] - v).abs() < 1e-9,
+                "v at {t}"
+            );
+            assert!(
+                (out.get(Signal::W).unwrap()[k] - w).abs() < 1e-9,
+                "w at {t}"
+            );
         }
     }
 
@@ -292,7 +307,10 @@ mod tests {
             let out = replay(&s, &log, from).expect("replays");
             let mut worst = 0.0f64;
             for sig in [Signal::V, Signal::W, Signal::OmegaR, Signal::OmegaL] {
-                let (a, b) = (out.get(sig).expect("replayed"), log.get(sig).expect("logged"));
+                let (a, b) = (
+                    out.get(sig).expect("replayed"),
+                    log.get(sig).expect("logged"),
+                );
                 assert_eq!(a.len(), log.len() - from);
                 for k in 0..a.len() {
                     worst = worst.max((a[k] - b[from + k]).abs());
@@ -316,6 +334,9 @@ mod tests {
         .expect("a valid log");
         let e = replay(&paper_with(DifferentialDrive::default()), &log, 0).unwrap_err();
         let text = e.to_string();
-        assert!(text.contains("run.csv") && text.contains("`tau_r`"), "{text}");
+        assert!(
+            text.contains("run.csv") && text.contains("`tau_r`"),
+            "{text}"
+        );
     }
 }

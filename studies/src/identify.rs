@@ -16,7 +16,7 @@ use std::path::Path;
 use wmr_core::Scenario;
 use wmr_identify::log::ColumnMap;
 use wmr_identify::replay::{replay, Replay};
-use wmr_identify::{identified, Identification, IdentifyError, Identified, Log, Options};
+use wmr_identify::{identified, Identification, Identified, IdentifyError, Log, Options};
 use wmr_identify::{Report, Signal};
 use wmr_report::ResultDir;
 
@@ -53,21 +53,7 @@ pub fn run(
 /// [`run`] on a log already read.
 pub fn of_log(log: Log, base: Scenario, options: &Options) -> Result<Results, StudyError> {
     let identification = wmr_identify::identify(&log, &base, options)?;
-    let identified = identified(&base, &identification)?;
-    let from = identification
-        .time
-        .first()
-        .map_or(0, |&t| sample_of(&log, t));
-    let replay = replay(&identified.scenario, &log, from)?;
-    let report = Report::new(&base.name, &identification, &identified);
-    Ok(Results {
-        base,
-        log,
-        identification,
-        identified,
-        replay,
-        report,
-    })
+    Results::new(log, base, identification)
 }
 
 /// The log's sample at time `t` (the nearest).
@@ -76,6 +62,30 @@ fn sample_of(log: &Log, t: f64) -> usize {
 }
 
 impl Results {
+    /// The results of `identification` (of `base`'s plant, from `log`): `base` with the
+    /// estimates, replayed on `log` from the first fit sample, and the report.
+    pub fn new(
+        log: Log,
+        base: Scenario,
+        identification: Identification,
+    ) -> Result<Results, StudyError> {
+        let identified = identified(&base, &identification)?;
+        let from = identification
+            .time
+            .first()
+            .map_or(0, |&t| sample_of(&log, t));
+        let replay = replay(&identified.scenario, &log, from)?;
+        let report = Report::new(&base.name, &identification, &identified);
+        Ok(Results {
+            base,
+            log,
+            identification,
+            identified,
+            replay,
+            report,
+        })
+    }
+
     /// The replay of `signal` at the fit's times ([`Identification::time`]), if the plant
     /// gives it.
     pub fn replayed(&self, signal: Signal) -> Option<Vec<f64>> {

@@ -11,16 +11,13 @@ use rand_distr::{Distribution, StandardNormal};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use wmr_core::{Observer, Sample};
-use wmr_identify::replay::replay;
 use wmr_identify::{
-    identified, Diagnostics, Estimate, Identification, Log, ModelKind, Options, OutputFit, Report,
-    Signal,
+    Diagnostics, Estimate, Identification, Log, ModelKind, Options, OutputFit, Signal,
 };
-use wmr_report::ResultDir;
-use wmr_studies::identify::Results;
 use wmr_plants::{DifferentialDrive, Friction};
+use wmr_report::ResultDir;
 use wmr_studies::builtin;
+use wmr_studies::identify::Results;
 
 /// The truth: the paper's robot (m = 6 kg, I = 5 kg m^2, r = 0.03 m, b = 0.15 m) with
 /// viscous and Coulomb friction, tracking the paper's path under ASMDC for 20 s without the
@@ -61,25 +58,35 @@ fn truth() -> wmr_core::Scenario {
     truth
 }
 
+/// `dir/NAME/trace.csv` of `wmr run` on `scenario` (written as `dir/NAME.toml`).
+fn run(scenario: &wmr_core::Scenario, dir: &Path) -> PathBuf {
+    let file = dir.join(format!("{}.toml", scenario.name));
+    std::fs::write(&file, scenario.to_toml()).expect("written");
+    let out = dir.join(&scenario.name);
+    let o = wmr(&["run", text(&file), "--out", text(&out)]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    out.join("trace.csv")
+}
+
 /// `dir/truth/trace.csv` of `wmr run` on the truth, and the base scenario file
 /// `dir/base.toml` (the paper's plant, cut short, with small [montecarlo] and [tune]
 /// tables).
 fn trace(dir: &Path) -> (PathBuf, PathBuf) {
-    let file = dir.join("truth.toml");
-    std::fs::write(&file, truth().to_toml()).expect("written");
-    let out = dir.join("truth");
-    let o = wmr(&["run", text(&file), "--out", text(&out)]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let base = dir.join("base.toml");
     std::fs::write(&base, tuning::short_asmdc(4).to_toml()).expect("written");
-    (out.join("trace.csv"), base)
+    (run(&truth(), dir), base)
 }
 
 /// The entries of `dir`, sorted.
 fn listing(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .expect("a folder")
-        .map(|e| e.expect("an entry").file_name().to_string_lossy().into_owned())
+        .map(|e| {
+            e.expect("an entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
         .collect();
     names.sort();
     names
@@ -117,7 +124,11 @@ fn a_wmr_trace_becomes_a_scenario_that_montecarlo_and_tune_accept() {
         "residuals.svg",
         "index.html",
     ] {
-        assert!(out.join(file).is_file(), "{file} missing from {:?}", listing(&out));
+        assert!(
+            out.join(file).is_file(),
+            "{file} missing from {:?}",
+            listing(&out)
+        );
     }
     let report: Value = serde_json::from_str(
         &std::fs::read_to_string(out.join("report.json")).expect("report.json"),
@@ -132,14 +143,20 @@ fn a_wmr_trace_becomes_a_scenario_that_montecarlo_and_tune_accept() {
             "{name}: {value} against the truth {truth}"
         );
         let [lo, hi] = [0, 1].map(|i| e["interval"][i].as_f64().expect("a number"));
-        assert!(lo <= value && value <= hi, "{name}: [{lo}, {hi}] around {value}");
+        assert!(
+            lo <= value && value <= hi,
+            "{name}: [{lo}, {hi}] around {value}"
+        );
     }
     // identified.toml is the base with the estimates: its plant's mass is the report's.
     let scenario = wmr_core::Scenario::from_file(&out.join("identified.toml")).expect("loads");
     let mass = scenario.tree()["plant"]["actual"]["mass"]
         .as_float()
         .expect("a constant mass");
-    assert_eq!(mass, estimate(&report, "mass")["estimate"].as_f64().unwrap());
+    assert_eq!(
+        mass,
+        estimate(&report, "mass")["estimate"].as_f64().unwrap()
+    );
     // The page shows the estimate with the exact value of report.json.
     let page = std::fs::read_to_string(out.join("index.html")).expect("index.html");
     assert!(page.contains("data-pointer=\"/parameters/0/estimate\""));
@@ -154,7 +171,11 @@ fn a_wmr_trace_becomes_a_scenario_that_montecarlo_and_tune_accept() {
         "--out",
         text(&dir.path().join("mc")),
     ]);
-    assert!(mc.status.success(), "{}", String::from_utf8_lossy(&mc.stderr));
+    assert!(
+        mc.status.success(),
+        "{}",
+        String::from_utf8_lossy(&mc.stderr)
+    );
     let tune = wmr(&[
         "tune",
         text(&identified),
@@ -166,7 +187,11 @@ fn a_wmr_trace_becomes_a_scenario_that_montecarlo_and_tune_accept() {
         "--out",
         text(&dir.path().join("tune")),
     ]);
-    assert!(tune.status.success(), "{}", String::from_utf8_lossy(&tune.stderr));
+    assert!(
+        tune.status.success(),
+        "{}",
+        String::from_utf8_lossy(&tune.stderr)
+    );
 }
 
 /// `log` with seeded white Gaussian noise of standard deviation `sigma[0]` on `v` and
@@ -207,27 +232,35 @@ fn noisy(log: &Log, sigma: [f64; 2], seed: u64) -> Log {
 /// within 2% of the truth on both logs.
 #[test]
 fn the_replayed_plant_agrees_with_the_models_simulation() {
-    let clean = simulated(&truth());
-    let logs = [
-        (noisy(&clean, [0.005, 0.01], 7), false),
-        (clean, true),
-    ];
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let clean = simulated(&truth(), dir.path());
+    let logs = [(noisy(&clean, [0.005, 0.01], 7), false), (clean, true)];
     for (log, exact) in logs {
         let base = builtin::builtin("paper-asmdc").expect("a built-in");
         let source = log.source().to_string();
-        let r = wmr_studies::identify::of_log(log, base, &Options::default())
-            .expect("identified");
+        let r = wmr_studies::identify::of_log(log, base, &Options::default()).expect("identified");
         for (name, truth) in [("mass", MASS), ("inertia", INERTIA)] {
             let e = r.identification.estimate(name).expect("estimated");
-            println!("{source}: {name} = {:.6e} +- {:.2e} {}", e.value, e.std_error, e.unit);
-            assert!((e.value - truth).abs() < 0.02 * truth, "{source}: {name} {}", e.value);
+            println!(
+                "{source}: {name} = {:.6e} +- {:.2e} {}",
+                e.value, e.std_error, e.unit
+            );
+            assert!(
+                (e.value - truth).abs() < 0.02 * truth,
+                "{source}: {name} {}",
+                e.value
+            );
         }
         for fit in &r.identification.fits {
-            let replayed = r.replayed(fit.signal).expect("the plant replays every output");
+            let replayed = r
+                .replayed(fit.signal)
+                .expect("the plant replays every output");
             let (lo, hi) = fit
                 .measured
                 .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                    (a.min(x), b.max(x))
+                });
             let gap: Vec<f64> = replayed
                 .iter()
                 .zip(&fit.simulated)
@@ -241,7 +274,11 @@ fn the_replayed_plant_agrees_with_the_models_simulation() {
                 gap[0],
                 hi - lo
             );
-            assert!(worst <= gap[0] + rounding, "{source}: {}: {worst:e}", fit.signal);
+            assert!(
+                worst <= gap[0] + rounding,
+                "{source}: {}: {worst:e}",
+                fit.signal
+            );
             if exact {
                 assert!(worst <= rounding, "{source}: {}: {worst:e}", fit.signal);
             }
@@ -259,7 +296,12 @@ fn refused(dir: &Path, args: &[&str]) -> String {
     let o = wmr(&all);
     let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
     assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
-    assert_eq!(listing(dir), before, "{args:?} wrote into {}", dir.display());
+    assert_eq!(
+        listing(dir),
+        before,
+        "{args:?} wrote into {}",
+        dir.display()
+    );
     stderr
 }
 
@@ -269,7 +311,13 @@ fn edited(trace: &Path, name: &str, line: usize, edit: impl Fn(&str) -> String) 
     let text: Vec<String> = original
         .lines()
         .enumerate()
-        .map(|(i, l)| if i + 1 == line { edit(l) } else { l.to_string() })
+        .map(|(i, l)| {
+            if i + 1 == line {
+                edit(l)
+            } else {
+                l.to_string()
+            }
+        })
         .collect();
     let file = trace.with_file_name(name);
     std::fs::write(&file, text.join("\n") + "\n").expect("written");
@@ -308,13 +356,19 @@ fn refusals_name_what_the_user_gave_and_write_nothing() {
         (vec![text(&absent)], vec!["absent.csv"]),
         (vec![text(&nan)], vec!["nan.csv", "`v`", "row"]),
         (vec![text(&backwards)], vec!["backwards.csv", "row", "time"]),
+        (vec![text(&trace), "--columns", "v=odom_v"], vec!["odom_v"]),
         (
-            vec![text(&trace), "--columns", "v=odom_v"],
-            vec!["odom_v"],
+            vec![text(&trace), "--model", "bogus"],
+            vec!["--model", "bogus"],
         ),
-        (vec![text(&trace), "--model", "bogus"], vec!["--model", "bogus"]),
-        (vec![text(&trace), "--confidence", "1.5"], vec!["--confidence"]),
-        (vec![text(&trace), "--scenario", "no-such-scenario"], vec!["no-such-scenario"]),
+        (
+            vec![text(&trace), "--confidence", "1.5"],
+            vec!["--confidence"],
+        ),
+        (
+            vec![text(&trace), "--scenario", "no-such-scenario"],
+            vec!["no-such-scenario"],
+        ),
     ];
     for (args, named) in cases {
         let mut args = args.clone();
@@ -330,52 +384,20 @@ fn refusals_name_what_the_user_gave_and_write_nothing() {
     std::fs::create_dir(&mine).expect("a folder");
     std::fs::write(mine.join("notes.txt"), "mine").expect("written");
     let stderr = refused(dir.path(), &[text(&trace), "--out", text(&mine)]);
-    assert!(stderr.contains("mine") && stderr.contains("--force"), "{stderr}");
+    assert!(
+        stderr.contains("mine") && stderr.contains("--force"),
+        "{stderr}"
+    );
     assert_eq!(listing(&mine), ["notes.txt"]);
-    assert_eq!(std::fs::read_to_string(mine.join("notes.txt")).unwrap(), "mine");
+    assert_eq!(
+        std::fs::read_to_string(mine.join("notes.txt")).unwrap(),
+        "mine"
+    );
 }
 
-/// Each sample of a run: `t, x, y, phi, v, w, tau_r, tau_l`.
-#[derive(Default)]
-struct Rows(Vec<[f64; 8]>);
-
-impl Observer for Rows {
-    fn observe(&mut self, s: &Sample) {
-        let p = &s.state.pose;
-        self.0.push([
-            s.t,
-            p.x,
-            p.y,
-            p.phi,
-            s.state.nu[0],
-            s.state.nu[1],
-            s.u[0],
-            s.u[1],
-        ]);
-    }
-}
-
-/// The log of a run of `truth` simulated in the library (the readers aside): pose, `v`,
-/// `w` and the torques.
-fn simulated(truth: &wmr_core::Scenario) -> Log {
-    let mut rows = Rows::default();
-    truth.run(&mut rows).expect("the run completes");
-    let column = |j: usize| rows.0.iter().map(|r| r[j]).collect::<Vec<f64>>();
-    let signals = [
-        Signal::X,
-        Signal::Y,
-        Signal::Phi,
-        Signal::V,
-        Signal::W,
-        Signal::TauR,
-        Signal::TauL,
-    ];
-    let columns = signals
-        .iter()
-        .enumerate()
-        .map(|(j, &s)| (s, column(j + 1)))
-        .collect();
-    Log::uniform("<simulated>", 0.0, truth.sim.dt, columns).expect("a log")
+/// The log of a `wmr run` of `truth` (in `dir`), read as `wmr identify` reads it.
+fn simulated(truth: &wmr_core::Scenario, dir: &Path) -> Log {
+    Log::read(&run(truth, dir), &Default::default()).expect("the trace reads")
 }
 
 /// An estimate of `name` written to the plant's nominal and actual fields.
@@ -386,7 +408,10 @@ fn exact(name: &str, unit: &str, value: f64) -> Estimate {
         value,
         std_error: 0.01 * value,
         interval: [0.98 * value, 1.02 * value],
-        fields: vec![format!("plant.nominal.{name}"), format!("plant.actual.{name}")],
+        fields: vec![
+            format!("plant.nominal.{name}"),
+            format!("plant.actual.{name}"),
+        ],
         montecarlo: Some(name.into()),
     }
 }
@@ -419,7 +444,8 @@ fn the_folder_of_a_hand_made_identification_is_complete() {
     let mut truth = builtin::builtin("paper-asmdc").expect("a built-in");
     truth.sim.t_end = 5.0;
     truth.disturbances.clear();
-    let log = simulated(&truth);
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let log = simulated(&truth, dir.path());
     let from = 1000;
     let time: Vec<f64> = (from..log.len()).map(|k| log.time(k)).collect();
     let fit = |s: Signal| {
@@ -435,7 +461,10 @@ fn the_folder_of_a_hand_made_identification_is_complete() {
     let identification = Identification {
         model: ModelKind::Rigid,
         source: "<simulated>".into(),
-        estimates: vec![exact("mass", "kg", MASS), exact("inertia", "kg m^2", INERTIA)],
+        estimates: vec![
+            exact("mass", "kg", MASS),
+            exact("inertia", "kg m^2", INERTIA),
+        ],
         time,
         fits: vec![fit(Signal::V), fit(Signal::W)],
         diagnostics: Diagnostics {
@@ -452,32 +481,40 @@ fn the_folder_of_a_hand_made_identification_is_complete() {
         not_estimated: vec![("viscous_v".into(), "the plant has no friction".into())],
     };
     let base = builtin::builtin("paper-asmdc").expect("a built-in");
-    let identified = identified(&base, &identification).expect("the estimates fit the base");
-    let replay = replay(&identified.scenario, &log, from).expect("replays");
-    let report = Report::new(&base.name, &identification, &identified);
-    let r = Results {
-        base,
-        log,
-        identification,
-        identified,
-        replay,
-        report,
-    };
+    let r = Results::new(log, base, identification).expect("the estimates fit the base");
     for s in [Signal::V, Signal::W] {
-        let (a, b) = (r.replayed(s).expect("replayed"), r.log.get(s).expect("logged"));
+        let (a, b) = (
+            r.replayed(s).expect("replayed"),
+            r.log.get(s).expect("logged"),
+        );
         assert_eq!(a.len(), b.len() - from);
-        let worst = a.iter().zip(&b[from..]).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
-        assert!(worst < 1e-9, "{s}: the replay departs from the run by {worst:e}");
+        let worst = a
+            .iter()
+            .zip(&b[from..])
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            worst < 1e-9,
+            "{s}: the replay departs from the run by {worst:e}"
+        );
     }
-    let dir = tempfile::tempdir().expect("a temporary folder");
     let out = dir.path().join("out");
     let folder = ResultDir::options("test").begin(&out).expect("begun");
     wmr_studies::identify::write(&folder, &r).expect("written");
     wmr_studies::identify::page(&folder, &r, std::time::Instant::now()).expect("the page");
     folder.commit().expect("committed");
     let written = listing(&out);
-    for file in ["fit.svg", "identified.toml", "index.html", "report.json", "residuals.svg"] {
-        assert!(written.iter().any(|f| f == file), "{file} missing from {written:?}");
+    for file in [
+        "fit.svg",
+        "identified.toml",
+        "index.html",
+        "report.json",
+        "residuals.svg",
+    ] {
+        assert!(
+            written.iter().any(|f| f == file),
+            "{file} missing from {written:?}"
+        );
     }
     let scenario = wmr_core::Scenario::from_file(&out.join("identified.toml")).expect("loads");
     let tree = scenario.tree();
@@ -485,19 +522,27 @@ fn the_folder_of_a_hand_made_identification_is_complete() {
     assert_eq!(tree["plant"]["nominal"]["mass"].as_float(), Some(MASS));
     let set = &tree["montecarlo"]["parameters"]["mass"]["uniform"];
     let factor = |i: usize| set[i].as_float().expect("a factor");
-    assert!((factor(0) - 0.98).abs() < 1e-12 && (factor(1) - 1.02).abs() < 1e-12, "{set}");
+    assert!(
+        (factor(0) - 0.98).abs() < 1e-12 && (factor(1) - 1.02).abs() < 1e-12,
+        "{set}"
+    );
     let report: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     let page = std::fs::read_to_string(out.join("index.html")).expect("index.html");
     let numbers = page_numbers(&page);
     assert!(numbers.len() >= 20, "{} numbers on the page", numbers.len());
     for (pointer, value) in numbers {
-        let json = report.pointer(&pointer).unwrap_or_else(|| panic!("no {pointer}"));
+        let json = report
+            .pointer(&pointer)
+            .unwrap_or_else(|| panic!("no {pointer}"));
         let json = json.as_f64().unwrap_or_else(|| panic!("{pointer}: {json}"));
         assert_eq!(value.parse::<f64>().unwrap(), json, "{pointer}");
     }
     for svg in ["fit.svg", "residuals.svg"] {
         let text = std::fs::read_to_string(out.join(svg)).expect("a figure");
-        assert!(text.starts_with("<svg") && text.ends_with("</svg>"), "{svg}");
+        assert!(
+            text.starts_with("<svg") && text.ends_with("</svg>"),
+            "{svg}"
+        );
     }
 }

@@ -217,7 +217,10 @@ pub fn identify(
             present: log.signal_list(),
         })
     };
-    let v = signal(Signal::V, "the forward velocity the body's equation integrates")?;
+    let v = signal(
+        Signal::V,
+        "the forward velocity the body's equation integrates",
+    )?;
     let w = signal(Signal::W, "the yaw rate the body's equation integrates")?;
     let tau_r = signal(Signal::TauR, "the right wheel's torque, the body's input")?;
     let tau_l = signal(Signal::TauL, "the left wheel's torque, the body's input")?;
@@ -290,7 +293,8 @@ pub fn identify(
         });
     }
     let hz = FILTER_HZ.min(0.05 / log.dt());
-    let filter = StateVariableFilter::new(2.0 * std::f64::consts::PI * hz, FILTER_DAMPING, log.dt());
+    let filter =
+        StateVariableFilter::new(2.0 * std::f64::consts::PI * hz, FILTER_DAMPING, log.dt());
     let mut fits = Vec::new();
     for axis in &mut axes {
         fits.push(fit_axis(log, axis, &filter, options)?);
@@ -304,7 +308,10 @@ pub fn identify(
             excitation.push((name.to_string(), fit.excitation[i]));
             if let Some(&(_, se, interval)) = fit.free.iter().find(|f| f.0 == i) {
                 let fields = if i == 0 {
-                    vec![format!("{body}.nominal.{name}"), format!("{body}.actual.{name}")]
+                    vec![
+                        format!("{body}.nominal.{name}"),
+                        format!("{body}.actual.{name}"),
+                    ]
                 } else {
                     vec![format!("{body}.friction.{name}")]
                 };
@@ -451,8 +458,7 @@ fn fit_axis(
             free: free.clone(),
             dt: log.dt(),
         };
-        let (theta, covariance, simulated, condition_number, iterations, used) = if options.refine
-        {
+        let (theta, covariance, simulated, condition_number, iterations, used) = if options.refine {
             let refined = refine(
                 &model,
                 &theta,

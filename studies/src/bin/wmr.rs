@@ -578,7 +578,8 @@ fn identify(log: &std::path::Path, scenario: &str, flags: &IdentifyFlags, out: O
         let stem = log
             .file_stem()
             .map_or("log".into(), |s| s.to_string_lossy().into_owned());
-        let inputs = std::iter::once(log.to_path_buf()).chain(wmr_scenarios::scenario_file(scenario));
+        let inputs =
+            std::iter::once(log.to_path_buf()).chain(wmr_scenarios::scenario_file(scenario));
         let dir = out.begin(
             "wmr identify",
             || PathBuf::from("out").join(format!("{stem}-identify")),

@@ -65,32 +65,30 @@ pub fn page(dir: &ResultDir, r: &Results, started: Instant) -> Result<(), StudyE
         })
         .collect();
     let d = &rep.diagnostics;
-    let mut diagnostics = vec![
+    let mut diagnostics: Vec<Vec<Cell>> = [
+        ("samples in the log", d.samples as f64, "samples"),
+        ("samples used", d.samples_used as f64, "samples_used"),
+        ("time step (s)", d.dt, "dt"),
+        (
+            "condition number (scaled regressors)",
+            d.condition_number,
+            "condition_number",
+        ),
+        ("output-error iterations", d.iterations as f64, "iterations"),
+        (
+            "covariance lag window (samples)",
+            d.bandwidth as f64,
+            "bandwidth",
+        ),
+    ]
+    .into_iter()
+    .map(|(label, value, key)| {
         vec![
-            Cell::text("samples in the log"),
-            number(d.samples as f64, "/diagnostics/samples".into()),
-        ],
-        vec![
-            Cell::text("samples used"),
-            number(d.samples_used as f64, "/diagnostics/samples_used".into()),
-        ],
-        vec![
-            Cell::text("time step (s)"),
-            number(d.dt, "/diagnostics/dt".into()),
-        ],
-        vec![
-            Cell::text("condition number (scaled regressors)"),
-            number(d.condition_number, "/diagnostics/condition_number".into()),
-        ],
-        vec![
-            Cell::text("output-error iterations"),
-            number(d.iterations as f64, "/diagnostics/iterations".into()),
-        ],
-        vec![
-            Cell::text("covariance lag window (samples)"),
-            number(d.bandwidth as f64, "/diagnostics/bandwidth".into()),
-        ],
-    ];
+            Cell::text(label),
+            number(value, format!("/diagnostics/{key}")),
+        ]
+    })
+    .collect();
     for (i, (name, rms)) in d.excitation.iter().enumerate() {
         diagnostics.push(vec![
             Cell::text(format!("excitation of {name} (RMS of its regressor)")),
@@ -102,11 +100,7 @@ pub fn page(dir: &ResultDir, r: &Results, started: Instant) -> Result<(), StudyE
         .iter()
         .map(|(name, [lo, hi])| {
             let at = |k: usize| format!("/uncertainty_set/{}/{k}", token(name));
-            vec![
-                Cell::text(name),
-                number(*lo, at(0)),
-                number(*hi, at(1)),
-            ]
+            vec![Cell::text(name), number(*lo, at(0)), number(*hi, at(1))]
         })
         .collect();
     let reasons = |m: &std::collections::BTreeMap<String, String>| {

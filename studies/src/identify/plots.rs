@@ -25,7 +25,12 @@ pub fn fit_svg(r: &Results) -> Result<String, String> {
         let replayed = r.replayed(fit.signal);
         let mut series = vec![
             Series::solid("measured", &id.time, &fit.measured, PALETTE[0]),
-            Series::dashed("model (output-error fit)", &id.time, &fit.simulated, PALETTE[1]),
+            Series::dashed(
+                "model (output-error fit)",
+                &id.time,
+                &fit.simulated,
+                PALETTE[1],
+            ),
         ];
         if let Some(y) = &replayed {
             series.push(Series::dashed(
@@ -74,7 +79,9 @@ pub fn residuals_svg(r: &Results) -> Result<String, String> {
             PANEL,
         )?);
         let rho = autocorrelation(&e, MAX_LAG.min(e.len() / 4));
-        let lags: Vec<f64> = (0..rho.len()).map(|l| l as f64 * id.diagnostics.dt).collect();
+        let lags: Vec<f64> = (0..rho.len())
+            .map(|l| l as f64 * id.diagnostics.dt)
+            .collect();
         let band = 1.96 / (e.len().max(1) as f64).sqrt();
         let (hi, lo) = (vec![band; rho.len()], vec![-band; rho.len()]);
         panels.push(render_svg(
@@ -119,7 +126,12 @@ fn autocorrelation(e: &[f64], max_lag: usize) -> Vec<f64> {
     (0..=max_lag.min(n.saturating_sub(1)))
         .map(|l| {
             if c0 > 0.0 {
-                c[..n - l].iter().zip(&c[l..]).map(|(a, b)| a * b).sum::<f64>() / c0
+                c[..n - l]
+                    .iter()
+                    .zip(&c[l..])
+                    .map(|(a, b)| a * b)
+                    .sum::<f64>()
+                    / c0
             } else {
                 0.0
             }
