@@ -112,7 +112,7 @@ pub fn replay(scenario: &Scenario, log: &Log, from: usize) -> Result<Replay, Ide
     let mut time = Vec::with_capacity(n);
     let mut out: Vec<Vec<f64>> = vec![Vec::with_capacity(n); 2 + states.len() + 2];
     let (dt, still) = (log.dt(), StagePerturbations::default());
-    for k in from..log.len() {
+    for (k, (&right, &left)) in u[0].iter().zip(u[1]).enumerate().skip(from) {
         let t = log.time(k);
         time.push(t);
         out[0].push(x.nu[0]);
@@ -127,7 +127,7 @@ pub fn replay(scenario: &Scenario, log: &Log, from: usize) -> Result<Replay, Ide
         if k + 1 == log.len() {
             break;
         }
-        let input = plant.actuate(&Vec2::new(u[0][k], u[1][k]));
+        let input = plant.actuate(&Vec2::new(right, left));
         plant.hold(&mut x, &input);
         x = rk4_step(plant, t, dt, &x, z, &input, &still);
         let internal = states
