@@ -147,16 +147,27 @@ pub fn simulate<M: OutputErrorModel + ?Sized>(model: &M, theta: &[f64]) -> Simul
 pub struct Settings {
     /// The most Levenberg-Marquardt steps.
     pub max_iterations: usize,
-    /// Converged when a step changes every scaled parameter by less than this relative
-    /// amount (and the cost by less than its square).
+    /// Converged when a step moves each parameter's fit `|delta_i| sqrt((J'J)_ii)` by less
+    /// than this fraction of the residual norm `sqrt(cost)` (about `tolerance sqrt(N)` of
+    /// its standard error), or lowers the cost by less than `tolerance^2` of it.
     pub tolerance: f64,
+}
+
+impl Settings {
+    /// The defaults with the iteration limit of `options` ([`crate::Options::max_iterations`]).
+    pub fn of(options: &crate::Options) -> Settings {
+        Settings {
+            max_iterations: options.max_iterations,
+            ..Settings::default()
+        }
+    }
 }
 
 impl Default for Settings {
     fn default() -> Self {
         Settings {
             max_iterations: 50,
-            tolerance: 1e-9,
+            tolerance: 1e-6,
         }
     }
 }
@@ -319,6 +330,9 @@ pub fn refine<M: OutputErrorModel + ?Sized>(
 mod tests {
     use super::*;
 
+    /// A slice of samples.
+    type S = [f64];
+
     /// `x' = -a x + b u_k`, `x_0 = c`: parameters (a, b, c).
     struct FirstOrder {
         u: Vec<f64>,
@@ -339,18 +353,10 @@ mod tests {
         fn dt(&self) -> f64 {
             self.dt
         }
-        fn rates(
-            &self,
-            t: &[f64],
-            x: &[f64],
-            k: usize,
-            dx: &mut [f64],
-            fx: &mut [f64],
-            ft: &mut [f64],
-        ) {
-            dx[0] = -t[0] * x[0] + t[1] * self.u[k];
+        fn rates(&self, t: &S, x: &S, k: usize, f: &mut S, fx: &mut S, p: &mut S) {
+            f[0] = -t[0] * x[0] + t[1] * self.u[k];
             fx[0] = -t[0];
-            ft.copy_from_slice(&[-x[0], self.u[k], 0.0]);
+            p.copy_from_slice(&[-x[0], self.u[k], 0.0]);
         }
         fn initial(&self, t: &[f64], x0: &mut [f64], s0: &mut [f64]) {
             x0[0] = t[2];
