@@ -444,6 +444,7 @@ fn the_folder_of_a_hand_made_identification_is_complete() {
     let mut truth = builtin::builtin("paper-asmdc").expect("a built-in");
     truth.sim.t_end = 5.0;
     truth.disturbances.clear();
+    truth.windows = vec![wmr_core::Window::new("1-5s", 1.0, 5.0)];
     let dir = tempfile::tempdir().expect("a temporary folder");
     let log = simulated(&truth, dir.path());
     let from = 1000;
