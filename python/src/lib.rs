@@ -1,8 +1,9 @@
 //! `wmr._native`: the Rust side of the `wmr` Python package. Scenarios, runs, Monte Carlo
-//! studies and tuning call the `wmr` crates directly, with the GIL released while Rust runs;
-//! laws written in Python run inside the same simulator through the controller adapters of
-//! [`laws`]. The package's Python layer (`python/wmr/__init__.py`) turns the raw results
-//! (numpy columns, the JSON and CSV text of the result files) into its documented classes.
+//! studies, tuning and identification ([`identify`]) call the `wmr` crates directly, with the
+//! GIL released while Rust runs; laws written in Python run inside the same simulator through
+//! the controller adapters of [`laws`]. The package's Python layer (`python/wmr/__init__.py`)
+//! turns the raw results (numpy columns, the JSON and CSV text of the result files) into its
+//! documented classes.
 
 // The library errors are large; one is returned once per call into Rust, never per step.
 #![allow(clippy::result_large_err)]
@@ -11,6 +12,7 @@
 mod distributed;
 mod errors;
 mod estimator;
+mod identify;
 mod interrupt;
 mod laws;
 mod scenario;
@@ -31,6 +33,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(studies::tune, m)?)?;
     m.add_function(wrap_pyfunction!(studies::plugins, m)?)?;
     m.add_function(wrap_pyfunction!(studies::builtins, m)?)?;
+    m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
     m.add_function(wrap_pyfunction!(distributed::montecarlo_runs, m)?)?;
     m.add_function(wrap_pyfunction!(distributed::montecarlo_part, m)?)?;
     m.add_function(wrap_pyfunction!(distributed::montecarlo_merge, m)?)?;

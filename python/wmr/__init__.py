@@ -9,6 +9,8 @@ differential-drive robots with the Rust simulator of the `wmr` project.
     df = run.to_pandas()                   # trace.csv as a DataFrame
     mc = wmr.montecarlo(s, runs=200, seed=1)
     mc.summary["success_probability"]
+    ident = wmr.identify("trace.csv")      # a log -> the plant's parameters, intervals
+    ident.to_pandas(), ident.scenario       # ... and the scenario to tune on
 
 Laws written in Python run in the same simulator and metrics as the Rust ones: pass an
 object with `control(self, t, nu, nu_c, nu_c_dot)` as `dynamic=`, or one with
@@ -28,6 +30,8 @@ import io
 import json
 import math
 import os
+import sys
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -42,12 +46,14 @@ if TYPE_CHECKING:
 __all__ = [
     "ConfigError",
     "Estimator",
+    "Identification",
     "MonteCarlo",
     "Run",
     "Scenario",
     "Setup",
     "Tuning",
     "builtins",
+    "identify",
     "montecarlo",
     "plugins",
     "run",
@@ -300,6 +306,214 @@ def _tuning(tuned: Scenario, report: str, history: str) -> Tuning:
     """The ``Tuning`` of the tuned scenario and the text of ``report.json`` and
     ``history.csv``."""
     return Tuning(tuned, json.loads(report), _columns(history))
+
+
+@dataclass(frozen=True)
+class Identification:
+    """An identification's results, as `wmr identify` writes them.
+
+    Attributes:
+        scenario: the identified scenario (``identified.toml``): the base with its nominal and
+            actual parameters set to the estimates and a ``[montecarlo]`` uncertainty set
+            built from the intervals, ready for ``wmr.tune`` and ``wmr.montecarlo``.
+        report: the content of ``report.json``: per parameter the estimate, standard error,
+            interval and unit; the residual RMS per output; the excitation diagnostics; the
+            uncertainty set.
+        toml: the identified scenario's text (``identified.toml``, its comments included).
+        fits: the fit's samples, a dict of float64 numpy arrays: ``t``, and for each output
+            (``v``, ``w``, ...) ``<output>_measured`` and ``<output>_simulated`` (the
+            identified model replayed on the log's inputs).
+    """
+
+    scenario: Scenario
+    report: dict[str, Any]
+    toml: str
+    fits: dict[str, np.ndarray]
+
+    def to_pandas(self) -> pandas.DataFrame:
+        """The estimates as a pandas DataFrame, one row per parameter (indexed by its name):
+        ``estimate``, ``std_error``, ``low``, ``high`` (the interval at ``report
+        ["confidence"]``) and ``unit``."""
+        import pandas
+
+        rows = self.report["parameters"]
+        return pandas.DataFrame(
+            {
+                "estimate": [p["estimate"] for p in rows],
+                "std_error": [p["std_error"] for p in rows],
+                "low": [p["interval"][0] for p in rows],
+                "high": [p["interval"][1] for p in rows],
+                "unit": [p["unit"] for p in rows],
+            },
+            index=pandas.Index([p["name"] for p in rows], name="parameter"),
+        )
+
+
+def _refused(argument: str, message: str, kind: type[Exception] = ConfigError) -> Exception:
+    """An exception about the argument ``argument`` of ``wmr.identify``; a ``ConfigError``
+    has ``.field`` set to it."""
+    error = kind(f"wmr.identify: {argument}: {message}")
+    if isinstance(error, ConfigError):
+        error.field = argument
+    return error
+
+
+def _log_columns(log: Any, columns: Any) -> tuple[dict[str, np.ndarray], Any]:
+    """The named 1-D float64 columns of an in-memory log (a mapping, a pandas DataFrame, or a
+    2-D numpy array whose columns ``columns`` names), and the column map left to apply
+    (None for a 2-D array: its names are the map)."""
+    if isinstance(log, np.ndarray):
+        if log.ndim != 2:
+            raise _refused(
+                "log",
+                f"a numpy array log must be 2-D (one column per signal), got {log.ndim}-D; "
+                "give a dict of 1-D arrays for separate columns",
+            )
+        if isinstance(columns, str) or not isinstance(columns, Sequence):
+            raise _refused(
+                "columns",
+                "a 2-D array log needs `columns` as a list of its column names, one per "
+                f"column (e.g. ['t', 'v', 'w', 'tau_r', 'tau_l']), got {columns!r}",
+                TypeError,
+            )
+        if len(columns) != log.shape[1]:
+            raise _refused(
+                "columns",
+                f"names {len(columns)} columns but the array has {log.shape[1]}; name each",
+            )
+        named = {str(name): log[:, j] for j, name in enumerate(columns)}
+        if len(named) != len(columns):
+            raise _refused("columns", f"names a column twice: {list(columns)!r}")
+        columns = None
+    elif "pandas" in sys.modules and isinstance(log, sys.modules["pandas"].DataFrame):
+        named = {str(name): log[name].to_numpy() for name in log.columns}
+    elif isinstance(log, Mapping):
+        named = dict(log)
+    else:
+        raise _refused(
+            "log",
+            "give a file path (CSV or MCAP), a dict of 1-D numpy arrays (with `t`), a pandas "
+            f"DataFrame, or a 2-D numpy array with `columns`; got a {type(log).__name__}",
+            TypeError,
+        )
+    out: dict[str, np.ndarray] = {}
+    for name, values in named.items():
+        if not isinstance(name, str):
+            raise _refused("log", f"column names must be strings, got {name!r}", TypeError)
+        try:
+            array = np.ascontiguousarray(values, dtype=np.float64)
+        except (TypeError, ValueError) as e:
+            raise _refused(
+                "log", f"column `{name}` is not numbers ({e}); give floats", TypeError
+            ) from None
+        if array.ndim != 1:
+            raise _refused(
+                "log", f"column `{name}` must be 1-D, got shape {array.shape}", TypeError
+            )
+        out[name] = array
+    return out, columns
+
+
+def _column_map(columns: Any) -> str:
+    """The ``--columns`` text of a map given as a dict (``{"t": "time"}``) or a string."""
+    if columns is None:
+        return ""
+    if isinstance(columns, str):
+        return columns
+    if isinstance(columns, Mapping):
+        for key, name in columns.items():
+            if not isinstance(key, str) or not isinstance(name, str):
+                raise _refused(
+                    "columns",
+                    f"keys and names must be strings, got {key!r}: {name!r}",
+                    TypeError,
+                )
+            if "," in key + name or "=" in key + name:
+                raise _refused(
+                    "columns", f"{key!r}: {name!r} holds `,` or `=`, which a map cannot carry"
+                )
+        return ",".join(f"{key}={name}" for key, name in columns.items())
+    raise _refused(
+        "columns",
+        f"give a dict {{signal: column}} or a string 'signal=column,...', not {columns!r}",
+        TypeError,
+    )
+
+
+def identify(
+    log: str | os.PathLike[str] | Mapping[str, Any] | pandas.DataFrame | np.ndarray,
+    scenario: Scenario | str | os.PathLike[str] | None = None,
+    columns: Mapping[str, str] | str | Sequence[str] | None = None,
+    *,
+    model: str | None = None,
+    fix: str | Sequence[str] | None = None,
+    confidence: float = 0.95,
+) -> Identification:
+    """Estimates the unknown parameters of a scenario's plant from a robot's log, like
+    ``wmr identify``: the rigid differential drive's mass, inertia and friction from ``v``,
+    ``w``, ``tau_r``, ``tau_l`` (a ``dc_motor`` actuator's constants from voltages and
+    currents, the slip model's stiffness from wheel speeds); geometry is taken from the
+    scenario.
+
+    Args:
+        log: a file (CSV: ``wmr``'s own ``trace.csv`` or any CSV with a header; MCAP: a ROS 2
+            bag with ``nav_msgs/Odometry`` and the command topic); or the log's columns in
+            memory: a dict of 1-D arrays, a pandas DataFrame, or a 2-D numpy array (then
+            ``columns`` lists its column names). Columns are named as ``trace.csv`` names them
+            (``t``, ``v``, ``w``, ``tau_r``, ``tau_l``, ...) unless ``columns`` maps them; the
+            time ``t`` is needed, samples are resampled onto one time base (commands held,
+            measurements interpolated).
+        scenario: the base (``wmr.Scenario``, a built-in name or a file); default the paper's
+            plant (``paper-asmdc``).
+        columns: the ``--columns`` map, as a dict ``{"t": "time", "v": "odom_v"}`` or the
+            string ``"t=time,v=odom_v"`` (for an MCAP: topics, ``{"odom": "/odom"}``); for a
+            2-D array, the list of its column names.
+        model: ``"rigid"``, ``"dc_motor"`` or ``"slip"`` (default: from the plant).
+        fix: parameters held at the scenario's values (``"coulomb_v,viscous_v"`` or a list).
+        confidence: the intervals' level, in (0, 1).
+
+    Raises:
+        ConfigError: a refused log, map, scenario or option (a ``ValueError``; ``.field``
+            names the argument; the message names the file, row and column and the fix).
+        TypeError: an argument of the wrong kind (named).
+        OSError: a log file that cannot be read.
+    """
+    base = Scenario.builtin("paper-asmdc") if scenario is None else _scenario(scenario)
+    if isinstance(model, bool) or (model is not None and not isinstance(model, str)):
+        raise _refused(
+            "model", f"give a model name (rigid, dc_motor, slip), not {model!r}", TypeError
+        )
+    if fix is None:
+        fixed: list[str] = []
+    elif isinstance(fix, str):
+        fixed = [f.strip() for f in fix.split(",") if f.strip()]
+    elif isinstance(fix, Sequence) and all(isinstance(f, str) for f in fix):
+        fixed = list(fix)
+    else:
+        raise _refused(
+            "fix", f"give parameter names ('mass,inertia' or a list), not {fix!r}", TypeError
+        )
+    if isinstance(confidence, bool) or not isinstance(confidence, (int, float, np.floating)):
+        raise _refused("confidence", f"give a number in (0, 1), not {confidence!r}", TypeError)
+    if isinstance(log, (str, os.PathLike)):
+        path, arrays, map_text = os.fspath(log), None, _column_map(columns)
+    else:
+        named, rest = _log_columns(log, columns)
+        path, arrays, map_text = None, list(named.items()), _column_map(rest)
+    identified, report, toml, t, fits = _native.identify(
+        base,
+        path=path,
+        arrays=arrays,
+        columns=map_text,
+        model=model,
+        fix=fixed,
+        confidence=float(confidence),
+    )
+    samples: dict[str, np.ndarray] = {"t": t}
+    for name, measured, simulated in fits:
+        samples[f"{name}_measured"] = measured
+        samples[f"{name}_simulated"] = simulated
+    return Identification(identified, json.loads(report), toml, samples)
 
 
 def plugins() -> list[dict[str, Any]]:

@@ -123,6 +123,26 @@ def plugins() -> list[dict[str, Any]]:
 def builtins() -> dict[str, str]:
     """Built-in scenario names and descriptions."""
 
+def identify(
+    scenario: Scenario,
+    path: str | None = None,
+    arrays: list[tuple[str, npt.NDArray[np.float64]]] | None = None,
+    columns: str = "",
+    model: str | None = None,
+    fix: list[str] = ...,
+    confidence: float = 0.95,
+) -> tuple[
+    Scenario,
+    str,
+    str,
+    npt.NDArray[np.float64],
+    list[tuple[str, npt.NDArray[np.float64], npt.NDArray[np.float64]]],
+]:
+    """Identifies ``scenario``'s plant from the log file at ``path`` or the named columns
+    ``arrays``: the identified scenario, the text of ``report.json``, the scenario's TOML, the
+    fit's times and each output's ``(name, measured, simulated)``. A refusal is a
+    ``ConfigError`` whose ``.field`` names the argument; an unreadable file an ``OSError``."""
+
 def montecarlo_runs(scenario: Scenario, runs: int | None = None, seed: int | None = None) -> int:
     """The number of runs of the study (validated as ``montecarlo`` validates it)."""
 
