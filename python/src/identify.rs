@@ -133,9 +133,11 @@ fn of_arrays(arrays: Vec<(String, Vec<f64>)>, map: &ColumnMap) -> Result<Log, Lo
 /// The argument a refusal is about.
 fn argument(e: &IdentifyError) -> &'static str {
     match e {
-        IdentifyError::Log(LogError::Columns { source_name, .. }) if source_name == "--columns" => {
-            "columns"
-        }
+        // The map itself, or a column it names that the log lacks.
+        IdentifyError::Log(LogError::Columns {
+            source_name,
+            message,
+        }) if source_name == "--columns" || message.starts_with("--columns") => "columns",
         IdentifyError::Log(_)
         | IdentifyError::MissingSignal { .. }
         | IdentifyError::Unidentifiable { .. }
