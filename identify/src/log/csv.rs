@@ -77,8 +77,9 @@ pub fn read(path: &Path, columns: &ColumnMap) -> Result<Log, LogError> {
 
 /// The header's index of the time, and of each signal read with the signal;
 /// refused when the map names a column the header lacks, an MCAP topic, or a column the
-/// header has twice.
-fn pick(
+/// header has twice. Public for logs of named columns held in memory (the Python package's
+/// arrays), which are picked as a CSV's header is.
+pub fn pick(
     source: &str,
     header: &[String],
     map: &ColumnMap,
