@@ -18,11 +18,7 @@ use wmr_identify::log::{csv, ColumnMap};
 use wmr_identify::{IdentifyError, Log, LogError, ModelKind, Options, Report};
 
 /// One output's fit: its name, the measured samples and the identified model's simulation.
-pub type Fit<'py> = (
-    String,
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
-);
+pub type Fit<'py> = (String, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 
 /// What [`identify`] returns: the identified scenario, the text of `report.json`, the
 /// scenario's TOML text, the fit's times and each output's fit.
@@ -166,5 +162,8 @@ fn error(e: &IdentifyError) -> PyErr {
 
 /// A `ConfigError` about the argument `name`.
 fn refused(name: &str, message: &str) -> PyErr {
-    errors::config_error(Some(name.into()), format!("wmr.identify: {name}: {message}"))
+    errors::config_error(
+        Some(name.into()),
+        format!("wmr.identify: {name}: {message}"),
+    )
 }

@@ -58,6 +58,18 @@ pub fn complain(message: &str) {
     let _ = writeln!(std::io::stderr().lock(), "error: {message}");
 }
 
+/// A program's exit after its work: the text printed ([`DONE`], or [`UNWRITTEN`] when it
+/// cannot be), or the error on standard error with its [`exit_code`].
+pub fn finish(result: Result<String, StudyError>) -> std::process::ExitCode {
+    std::process::ExitCode::from(match result {
+        Ok(text) => say(&text).err().unwrap_or(DONE),
+        Err(e) => {
+            complain(&e.to_string());
+            exit_code(&e)
+        }
+    })
+}
+
 /// The short summary `wmr run` prints.
 pub fn summary(s: &Scenario, o: &RunOutput, dir: &Path) -> String {
     let mut out = String::new();

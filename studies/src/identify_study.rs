@@ -230,11 +230,7 @@ fn best(t: &Tuned) -> Result<Scenario, StudyError> {
 
 /// The law of `law` (its gains and nominal model) on the true robot of `truth` (its actual
 /// parameters and friction, its disturbance, its windows), run once.
-fn compare(
-    name: &'static str,
-    law: &Scenario,
-    truth: &Scenario,
-) -> Result<Comparison, StudyError> {
+fn compare(name: &'static str, law: &Scenario, truth: &Scenario) -> Result<Comparison, StudyError> {
     let plant = |t: &Toml, key: &str| t.get("plant").and_then(|p| p.get(key)).cloned();
     let own = law.tree();
     let mut s = with_tree(truth, |t| {
@@ -379,7 +375,11 @@ pub fn write(dir: &ResultDir, r: &Results, total_seconds: f64) -> Result<(), Stu
     dir.write("identified.toml", r.identified.toml.as_bytes())?;
     let report = Report::new(&r.believed.name, &r.identification, &r.identified);
     dir.write("report.json", (report.to_json() + "\n").as_bytes())?;
-    for (t, name) in r.tuned.iter().zip(["tuned-identified.toml", "tuned-truth.toml"]) {
+    for (t, name) in r
+        .tuned
+        .iter()
+        .zip(["tuned-identified.toml", "tuned-truth.toml"])
+    {
         dir.write(name, best(t)?.to_toml().as_bytes())?;
     }
     Ok(())

@@ -49,8 +49,16 @@ fn the_loop_identifies_the_robot_and_tunes_as_well_as_the_truth() {
         assert_eq!(believed, e.value, "{name}: the tuned law's nominal model");
     }
     let [paper, identified, truth] = &r.comparison;
-    assert_eq!(paper.nominal, [4.0, 3.75], "the paper's law believes the nominal plant");
-    assert_eq!(truth.nominal, [6.0, 5.0], "the reference law knows the truth");
+    assert_eq!(
+        paper.nominal,
+        [4.0, 3.75],
+        "the paper's law believes the nominal plant"
+    );
+    assert_eq!(
+        truth.nominal,
+        [6.0, 5.0],
+        "the reference law knows the truth"
+    );
     // The stated factor: tuned on the identified model, the law is within 1.25 times the
     // error of the law tuned on the truth (both on the true robot, 15-30 s).
     assert!(
@@ -92,7 +100,12 @@ fn the_loop_identifies_the_robot_and_tunes_as_well_as_the_truth() {
     let rows: Vec<&str> = text.lines().collect();
     assert_eq!(rows[0], "t,v,w,tau_r,tau_l");
     assert_eq!(rows.len(), r.log.len() + 1);
-    let v: f64 = rows[1000].split(',').nth(1).expect("a v").parse().expect("a number");
+    let v: f64 = rows[1000]
+        .split(',')
+        .nth(1)
+        .expect("a v")
+        .parse()
+        .expect("a number");
     assert_eq!(v, r.log.get(wmr_identify::Signal::V).expect("v")[999]);
     // The identified scenario loads, believing the estimates.
     let s = wmr_core::Scenario::from_file(&out.join("identified.toml")).expect("it loads");

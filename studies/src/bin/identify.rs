@@ -12,7 +12,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 use wmr_report::ResultDir;
-use wmr_studies::cli::{self, complain, say};
+use wmr_studies::cli;
 use wmr_studies::compare::tuned::Settings as TuneSettings;
 use wmr_studies::identify_study::{self, Settings};
 use wmr_studies::StudyError;
@@ -48,14 +48,7 @@ struct Args {
 }
 
 fn main() -> ExitCode {
-    let a = Args::parse();
-    match run(&a) {
-        Ok(text) => ExitCode::from(say(&text).err().unwrap_or(cli::DONE)),
-        Err(e) => {
-            complain(&e.to_string());
-            ExitCode::from(cli::exit_code(&e))
-        }
-    }
+    cli::finish(run(&Args::parse()))
 }
 
 fn run(a: &Args) -> Result<String, StudyError> {
@@ -70,7 +63,9 @@ fn run(a: &Args) -> Result<String, StudyError> {
             threads: a.threads,
         },
     };
-    let dir = ResultDir::options("identify").force(a.force).begin(&a.out)?;
+    let dir = ResultDir::options("identify")
+        .force(a.force)
+        .begin(&a.out)?;
     let r = identify_study::run(&settings)?;
     let total = started.elapsed().as_secs_f64();
     identify_study::write(&dir, &r, total)?;
