@@ -9,13 +9,12 @@ differential-drive robots with the Rust simulator of the `wmr` project.
     df = run.to_pandas()                   # trace.csv as a DataFrame
     mc = wmr.montecarlo(s, runs=200, seed=1)
     mc.summary["success_probability"]
-    ident = wmr.identify("trace.csv")      # a log -> the plant's parameters, intervals
-    ident.to_pandas(), ident.scenario       # ... and the scenario to tune on
 
 Laws written in Python run in the same simulator and metrics as the Rust ones: pass an
 object with `control(self, t, nu, nu_c, nu_c_dot)` as `dynamic=`, or one with
 `command(self, t, pose, nu, ref, error)` as `kinematic=` (see `run`). Studies on a Dask
-cluster: `import wmr.distributed`.
+cluster: `import wmr.distributed`. From a robot's log to the plant's parameters and a scenario
+to tune on: `identify` (a CSV or MCAP file, or numpy columns).
 
 Ctrl-C stops `run`, `montecarlo` and `tune` after the step under way (a control step, a chunk
 of runs, a generation) and raises `KeyboardInterrupt` with the best-so-far result as
