@@ -1,5 +1,5 @@
-//! The rigid differential drive with friction (docs/model.md, eqs 10-11, "Friction" eqs F1-F2,
-//! "Identification" eqs I2-I7): with the wheel radius `r`, half-track `b` and wheel inertia
+//! The rigid differential drive with friction (docs/model.md, eqs 10-11, "Friction" eqs F1-F3,
+//! "Identification" eqs I1-I7): with the wheel radius `r`, half-track `b` and wheel inertia
 //! `J` known from the base scenario,
 //!
 //! ```text
@@ -12,13 +12,13 @@
 //! (`coulomb_speed_v`, `coulomb_speed_w`) taken from the base's `friction` table (or the
 //! plant's defaults). For each axis:
 //!
-//! 1. the filtered regression (eq I2): the state-variable filter on both sides,
+//! 1. the filtered regression (eq I3): the state-variable filter on both sides,
 //!    `M (s F y) + d (F y) + c F tanh(y / y_c) = F u`, solved by scaled least squares; an
 //!    unexcited or ill-conditioned problem is refused, naming the parameters and the motion
 //!    that fixes it;
 //! 2. the output-error refinement (eq I4): the axis simulated on the log's inputs from the
 //!    estimated initial velocity, `(M, d, c, y_0)` by Levenberg-Marquardt;
-//! 3. the sandwich covariance of the refined estimate (eq I5) and its Student-t intervals;
+//! 3. the sandwich covariance of the refined estimate (eqs I5-I7) and its Student-t intervals;
 //! 4. a friction coefficient whose interval reaches zero is held at 0 and the axis refitted
 //!    (the weakest first, one at a time; reported in `not_estimated`); a mass or inertia
 //!    whose interval reaches zero is refused as undetermined, a negative one as a sign
@@ -74,9 +74,8 @@ struct Axis<'a> {
     extra: f64,
     /// `y_c`, the Coulomb smoothing speed.
     speed: f64,
-    /// The base's values, for the parameters held fixed.
-    base: [f64; 3],
-    /// Which parameters are held, with their values.
+    /// Which parameters are held, with their values (the base's for `--fix`, 0 for a
+    /// friction coefficient not distinguishable from zero).
     held: [Option<f64>; 3],
     /// The motion that determines `M`.
     motion: &'static str,
@@ -145,30 +144,22 @@ impl OutputErrorModel for AxisModel<'_, '_> {
         self.dt
     }
 
-    fn rates(
-        &self,
-        theta: &[f64],
-        x: &[f64],
-        k: usize,
-        dx: &mut [f64],
-        fx: &mut [f64],
-        ft: &mut [f64],
-    ) {
-        let [m, d, c] = self.full(theta);
+    fn rates(&self, p: &[f64], x: &[f64], k: usize, f: &mut [f64], fx: &mut [f64], fp: &mut [f64]) {
+        let [m, d, c] = self.full(p);
         let mass = m + self.axis.extra;
         let y = x[0];
         let th = (y / self.axis.speed).tanh();
         let rate = (self.axis.force[k] - d * y - c * th) / mass;
-        dx[0] = rate;
+        f[0] = rate;
         fx[0] = -(d + c * (1.0 - th * th) / self.axis.speed) / mass;
         for (j, &i) in self.free.iter().enumerate() {
-            ft[j] = match i {
+            fp[j] = match i {
                 0 => -rate / mass,
                 1 => -y / mass,
                 _ => -th / mass,
             };
         }
-        ft[self.free.len()] = 0.0;
+        fp[self.free.len()] = 0.0;
     }
 
     fn initial(&self, theta: &[f64], x0: &mut [f64], s0: &mut [f64]) {
@@ -217,7 +208,10 @@ pub fn identify(
             present: log.signal_list(),
         })
     };
-    let v = signal(Signal::V, "the forward velocity the body's equation integrates")?;
+    let v = signal(
+        Signal::V,
+        "the forward velocity the body's equation integrates",
+    )?;
     let w = signal(Signal::W, "the yaw rate the body's equation integrates")?;
     let tau_r = signal(Signal::TauR, "the right wheel's torque, the body's input")?;
     let tau_l = signal(Signal::TauL, "the left wheel's torque, the body's input")?;
@@ -267,12 +261,10 @@ pub fn identify(
                 }
             })
             .collect();
-        let mut base_values = [0.0; 3];
         let mut held = [None; 3];
-        for i in 0..3 {
-            base_values[i] = base(names[i])?;
-            if options.fixed.iter().any(|f| f == names[i]) {
-                held[i] = Some(base_values[i]);
+        for (hold, name) in held.iter_mut().zip(names) {
+            if options.fixed.iter().any(|f| f == name) {
+                *hold = Some(base(name)?);
             }
         }
         axes.push(Axis {
@@ -284,13 +276,13 @@ pub fn identify(
             force,
             extra,
             speed,
-            base: base_values,
             held,
             motion,
         });
     }
     let hz = FILTER_HZ.min(0.05 / log.dt());
-    let filter = StateVariableFilter::new(2.0 * std::f64::consts::PI * hz, FILTER_DAMPING, log.dt());
+    let filter =
+        StateVariableFilter::new(2.0 * std::f64::consts::PI * hz, FILTER_DAMPING, log.dt());
     let mut fits = Vec::new();
     for axis in &mut axes {
         fits.push(fit_axis(log, axis, &filter, options)?);
@@ -304,7 +296,10 @@ pub fn identify(
             excitation.push((name.to_string(), fit.excitation[i]));
             if let Some(&(_, se, interval)) = fit.free.iter().find(|f| f.0 == i) {
                 let fields = if i == 0 {
-                    vec![format!("{body}.nominal.{name}"), format!("{body}.actual.{name}")]
+                    vec![
+                        format!("{body}.nominal.{name}"),
+                        format!("{body}.actual.{name}"),
+                    ]
                 } else {
                     vec![format!("{body}.friction.{name}")]
                 };
@@ -322,7 +317,8 @@ pub fn identify(
                     name.to_string(),
                     format!(
                         "held at the base scenario's value {} {} (--fix)",
-                        axis.base[i], axis.units[i]
+                        axis.held[i].unwrap_or(0.0),
+                        axis.units[i]
                     ),
                 ));
             }
@@ -339,7 +335,7 @@ pub fn identify(
     let samples_used = fits.iter().map(|f| f.samples_used).min().unwrap_or(0);
     let method = format!(
         "filtered regression (2nd-order state-variable filter, {hz:.3} Hz, damping {FILTER_DAMPING}){}; \
-         Newey-West covariance (Bartlett kernel, VAR(1) prewhitened), bandwidth {} (v) and {} (w) samples",
+         Newey-West covariance (Bartlett kernel, AR(1) prewhitened), bandwidth {} (v) and {} (w) samples",
         if options.refine {
             format!(
                 " refined by output error (Levenberg-Marquardt, {} + {} iterations)",
@@ -424,14 +420,17 @@ fn fit_axis(
         let target: Vec<f64> = (start..y.len())
             .map(|k| {
                 let mut t = fu[k] - axis.extra * fy.derivative[k];
-                for i in 0..3 {
-                    if let Some(v) = axis.held[i] {
-                        t -= v * columns[i][k - start];
+                for (held, column) in axis.held.iter().zip(&columns) {
+                    if let Some(v) = held {
+                        t -= v * column[k - start];
                     }
                 }
                 t
             })
             .collect();
+        if free.is_empty() {
+            return held_axis(log, axis, options, excitation, zeroed);
+        }
         let regressors: Vec<Regressor<'_>> = free
             .iter()
             .map(|&i| Regressor {
@@ -441,43 +440,7 @@ fn fit_axis(
             .collect();
         let linear = least_squares(&regressors, &target)
             .map_err(|d| deficient(source, axis, &d, &excitation))?;
-        let mut theta: Vec<f64> = linear.theta.clone();
-        if free.first() == Some(&0) && theta[0] + axis.extra <= 0.0 {
-            return Err(negative(source, axis, theta[0]));
-        }
-        theta.push(y[0]);
-        let model = AxisModel {
-            axis,
-            free: free.clone(),
-            dt: log.dt(),
-        };
-        let (theta, covariance, simulated, condition_number, iterations, used) = if options.refine
-        {
-            let refined = refine(
-                &model,
-                &theta,
-                Settings {
-                    max_iterations: options.max_iterations,
-                    ..Settings::default()
-                },
-            )
-            .map_err(|f| failure(source, axis, f, &excitation))?;
-            let cov = sandwich(&refined.jacobian, &refined.residuals, 1);
-            (
-                refined.theta,
-                cov,
-                refined.simulation.outputs[0].clone(),
-                refined.condition_number,
-                refined.iterations,
-                y.len(),
-            )
-        } else {
-            let x = DMatrix::from_fn(target.len(), free.len(), |k, j| regressors[j].values[k]);
-            let cov = sandwich(&x, &linear.residuals, 1);
-            let sim = simulate(&model, &theta).outputs[0].clone();
-            (theta, cov, sim, linear.condition_number, 0, target.len())
-        };
-        let covariance = covariance.ok_or_else(|| IdentifyError::Fit {
+        let singular = || IdentifyError::Fit {
             source_name: source.into(),
             message: format!(
                 "the covariance of {} is singular; {}",
@@ -487,7 +450,55 @@ fn fit_axis(
                     .join(", "),
                 axis.motion
             ),
-        })?;
+        };
+        // The regression's own covariance (its residuals are filtered, so its lag window is
+        // long): for the intervals when not refined, and for the mass rule when the
+        // regression's mass is not positive (the refinement cannot start from there).
+        let linear_covariance = || {
+            let x = DMatrix::from_fn(target.len(), free.len(), |k, j| regressors[j].values[k]);
+            sandwich(&x, &linear.residuals, 1).ok_or_else(singular)
+        };
+        if free.first() == Some(&0) && linear.theta[0] <= 0.0 {
+            let interval = linear_covariance()?.interval(0, linear.theta[0], options.confidence);
+            mass_rule(
+                source,
+                axis,
+                linear.theta[0],
+                interval,
+                options,
+                &excitation,
+            )?;
+        }
+        let mut theta: Vec<f64> = linear.theta.clone();
+        theta.push(y[0]);
+        let model = AxisModel {
+            axis,
+            free: free.clone(),
+            dt: log.dt(),
+        };
+        let (theta, covariance, simulated, condition_number, iterations, used) = if options.refine {
+            let refined = refine(&model, &theta, Settings::of(options))
+                .map_err(|f| failure(source, axis, f, &excitation))?;
+            let cov = sandwich(&refined.jacobian, &refined.residuals, 1).ok_or_else(singular)?;
+            (
+                refined.theta,
+                cov,
+                refined.simulation.outputs[0].clone(),
+                refined.condition_number,
+                refined.iterations,
+                y.len(),
+            )
+        } else {
+            let sim = simulate(&model, &theta).outputs[0].clone();
+            (
+                theta,
+                linear_covariance()?,
+                sim,
+                linear.condition_number,
+                0,
+                target.len(),
+            )
+        };
         let intervals: Vec<(usize, f64, [f64; 2])> = free
             .iter()
             .enumerate()
@@ -518,36 +529,11 @@ fn fit_axis(
             axis.held[i] = Some(0.0);
             continue;
         }
-        if let Some(&(0, _, [lo, hi])) = intervals.first() {
-            if hi < 0.0 {
-                return Err(negative(source, axis, theta[0]));
-            }
-            if lo <= 0.0 {
-                return Err(IdentifyError::Unidentifiable {
-                    source_name: source.into(),
-                    parameters: axis.names[0].into(),
-                    reason: format!(
-                        "its {:.0}% interval [{lo:.4e}, {hi:.4e}] {} reaches zero (the log's \
-                         {}' RMS is {:.3e} {})",
-                        100.0 * options.confidence,
-                        axis.units[0],
-                        axis.signal,
-                        excitation[0],
-                        axis.accel_unit
-                    ),
-                    fix: axis.motion.into(),
-                });
-            }
-        }
-        let mut full = [0.0; 3];
-        for i in 0..3 {
-            full[i] = axis.held[i].unwrap_or(0.0);
-        }
-        for (j, &i) in free.iter().enumerate() {
-            full[i] = theta[j];
+        if let Some(&(0, _, interval)) = intervals.first() {
+            mass_rule(source, axis, theta[0], interval, options, &excitation)?;
         }
         return Ok(AxisFit {
-            theta: full,
+            theta: model.full(&theta),
             free: intervals,
             simulated,
             condition_number,
@@ -560,10 +546,77 @@ fn fit_axis(
     }
 }
 
+/// The fit of an axis whose parameters are all held: only its initial velocity is fitted
+/// (when refining), for the simulated output.
+fn held_axis(
+    log: &Log,
+    axis: &Axis<'_>,
+    options: &Options,
+    excitation: [f64; 3],
+    zeroed: Vec<(String, String)>,
+) -> Result<AxisFit, IdentifyError> {
+    let model = AxisModel {
+        axis,
+        free: Vec::new(),
+        dt: log.dt(),
+    };
+    let start = [axis.measured[0]];
+    let (theta, condition_number, iterations) = if options.refine {
+        let refined = refine(&model, &start, Settings::of(options))
+            .map_err(|f| failure(log.source(), axis, f, &excitation))?;
+        (refined.theta, refined.condition_number, refined.iterations)
+    } else {
+        (start.to_vec(), 1.0, 0)
+    };
+    Ok(AxisFit {
+        theta: model.full(&theta),
+        free: Vec::new(),
+        simulated: simulate(&model, &theta).outputs.swap_remove(0),
+        condition_number,
+        bandwidth: 0,
+        iterations,
+        samples_used: axis.measured.len(),
+        excitation,
+        zeroed,
+    })
+}
+
 /// `|estimate| / standard error` of a free parameter (the friction rule's ordering).
 fn t_ratio(theta: &[f64], free: &[usize], (i, se, _): &(usize, f64, [f64; 2])) -> f64 {
     let j = free.iter().position(|f| f == i).unwrap_or(0);
     theta[j].abs() / se.max(f64::MIN_POSITIVE)
+}
+
+/// The mass (or inertia) rule: refused as negative when its whole interval is below zero
+/// (a sign convention), as undetermined when the interval reaches zero.
+fn mass_rule(
+    source: &str,
+    axis: &Axis<'_>,
+    value: f64,
+    [lo, hi]: [f64; 2],
+    options: &Options,
+    excitation: &[f64; 3],
+) -> Result<(), IdentifyError> {
+    if hi < 0.0 {
+        return Err(negative(source, axis, value));
+    }
+    if lo > 0.0 {
+        return Ok(());
+    }
+    Err(IdentifyError::Unidentifiable {
+        source_name: source.into(),
+        parameters: axis.names[0].into(),
+        reason: format!(
+            "its estimate {value:.4e} {} has the {:.0}% interval [{lo:.4e}, {hi:.4e}], which \
+             reaches zero (the log's {}' RMS is {:.3e} {})",
+            axis.units[0],
+            100.0 * options.confidence,
+            axis.signal,
+            excitation[0],
+            axis.accel_unit
+        ),
+        fix: axis.motion.into(),
+    })
 }
 
 /// The refusal of a problem the regression does not determine.
