@@ -49,10 +49,16 @@ fn joints(k: usize) -> [f64; 4] {
     [2.0 - k / 128.0, k / 128.0, k / 1024.0, -k / 1024.0]
 }
 
-fn column(log: &Log, signal: Signal, f: impl Fn(usize) -> f64) {
-    let got = log.get(signal).unwrap_or_else(|| panic!("no {signal}"));
-    let want: Vec<f64> = (0..log.len()).map(f).collect();
-    assert_eq!(got, want.as_slice(), "{signal}");
+/// A signal and its value at message `k`.
+type Expect = (Signal, fn(usize) -> f64);
+
+/// Checks that each signal's sample `k` is exactly `f(k)`.
+fn columns(log: &Log, expect: &[Expect]) {
+    for &(signal, f) in expect {
+        let got = log.get(signal).unwrap_or_else(|| panic!("no {signal}"));
+        let want: Vec<f64> = (0..log.len()).map(f).collect();
+        assert_eq!(got, want.as_slice(), "{signal}");
+    }
 }
 
 #[test]
@@ -67,53 +73,66 @@ fn the_fixtures_are_zstd_compressed() {
     }
 }
 
-#[test]
-fn a_bag_of_odometry_joints_efforts_and_twist_reads_back_exactly() {
-    let log = read("robot.mcap", "").unwrap();
-    assert_eq!(log.len(), 150);
-    // Twist and Float64MultiArray have no header: every topic is on log_time, from 0.
-    assert_eq!(log.time(0), 0.0);
-    assert!((log.dt() - 0.02).abs() < 1e-15, "dt {}", log.dt());
-    assert_eq!(
-        log.signal_list(),
-        "x, y, phi, v, w, tau_r, tau_l, omega_r, omega_l, v_cmd, w_cmd"
-    );
-    column(&log, Signal::X, |k| odom(k)[0]);
-    column(&log, Signal::Y, |k| odom(k)[1]);
-    column(&log, Signal::V, |k| odom(k)[3]);
-    column(&log, Signal::W, |k| odom(k)[4]);
-    // The efforts from /wheel_efforts [right, left], not the joint states' report.
-    column(&log, Signal::TauR, |k| 1.0 + k as f64 / 64.0);
-    column(&log, Signal::TauL, |k| -1.0 + k as f64 / 128.0);
-    // The joints are named left_wheel, right_wheel in that order.
-    column(&log, Signal::OmegaR, |k| joints(k)[0]);
-    column(&log, Signal::OmegaL, |k| joints(k)[1]);
-    column(&log, Signal::VCmd, |k| k as f64 / 2048.0);
-    column(&log, Signal::WCmd, |k| -(k as f64) / 4096.0);
-    // The yaw through its quaternion, unwrapped past pi (k = 103).
-    let phi = log.get(Signal::Phi).unwrap();
-    for (k, p) in phi.iter().enumerate() {
-        assert!((p - odom(k)[2]).abs() < 1e-12, "phi at {k}: {p}");
-    }
-}
+/// What `robot.mcap` holds: Twist and Float64MultiArray have no header, so every topic is
+/// on log_time; the efforts come from /wheel_efforts [right, left], not the joint states'
+/// report; the joints are named left_wheel, right_wheel in that order.
+const ROBOT: &[Expect] = &[
+    (Signal::X, |k| odom(k)[0]),
+    (Signal::Y, |k| odom(k)[1]),
+    (Signal::V, |k| odom(k)[3]),
+    (Signal::W, |k| odom(k)[4]),
+    (Signal::TauR, |k| 1.0 + k as f64 / 64.0),
+    (Signal::TauL, |k| -1.0 + k as f64 / 128.0),
+    (Signal::OmegaR, |k| joints(k)[0]),
+    (Signal::OmegaL, |k| joints(k)[1]),
+    (Signal::VCmd, |k| k as f64 / 2048.0),
+    (Signal::WCmd, |k| -(k as f64) / 4096.0),
+];
+
+/// What `stamped.mcap` holds: log_time is 2-4 ms after each header stamp (the odometry's,
+/// the joint states', the TwistStamped commands'), so read on it the samples would be
+/// resampled and differ from the values written; with no effort topic, the joint states'
+/// efforts are read.
+const STAMPED: &[Expect] = &[
+    (Signal::V, |k| odom(k)[3]),
+    (Signal::TauR, |k| joints(k)[2]),
+    (Signal::TauL, |k| joints(k)[3]),
+    (Signal::OmegaR, |k| joints(k)[0]),
+    (Signal::VCmd, |k| k as f64 / 2048.0),
+    (Signal::WCmd, |k| -(k as f64) / 4096.0),
+];
 
 #[test]
-fn header_stamps_are_the_time_when_every_topic_has_them() {
-    // log_time is 2-4 ms after each stamp: read on it, the samples would be resampled and
-    // differ from the values written.
-    let log = read("stamped.mcap", "").unwrap();
-    assert_eq!(log.len(), 120);
-    assert_eq!(log.time(0), 0.0);
-    assert!((log.dt() - 0.01).abs() < 1e-15, "dt {}", log.dt());
-    assert_eq!(
-        log.signal_list(),
-        "x, y, phi, v, w, tau_r, tau_l, omega_r, omega_l"
-    );
-    column(&log, Signal::V, |k| odom(k)[3]);
-    // With no effort topic, the joint states' efforts are read.
-    column(&log, Signal::TauR, |k| joints(k)[2]);
-    column(&log, Signal::TauL, |k| joints(k)[3]);
-    column(&log, Signal::OmegaR, |k| joints(k)[0]);
+fn the_bags_read_back_exactly_on_their_time() {
+    let bags = [
+        (
+            "robot.mcap",
+            150,
+            0.02,
+            "x, y, phi, v, w, tau_r, tau_l, omega_r, omega_l, v_cmd, w_cmd",
+            ROBOT,
+        ),
+        (
+            "stamped.mcap",
+            120,
+            0.01,
+            "x, y, phi, v, w, tau_r, tau_l, omega_r, omega_l, v_cmd, w_cmd",
+            STAMPED,
+        ),
+    ];
+    for (name, len, dt, signals, expect) in bags {
+        let log = read(name, "").unwrap();
+        assert_eq!(log.len(), len, "{name}");
+        assert_eq!(log.time(0), 0.0, "{name}");
+        assert!((log.dt() - dt).abs() < 1e-15, "{name}: dt {}", log.dt());
+        assert_eq!(log.signal_list(), signals, "{name}");
+        columns(&log, expect);
+        // The yaw through its quaternion, unwrapped past pi (k = 103 in robot.mcap).
+        let phi = log.get(Signal::Phi).unwrap();
+        for (k, p) in phi.iter().enumerate() {
+            assert!((p - odom(k)[2]).abs() < 1e-12, "{name}: phi at {k}: {p}");
+        }
+    }
 }
 
 #[test]
@@ -130,9 +149,9 @@ fn two_odometry_topics_are_refused_naming_both_and_the_map_that_picks_one() {
         ],
     );
     let log = read("two_odom.mcap", "odom=/odom_filtered").unwrap();
-    column(&log, Signal::V, |k| odom(k)[3] + 1.0);
+    columns(&log, &[(Signal::V, |k| odom(k)[3] + 1.0)]);
     let log = read("two_odom.mcap", "odom=/odom").unwrap();
-    column(&log, Signal::V, |k| odom(k)[3]);
+    columns(&log, &[(Signal::V, |k| odom(k)[3])]);
 }
 
 #[test]
@@ -289,4 +308,272 @@ fn yaw_of_a_quaternion_matches_its_angle() {
     // q = q_z * q_x
     let (x, y, z, w) = (cz * sx, sz * sx, sz * cx, cz * cx);
     assert!((messages::yaw(x, y, z, w) - 0.5).abs() < 1e-14);
+}
+
+/// A second CDR writer (XCDR1 little endian, by the rules in `cdr`'s documentation), for
+/// the bags of the refusal tests.
+#[derive(Default)]
+struct Enc(Vec<u8>);
+
+impl Enc {
+    fn pad(&mut self, n: usize) {
+        while !self.0.len().is_multiple_of(n) {
+            self.0.push(0);
+        }
+    }
+    fn u32(mut self, x: u32) -> Self {
+        self.pad(4);
+        self.0.extend(x.to_le_bytes());
+        self
+    }
+    fn f64(mut self, x: f64) -> Self {
+        self.pad(8);
+        self.0.extend(x.to_le_bytes());
+        self
+    }
+    fn string(self, s: &str) -> Self {
+        let mut e = self.u32(s.len() as u32 + 1);
+        e.0.extend(s.as_bytes());
+        e.0.push(0);
+        e
+    }
+    fn f64s(self, xs: &[f64]) -> Self {
+        xs.iter().fold(self, |e, &x| e.f64(x))
+    }
+    fn header(self, stamp_ns: u64) -> Self {
+        self.u32((stamp_ns / 1_000_000_000) as u32)
+            .u32((stamp_ns % 1_000_000_000) as u32)
+            .string("odom")
+    }
+    fn payload(self) -> Vec<u8> {
+        [vec![0, 1, 0, 0], self.0].concat()
+    }
+}
+
+/// An odometry at `stamp_ns` with forward speed `v`, the rest zero (the quaternion 1).
+fn odometry_cdr(stamp_ns: u64, v: f64) -> Vec<u8> {
+    let pose = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+    Enc::default()
+        .header(stamp_ns)
+        .string("base_link")
+        .f64s(&pose)
+        .f64s(&[0.0; 36])
+        .f64s(&[v, 0.0, 0.0, 0.0, 0.0, 0.0])
+        .f64s(&[0.0; 36])
+        .payload()
+}
+
+fn joint_state_cdr(stamp_ns: u64, names: &[&str], velocity: &[f64]) -> Vec<u8> {
+    let e = names.iter().fold(
+        Enc::default().header(stamp_ns).u32(names.len() as u32),
+        |e, n| e.string(n),
+    );
+    e.u32(0)
+        .u32(velocity.len() as u32)
+        .f64s(velocity)
+        .u32(0)
+        .payload()
+}
+
+/// A topic of a test bag: name, schema, message encoding, messages (log_time ns, payload).
+type TestTopic = (
+    &'static str,
+    &'static str,
+    &'static str,
+    Vec<(u64, Vec<u8>)>,
+);
+
+/// A bag `name` in a folder of this test process, written by the `mcap` crate's writer.
+fn bag(name: &str, topics: Vec<TestTopic>) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("wmr-identify-log-mcap-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    let mut w = mcap::Writer::new(std::io::BufWriter::new(
+        std::fs::File::create(&path).unwrap(),
+    ))
+    .unwrap();
+    for (topic, schema, encoding, messages) in topics {
+        let s = w.add_schema(schema, "ros2msg", b"").unwrap();
+        let channel_id = w
+            .add_channel(s, topic, encoding, &Default::default())
+            .unwrap();
+        for (sequence, (log_time, data)) in messages.iter().enumerate() {
+            let header = mcap::records::MessageHeader {
+                channel_id,
+                sequence: sequence as u32,
+                log_time: *log_time,
+                publish_time: *log_time,
+            };
+            w.write_to_known_channel(&header, data).unwrap();
+        }
+    }
+    w.finish().unwrap();
+    path
+}
+
+/// `n` odometry messages every 10 ms from 1 s, message `k` stamped at `stamp(k)` (ns).
+fn odometry_topic(n: usize, stamp: impl Fn(u64) -> u64) -> TestTopic {
+    let messages = (0..n as u64)
+        .map(|k| {
+            (
+                1_000_000_000 + 10_000_000 * k,
+                odometry_cdr(stamp(k), k as f64),
+            )
+        })
+        .collect();
+    ("/odom", "nav_msgs/msg/Odometry", "cdr", messages)
+}
+
+fn joint_topic(n: usize, message: impl Fn(u64, u64) -> Vec<u8>) -> TestTopic {
+    let messages = (0..n as u64)
+        .map(|k| {
+            let ns = 1_000_000_000 + 10_000_000 * k;
+            (ns, message(k, ns))
+        })
+        .collect();
+    (
+        "/joint_states",
+        "sensor_msgs/msg/JointState",
+        "cdr",
+        messages,
+    )
+}
+
+fn bag_refusal(name: &str, topics: Vec<TestTopic>) -> String {
+    match Log::read(&bag(name, topics), &ColumnMap::default()) {
+        Ok(_) => panic!("{name}: accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_stamps_are_refused_naming_the_topic_and_message() {
+    let stamp = |k: u64| 1_000_000_000 + 10_000_000 * k;
+    let m = bag_refusal(
+        "gap.mcap",
+        vec![odometry_topic(150, |k| {
+            stamp(k) + if k >= 119 { 1_000_000_000 } else { 0 }
+        })],
+    );
+    assert_names(
+        &m,
+        &[
+            "gap.mcap",
+            "`/odom` message 120",
+            "gap",
+            "`/odom` message 119",
+        ],
+    );
+    let m = bag_refusal(
+        "back.mcap",
+        vec![odometry_topic(150, |k| {
+            if k == 49 {
+                stamp(40)
+            } else {
+                stamp(k)
+            }
+        })],
+    );
+    assert_names(&m, &["back.mcap", "`/odom` message 50", "not after"]);
+    let m = bag_refusal("few.mcap", vec![odometry_topic(50, stamp)]);
+    assert_names(&m, &["few.mcap", "50 samples", "at least 100"]);
+}
+
+#[test]
+fn unstamped_odometry_is_read_on_log_time() {
+    let path = bag("unstamped.mcap", vec![odometry_topic(150, |_| 0)]);
+    let log = Log::read(&path, &ColumnMap::default()).unwrap();
+    assert_eq!(log.len(), 150);
+    assert!((log.dt() - 0.01).abs() < 1e-15, "dt {}", log.dt());
+    columns(&log, &[(Signal::V, |k| k as f64)]);
+}
+
+#[test]
+fn bad_messages_are_refused_naming_the_topic_message_and_the_fix() {
+    let stamp = |k: u64| 1_000_000_000 + 10_000_000 * k;
+    let odometry = || odometry_topic(150, stamp);
+    let m = bag_refusal(
+        "names.mcap",
+        vec![
+            odometry(),
+            joint_topic(150, |_, ns| {
+                joint_state_cdr(ns, &["left", "right"], &[1.0, 2.0])
+            }),
+        ],
+    );
+    assert_names(
+        &m,
+        &[
+            "names.mcap",
+            "`/joint_states` message 1",
+            "[left, right]",
+            "right_wheel",
+        ],
+    );
+    let m = bag_refusal(
+        "missing_velocity.mcap",
+        vec![
+            odometry(),
+            joint_topic(150, |k, ns| {
+                let v: &[f64] = if k == 6 { &[] } else { &[1.0, 2.0] };
+                joint_state_cdr(ns, &["right_wheel", "left_wheel"], v)
+            }),
+        ],
+    );
+    assert_names(
+        &m,
+        &["`/joint_states` message 7", "`velocity`", "every message"],
+    );
+    let three = Enc::default()
+        .u32(0)
+        .u32(0)
+        .u32(3)
+        .f64s(&[1.0, 2.0, 3.0])
+        .payload();
+    let m = bag_refusal(
+        "three.mcap",
+        vec![
+            odometry(),
+            (
+                "/efforts",
+                "std_msgs/msg/Float64MultiArray",
+                "cdr",
+                vec![(1_000_000_000, three)],
+            ),
+        ],
+    );
+    assert_names(
+        &m,
+        &[
+            "three.mcap",
+            "`/efforts` message 1",
+            "3 values",
+            "[right, left]",
+        ],
+    );
+    let two = Enc::default()
+        .u32(0)
+        .u32(0)
+        .u32(2)
+        .f64s(&[1.0, 2.0])
+        .payload();
+    let m = bag_refusal(
+        "one_effort.mcap",
+        vec![
+            odometry(),
+            (
+                "/efforts",
+                "std_msgs/msg/Float64MultiArray",
+                "cdr",
+                vec![(1_000_000_000, two)],
+            ),
+        ],
+    );
+    assert_names(
+        &m,
+        &["one_effort.mcap", "`/efforts` messages: 1", "at least 2"],
+    );
+    let (topic, schema, _, messages) = odometry();
+    let m = bag_refusal("ros1.mcap", vec![(topic, schema, "ros1", messages)]);
+    assert_names(&m, &["ros1.mcap", "/odom", "`ros1`", "not `cdr`"]);
 }

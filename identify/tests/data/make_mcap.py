@@ -15,8 +15,9 @@ numbers and compare them exactly; the yaw goes through a quaternion (the test al
   (names in the order left_wheel, right_wheel), /wheel_efforts
   std_msgs/msg/Float64MultiArray [right, left], /cmd_vel geometry_msgs/msg/Twist; 150
   messages each, log_time 1 s + 20 ms k (the header stamps equal it).
-- stamped.mcap: /odom and /joint_states (with efforts) only, 120 messages, header stamps
-  5 s + 10 ms k, log_time 2, 3 or 4 ms later (k mod 3): the stamps must be the time.
+- stamped.mcap: /odom, /joint_states (with efforts) and /cmd_vel
+  geometry_msgs/msg/TwistStamped, 120 messages, header stamps 5 s + 10 ms k, log_time 2, 3
+  or 4 ms later (k mod 3): the stamps must be the time.
 - two_odom.mcap: /odom and /odom_filtered, both nav_msgs/msg/Odometry, 100 messages.
 - unknown.mcap: /chatter std_msgs/msg/String and /imu_temp std_msgs/msg/Float64 only.
 - nan_odom.mcap: /odom, 100 messages, twist.twist.linear.x NaN in message k = 42 (the 43rd).
@@ -62,6 +63,10 @@ FLOAT64_MULTI_ARRAY = (
     + SEP + "MSG: std_msgs/MultiArrayDimension\nstring label\nuint32 size\nuint32 stride\n"
 )
 TWIST_TOP = "geometry_msgs/Vector3 linear\ngeometry_msgs/Vector3 angular\n" + SEP + VECTOR3
+TWIST_STAMPED = (
+    "std_msgs/Header header\ngeometry_msgs/Twist twist\n" + SEP + HEADER + SEP + TWIST + SEP +
+    VECTOR3
+)
 
 
 def value_odom(k, shift=0.0):
@@ -118,83 +123,83 @@ def joints(k, ns):
     }
 
 
-def robot(path):
+def twist(k):
+    lin, ang = value_twist(k)
+    return {"linear": {"x": lin, "y": 0.0, "z": 0.0}, "angular": {"x": 0.0, "y": 0.0, "z": ang}}
+
+
+def efforts(k):
+    layout = {"dim": [{"label": "wheels", "size": 2, "stride": 2}], "data_offset": 0}
+    return {"layout": layout, "data": list(value_efforts(k))}
+
+
+def nan_at_42(k, ns):
+    msg = odometry(k, ns)
+    if k == 42:
+        msg["twist"]["twist"]["linear"]["x"] = math.nan
+    return msg
+
+
+def write_bag(path, schemas, n, messages):
+    """`n` rounds of `messages(k)`, a list of (topic, schema name, message, log_time ns);
+    `schemas` maps each schema name to its definition."""
     with open(path, "wb") as f:
         w = Writer(f)
-        s_odom = w.register_msgdef("nav_msgs/msg/Odometry", ODOMETRY)
-        s_js = w.register_msgdef("sensor_msgs/msg/JointState", JOINT_STATE)
-        s_eff = w.register_msgdef("std_msgs/msg/Float64MultiArray", FLOAT64_MULTI_ARRAY)
-        s_tw = w.register_msgdef("geometry_msgs/msg/Twist", TWIST_TOP)
-        for k in range(150):
-            ns = 1_000_000_000 + 20_000_000 * k
-            w.write_message("/odom", s_odom, odometry(k, ns), log_time=ns, sequence=k)
-            w.write_message("/joint_states", s_js, joints(k, ns), log_time=ns, sequence=k)
-            right, left = value_efforts(k)
-            layout = {"dim": [{"label": "wheels", "size": 2, "stride": 2}], "data_offset": 0}
-            w.write_message("/wheel_efforts", s_eff, {"layout": layout, "data": [right, left]},
-                            log_time=ns, sequence=k)
-            lin, ang = value_twist(k)
-            w.write_message("/cmd_vel", s_tw,
-                            {"linear": {"x": lin, "y": 0.0, "z": 0.0},
-                             "angular": {"x": 0.0, "y": 0.0, "z": ang}},
-                            log_time=ns, sequence=k)
+        registered = {name: w.register_msgdef(name, text) for name, text in schemas.items()}
+        for k in range(n):
+            for topic, schema, message, log_time in messages(k):
+                w.write_message(topic, registered[schema], message, log_time=log_time,
+                                sequence=k)
         w.finish()
 
 
-def stamped(path):
-    with open(path, "wb") as f:
-        w = Writer(f)
-        s_odom = w.register_msgdef("nav_msgs/msg/Odometry", ODOMETRY)
-        s_js = w.register_msgdef("sensor_msgs/msg/JointState", JOINT_STATE)
-        for k in range(120):
-            ns = 5_000_000_000 + 10_000_000 * k
-            late = ns + (2 + k % 3) * 1_000_000
-            w.write_message("/odom", s_odom, odometry(k, ns), log_time=late, sequence=k)
-            w.write_message("/joint_states", s_js, joints(k, ns), log_time=late + 1000,
-                            sequence=k)
-        w.finish()
+ODOM = "nav_msgs/msg/Odometry"
+JS = "sensor_msgs/msg/JointState"
+F64A = "std_msgs/msg/Float64MultiArray"
+TW = "geometry_msgs/msg/Twist"
+TWS = "geometry_msgs/msg/TwistStamped"
 
 
-def two_odom(path):
-    with open(path, "wb") as f:
-        w = Writer(f)
-        s_odom = w.register_msgdef("nav_msgs/msg/Odometry", ODOMETRY)
-        for k in range(100):
-            ns = 2_000_000_000 + 20_000_000 * k
-            w.write_message("/odom", s_odom, odometry(k, ns), log_time=ns)
-            w.write_message("/odom_filtered", s_odom, odometry(k, ns, shift=1.0), log_time=ns)
-        w.finish()
+def robot(k):
+    ns = 1_000_000_000 + 20_000_000 * k
+    return [("/odom", ODOM, odometry(k, ns), ns), ("/joint_states", JS, joints(k, ns), ns),
+            ("/wheel_efforts", F64A, efforts(k), ns), ("/cmd_vel", TW, twist(k), ns)]
 
 
-def unknown(path):
-    with open(path, "wb") as f:
-        w = Writer(f)
-        s_str = w.register_msgdef("std_msgs/msg/String", "string data\n")
-        s_f = w.register_msgdef("std_msgs/msg/Float64", "float64 data\n")
-        for k in range(5):
-            ns = 1_000_000_000 * (k + 1)
-            w.write_message("/chatter", s_str, {"data": f"hello {k}"}, log_time=ns)
-            w.write_message("/imu_temp", s_f, {"data": 20.0 + k}, log_time=ns)
-        w.finish()
+def stamped(k):
+    ns = 5_000_000_000 + 10_000_000 * k
+    late = ns + (2 + k % 3) * 1_000_000
+    command = {"header": {"stamp": stamp(ns), "frame_id": "base_link"}, "twist": twist(k)}
+    return [("/odom", ODOM, odometry(k, ns), late),
+            ("/joint_states", JS, joints(k, ns), late + 1000),
+            ("/cmd_vel", TWS, command, late + 2000)]
 
 
-def nan_odom(path):
-    with open(path, "wb") as f:
-        w = Writer(f)
-        s_odom = w.register_msgdef("nav_msgs/msg/Odometry", ODOMETRY)
-        for k in range(100):
-            ns = 1_000_000_000 + 20_000_000 * k
-            msg = odometry(k, ns)
-            if k == 42:
-                msg["twist"]["twist"]["linear"]["x"] = math.nan
-            w.write_message("/odom", s_odom, msg, log_time=ns)
-        w.finish()
+def odometry_only(topics):
+    """Message k of each of `topics` ({topic: message k at ns}), every 20 ms from 2 s."""
+    def messages(k):
+        ns = 2_000_000_000 + 20_000_000 * k
+        return [(topic, ODOM, message(k, ns), ns) for topic, message in topics.items()]
+    return messages
+
+
+def unknown(k):
+    ns = 1_000_000_000 * (k + 1)
+    return [("/chatter", "std_msgs/msg/String", {"data": f"hello {k}"}, ns),
+            ("/imu_temp", "std_msgs/msg/Float64", {"data": 20.0 + k}, ns)]
 
 
 if __name__ == "__main__":
     out = Path(sys.argv[1] if len(sys.argv) > 1 else ".")
-    robot(out / "robot.mcap")
-    stamped(out / "stamped.mcap")
-    two_odom(out / "two_odom.mcap")
-    unknown(out / "unknown.mcap")
-    nan_odom(out / "nan_odom.mcap")
+    write_bag(out / "robot.mcap",
+              {ODOM: ODOMETRY, JS: JOINT_STATE, F64A: FLOAT64_MULTI_ARRAY, TW: TWIST_TOP},
+              150, robot)
+    write_bag(out / "stamped.mcap", {ODOM: ODOMETRY, JS: JOINT_STATE, TWS: TWIST_STAMPED},
+              120, stamped)
+    write_bag(out / "two_odom.mcap", {ODOM: ODOMETRY}, 100,
+              odometry_only({"/odom": odometry,
+                             "/odom_filtered": lambda k, ns: odometry(k, ns, 1.0)}))
+    write_bag(out / "unknown.mcap",
+              {"std_msgs/msg/String": "string data\n", "std_msgs/msg/Float64": "float64 data\n"},
+              5, unknown)
+    write_bag(out / "nan_odom.mcap", {ODOM: ODOMETRY}, 100, odometry_only({"/odom": nan_at_42}))

@@ -2,7 +2,7 @@
 //!
 //! The file is read with the `mcap` crate (chunks compressed with zstd or lz4 included);
 //! the messages, CDR-encoded ([`cdr`]), are decoded by [`messages`]. A topic is chosen by
-//! its schema, for each of the [`TOPIC_KEYS`](crate::log::columns::TOPIC_KEYS):
+//! its schema, for each of the [`TOPIC_KEYS`]:
 //!
 //! | key | schema | signals |
 //! | --- | --- | --- |
@@ -10,7 +10,7 @@
 //! | `joint_states` | `sensor_msgs/msg/JointState` | `omega_r`, `omega_l` (velocity), `tau_r`, `tau_l` (effort) of the joints named `right_wheel`, `left_wheel` |
 //! | `effort` | `std_msgs/msg/Float64MultiArray` | `tau_r`, `tau_l` from `data = [right, left]` |
 //! | `wheel_speeds` | `std_msgs/msg/Float64MultiArray` | `omega_r`, `omega_l` from `data = [right, left]` |
-//! | `cmd_vel` | `geometry_msgs/msg/Twist` | `v_cmd` (`linear.x`), `w_cmd` (`angular.z`) |
+//! | `cmd_vel` | `geometry_msgs/msg/Twist` or `TwistStamped` | `v_cmd` (`linear.x`), `w_cmd` (`angular.z`) |
 //!
 //! A key the `--columns` map gives (`odom=/odom`) takes that topic; a key it does not give
 //! takes the one topic of its schema that no other key took, and several such topics are
@@ -75,14 +75,28 @@ impl Topic {
     }
 }
 
-/// The schema each topic key takes.
-fn kind_of(key: &str) -> Kind {
+/// The schemas each topic key takes.
+fn kinds(key: &str) -> &'static [Kind] {
     match key {
-        "odom" => Kind::Odometry,
-        "joint_states" => Kind::JointState,
-        "cmd_vel" => Kind::Twist,
-        _ => Kind::Float64MultiArray,
+        "odom" => &[Kind::Odometry],
+        "joint_states" => &[Kind::JointState],
+        "cmd_vel" => &[Kind::Twist, Kind::TwistStamped],
+        _ => &[Kind::Float64MultiArray],
     }
+}
+
+/// The kind of a topic of schema `schema`, if `key` takes it.
+fn taken(key: &str, schema: &str) -> Option<Kind> {
+    Kind::of(schema).filter(|k| kinds(key).contains(k))
+}
+
+/// The schemas `key` takes, in words.
+fn schemas(key: &str) -> String {
+    kinds(key)
+        .iter()
+        .map(|k| k.name())
+        .collect::<Vec<_>>()
+        .join(" or ")
 }
 
 /// Reads the MCAP at `path`.
@@ -126,7 +140,7 @@ pub fn read(path: &Path, columns: &ColumnMap) -> Result<Log, LogError> {
     }
     let Some(base) = ["odom", "joint_states"]
         .iter()
-        .find_map(|b| chosen.iter().position(|(k, _)| k == b))
+        .find_map(|b| chosen.iter().position(|(k, _, _)| k == b))
     else {
         return Err(refused(format!(
             "has no {} nor {} topic to give the time base and the velocities (taken: {}); \
@@ -135,13 +149,13 @@ pub fn read(path: &Path, columns: &ColumnMap) -> Result<Log, LogError> {
             Kind::JointState.name(),
             chosen
                 .iter()
-                .map(|(_, t)| t.shown())
+                .map(|(_, t, _)| t.shown())
                 .collect::<Vec<_>>()
                 .join(", ")
         )));
     };
     let mut decoded = Vec::new();
-    for (key, topic) in &chosen {
+    for (key, topic, kind) in &chosen {
         if topic.encoding != "cdr" {
             return Err(refused(format!(
                 "topic {} is encoded as `{}`, not `cdr`: only ROS 2 bags are read; convert \
@@ -150,8 +164,8 @@ pub fn read(path: &Path, columns: &ColumnMap) -> Result<Log, LogError> {
                 topic.encoding
             )));
         }
-        let efforts_taken = chosen.iter().any(|(k, _)| k == "effort");
-        decoded.push(decode(&source, key, topic, efforts_taken)?);
+        let efforts_taken = chosen.iter().any(|(k, _, _)| k == "effort");
+        decoded.push(decode(&source, key, topic, *kind, efforts_taken)?);
     }
     let stamped = decoded.iter().all(|d| d.stamps.iter().all(Option::is_some));
     let times: Vec<Vec<i128>> = decoded
@@ -220,14 +234,16 @@ fn topics(path: &Path, source: &str) -> Result<Vec<Topic>, LogError> {
     Ok(topics)
 }
 
-/// The topic each key takes (see the [module](self)), in [`TOPIC_KEYS`] order; refused (in
-/// words) for a named topic that is absent or of another schema, or several topics a key
-/// could take.
-fn choose<'t>(topics: &'t [Topic], map: &ColumnMap) -> Result<Vec<(String, &'t Topic)>, String> {
+/// The topic each key takes (see the [module](self)), with its kind, in [`TOPIC_KEYS`]
+/// order; refused (in words) for a named topic that is absent or of another schema, or
+/// several topics a key could take.
+fn choose<'t>(
+    topics: &'t [Topic],
+    map: &ColumnMap,
+) -> Result<Vec<(String, &'t Topic, Kind)>, String> {
     let named: Vec<&str> = map.entries().iter().map(|(_, t)| t.as_str()).collect();
     let mut chosen = Vec::new();
     for (key, _) in TOPIC_KEYS {
-        let kind = kind_of(key);
         if let Some(name) = map.get(key) {
             let Some(topic) = topics.iter().find(|t| t.name == name) else {
                 return Err(format!(
@@ -239,33 +255,34 @@ fn choose<'t>(topics: &'t [Topic], map: &ColumnMap) -> Result<Vec<(String, &'t T
                         .join(", ")
                 ));
             };
-            if Kind::of(&topic.schema) != Some(kind) {
+            let Some(kind) = taken(key, &topic.schema) else {
                 return Err(format!(
                     "--columns {key}={name}: the topic is {}, where `{key}` reads {}",
                     topic.shown(),
-                    kind.name()
+                    schemas(key)
                 ));
-            }
-            chosen.push((key.to_string(), topic));
+            };
+            chosen.push((key.to_string(), topic, kind));
         } else if key != "wheel_speeds" {
-            let free: Vec<&Topic> = topics
+            let free: Vec<(&Topic, Kind)> = topics
                 .iter()
-                .filter(|t| Kind::of(&t.schema) == Some(kind) && !named.contains(&t.name.as_str()))
+                .filter(|t| !named.contains(&t.name.as_str()))
+                .filter_map(|t| Some((t, taken(key, &t.schema)?)))
                 .collect();
             match free.as_slice() {
                 [] => {}
-                [one] => chosen.push((key.to_string(), *one)),
+                [(one, kind)] => chosen.push((key.to_string(), *one, *kind)),
                 several => {
                     return Err(format!(
                         "has {} {} topics ({}); pick one with --columns {key}={}",
                         several.len(),
-                        kind.name(),
+                        schemas(key),
                         several
                             .iter()
-                            .map(|t| t.name.as_str())
+                            .map(|(t, _)| t.name.as_str())
                             .collect::<Vec<_>>()
                             .join(", "),
-                        several[0].name
+                        several[0].0.name
                     ))
                 }
             }
@@ -284,121 +301,145 @@ struct Decoded {
     log_times: Vec<u64>,
 }
 
-/// Decodes the messages of `topic`, taken for `key`.
+/// The signals read for `key`, each with its message field.
+fn fields(key: &str) -> &'static [(Signal, &'static str)] {
+    match key {
+        "odom" => &[
+            (Signal::X, "pose.pose.position.x"),
+            (Signal::Y, "pose.pose.position.y"),
+            (Signal::Phi, "pose.pose.orientation (yaw)"),
+            (Signal::V, "twist.twist.linear.x"),
+            (Signal::W, "twist.twist.angular.z"),
+        ],
+        "joint_states" => &[
+            (Signal::OmegaR, "velocity[right_wheel]"),
+            (Signal::OmegaL, "velocity[left_wheel]"),
+            (Signal::TauR, "effort[right_wheel]"),
+            (Signal::TauL, "effort[left_wheel]"),
+        ],
+        "effort" => &[
+            (Signal::TauR, "data[0] (right)"),
+            (Signal::TauL, "data[1] (left)"),
+        ],
+        "wheel_speeds" => &[
+            (Signal::OmegaR, "data[0] (right)"),
+            (Signal::OmegaL, "data[1] (left)"),
+        ],
+        _ => &[(Signal::VCmd, "linear.x"), (Signal::WCmd, "angular.z")],
+    }
+}
+
+/// One message's stamp and the values of [`fields`]`(key)`; refused (in words) for a
+/// payload that does not decode, a `Float64MultiArray` of other than two values, or a
+/// joint state without the wheel joints. `has` says whether the joint states have
+/// velocities and efforts (set from the first message; later ones must agree).
+fn row(
+    key: &str,
+    kind: Kind,
+    payload: &[u8],
+    first: bool,
+    has: &mut [bool; 2],
+) -> Result<(Option<i128>, Vec<f64>), String> {
+    let mut c = Cdr::new(payload)?;
+    Ok(match kind {
+        Kind::Odometry => {
+            let o = messages::odometry(&mut c)?;
+            (o.stamp, vec![o.x, o.y, o.yaw, o.v, o.w])
+        }
+        Kind::Twist => {
+            let (v, w) = messages::twist(&mut c)?;
+            (None, vec![v, w])
+        }
+        Kind::TwistStamped => {
+            let (stamp, (v, w)) = messages::twist_stamped(&mut c)?;
+            (stamp, vec![v, w])
+        }
+        Kind::Float64MultiArray => {
+            let data = messages::float64_multi_array(&mut c)?;
+            if data.len() != 2 {
+                return Err(format!(
+                    "has {} values in `data`; `{key}` reads [right, left]",
+                    data.len()
+                ));
+            }
+            (None, data)
+        }
+        Kind::JointState => {
+            let j = messages::joint_state(&mut c)?;
+            (j.stamp, wheels(&j, first, has)?)
+        }
+    })
+}
+
+/// The right and left wheels' velocity, then effort, of a joint state (zero where `has`
+/// says the log has none).
+fn wheels(j: &messages::JointState, first: bool, has: &mut [bool; 2]) -> Result<Vec<f64>, String> {
+    let at = |wheel: &str| {
+        j.name.iter().position(|n| n == wheel).ok_or_else(|| {
+            format!(
+                "names the joints [{}], without `{wheel}`; name the wheel joints right_wheel \
+                 and left_wheel",
+                j.name.join(", ")
+            )
+        })
+    };
+    let (r, l) = (at("right_wheel")?, at("left_wheel")?);
+    let mut row = Vec::with_capacity(4);
+    for (f, (array, what)) in [(&j.velocity, "velocity"), (&j.effort, "effort")]
+        .into_iter()
+        .enumerate()
+    {
+        if first {
+            has[f] = !array.is_empty();
+        }
+        if has[f] == array.is_empty() {
+            return Err(format!(
+                "has {} `{what}` values where message 1 has {}; log the same fields in every \
+                 message",
+                array.len(),
+                if has[f] { "them" } else { "none" }
+            ));
+        }
+        if has[f] && array.len() != j.name.len() {
+            return Err(format!(
+                "has {} `{what}` values for {} joint names; give one per joint",
+                array.len(),
+                j.name.len()
+            ));
+        }
+        row.extend(if has[f] {
+            [array[r], array[l]]
+        } else {
+            [0.0; 2]
+        });
+    }
+    Ok(row)
+}
+
+/// Decodes the messages of `topic`, of `kind`, taken for `key` (a joint state's efforts are
+/// dropped when `efforts_taken`).
 fn decode(
     source: &str,
     key: &str,
     topic: &Topic,
+    kind: Kind,
     efforts_taken: bool,
 ) -> Result<Decoded, LogError> {
     let row_name = format!("`{}` message", topic.name);
-    let fields: Vec<(Signal, String)> = match key {
-        "odom" => vec![
-            (Signal::X, "pose.pose.position.x".into()),
-            (Signal::Y, "pose.pose.position.y".into()),
-            (Signal::Phi, "pose.pose.orientation (yaw)".into()),
-            (Signal::V, "twist.twist.linear.x".into()),
-            (Signal::W, "twist.twist.angular.z".into()),
-        ],
-        "joint_states" => vec![
-            (Signal::OmegaR, "velocity[right_wheel]".into()),
-            (Signal::OmegaL, "velocity[left_wheel]".into()),
-            (Signal::TauR, "effort[right_wheel]".into()),
-            (Signal::TauL, "effort[left_wheel]".into()),
-        ],
-        "effort" => vec![
-            (Signal::TauR, "data[0] (right)".into()),
-            (Signal::TauL, "data[1] (left)".into()),
-        ],
-        "wheel_speeds" => vec![
-            (Signal::OmegaR, "data[0] (right)".into()),
-            (Signal::OmegaL, "data[1] (left)".into()),
-        ],
-        _ => vec![
-            (Signal::VCmd, "linear.x".into()),
-            (Signal::WCmd, "angular.z".into()),
-        ],
-    };
+    let fields = fields(key);
     let n = topic.messages.len();
     let mut values: Vec<Vec<f64>> = vec![Vec::with_capacity(n); fields.len()];
     let mut stamps = Vec::with_capacity(n);
-    // For joint states: whether the first message has velocities, efforts.
     let mut has = [true, true];
     for (i, (_, payload)) in topic.messages.iter().enumerate() {
-        let bad = |message: String| LogError::Value {
-            source_name: source.into(),
-            place: format!("{row_name} {}", i + 1),
-            column: topic.schema.clone(),
-            message,
-        };
-        let mut c = Cdr::new(payload).map_err(&bad)?;
-        let row: Vec<f64> = match kind_of(key) {
-            Kind::Odometry => {
-                let o = messages::odometry(&mut c).map_err(&bad)?;
-                stamps.push(o.stamp);
-                vec![o.x, o.y, o.yaw, o.v, o.w]
-            }
-            Kind::Twist => {
-                let (v, w) = messages::twist(&mut c).map_err(&bad)?;
-                stamps.push(None);
-                vec![v, w]
-            }
-            Kind::Float64MultiArray => {
-                let data = messages::float64_multi_array(&mut c).map_err(&bad)?;
-                stamps.push(None);
-                if data.len() != 2 {
-                    return Err(bad(format!(
-                        "has {} values in `data`; `{key}` reads [right, left]",
-                        data.len()
-                    )));
-                }
-                data
-            }
-            Kind::JointState => {
-                let j = messages::joint_state(&mut c).map_err(&bad)?;
-                stamps.push(j.stamp);
-                let at = |wheel: &str| {
-                    j.name.iter().position(|n| n == wheel).ok_or_else(|| {
-                        bad(format!(
-                            "names the joints [{}], without `{wheel}`; name the wheel joints \
-                             right_wheel and left_wheel",
-                            j.name.join(", ")
-                        ))
-                    })
-                };
-                let (r, l) = (at("right_wheel")?, at("left_wheel")?);
-                let mut row = Vec::new();
-                for (f, (array, what)) in [(&j.velocity, "velocity"), (&j.effort, "effort")]
-                    .into_iter()
-                    .enumerate()
-                {
-                    if i == 0 {
-                        has[f] = !array.is_empty();
-                    }
-                    if has[f] != !array.is_empty() {
-                        return Err(bad(format!(
-                            "has {} `{what}` values where message 1 has {}; log the same \
-                             fields in every message",
-                            array.len(),
-                            if has[f] { "them" } else { "none" }
-                        )));
-                    }
-                    if has[f] && array.len() != j.name.len() {
-                        return Err(bad(format!(
-                            "has {} `{what}` values for {} joint names; give one per joint",
-                            array.len(),
-                            j.name.len()
-                        )));
-                    }
-                    row.extend(if has[f] {
-                        [array[r], array[l]]
-                    } else {
-                        [0.0; 2]
-                    });
-                }
-                row
-            }
-        };
+        let (stamp, row) =
+            row(key, kind, payload, i == 0, &mut has).map_err(|message| LogError::Value {
+                source_name: source.into(),
+                place: format!("{row_name} {}", i + 1),
+                column: topic.schema.clone(),
+                message,
+            })?;
+        stamps.push(stamp);
         for (column, x) in values.iter_mut().zip(row) {
             column.push(x);
         }
@@ -408,11 +449,11 @@ fn decode(
         _ => true,
     };
     let columns = fields
-        .into_iter()
+        .iter()
         .zip(values)
         .enumerate()
         .filter(|(f, _)| keep(*f))
-        .map(|(_, ((signal, field), values))| Column {
+        .map(|(_, (&(signal, field), values))| Column {
             signal,
             name: format!("{} {field}", topic.name),
             values,
