@@ -112,7 +112,7 @@ pub fn replay(scenario: &Scenario, log: &Log, from: usize) -> Result<Replay, Ide
     let mut time = Vec::with_capacity(n);
     let mut out: Vec<Vec<f64>> = vec![Vec::with_capacity(n); 2 + states.len() + 2];
     let (dt, still) = (log.dt(), StagePerturbations::default());
-    for k in from..log.len() {
+    for (k, (&right, &left)) in u[0].iter().zip(u[1]).enumerate().skip(from) {
         let t = log.time(k);
         time.push(t);
         out[0].push(x.nu[0]);
@@ -127,7 +127,7 @@ pub fn replay(scenario: &Scenario, log: &Log, from: usize) -> Result<Replay, Ide
         if k + 1 == log.len() {
             break;
         }
-        let input = plant.actuate(&Vec2::new(u[0][k], u[1][k]));
+        let input = plant.actuate(&Vec2::new(right, left));
         plant.hold(&mut x, &input);
         x = rk4_step(plant, t, dt, &x, z, &input, &still);
         let internal = states
@@ -197,12 +197,21 @@ mod tests {
         for (k, &t) in out.time.iter().enumerate() {
             let v = 0.4 * t / (r * m);
             let w = b * 0.2 * t / (r * i);
-            assert!((out.get(Signal::V).unwrap()[k] - v).abs() < 1e-12, "v at {t}");
-            assert!((out.get(Signal::W).unwrap()[k] - w).abs() < 1e-12, "w at {t}");
+            assert!(
+                (out.get(Signal::V).unwrap()[k] - v).abs() < 1e-12,
+                "v at {t}"
+            );
+            assert!(
+                (out.get(Signal::W).unwrap()[k] - w).abs() < 1e-12,
+                "w at {t}"
+            );
         }
         // The wheel speeds of rolling without slip, `(v +- b w) / r`.
         let k = 999;
-        let (v, w) = (out.get(Signal::V).unwrap()[k], out.get(Signal::W).unwrap()[k]);
+        let (v, w) = (
+            out.get(Signal::V).unwrap()[k],
+            out.get(Signal::W).unwrap()[k],
+        );
         assert!((out.get(Signal::OmegaR).unwrap()[k] - (v + b * w) / r).abs() < 1e-12);
     }
 
@@ -226,8 +235,14 @@ mod tests {
         for (k, &t) in out.time.iter().enumerate() {
             let v = f / dv * (1.0 - (-dv * t / m).exp());
             let w = moment / dw * (1.0 - (-dw * t / i).exp());
-            assert!((out.get(Signal::V).unwrap()[k] - v).abs() < 1e-9, "v at {t}");
-            assert!((out.get(Signal::W).unwrap()[k] - w).abs() < 1e-9, "w at {t}");
+            assert!(
+                (out.get(Signal::V).unwrap()[k] - v).abs() < 1e-9,
+                "v at {t}"
+            );
+            assert!(
+                (out.get(Signal::W).unwrap()[k] - w).abs() < 1e-9,
+                "w at {t}"
+            );
         }
     }
 
@@ -247,11 +262,16 @@ mod tests {
         fn observe(&mut self, s: &Sample) {
             self.t.push(s.t);
             let p = &s.state.pose;
-            let rigid = [p.x, p.y, p.phi, s.state.nu[0], s.state.nu[1]];
-            let row = rigid
-                .iter()
-                .chain(&[s.applied[0], s.applied[1]])
-                .chain(s.internal);
+            let rigid = [
+                p.x,
+                p.y,
+                p.phi,
+                s.state.nu[0],
+                s.state.nu[1],
+                s.applied[0],
+                s.applied[1],
+            ];
+            let row = rigid.iter().chain(s.internal);
             for (c, &x) in self.columns.iter_mut().zip(row) {
                 c.push(x);
             }
@@ -260,8 +280,10 @@ mod tests {
 
     /// On the realistic robot's plant (DC motors behind a 20 ms delay, wheels that slip,
     /// internal wheel speeds and lateral velocity), the replay on the applied torques of a
-    /// closed-loop run of `wmr`'s simulator retraces that run: the same plant and integrator
-    /// held on the same inputs agree to rounding.
+    /// closed-loop run of `wmr`'s simulator retraces that run: from the run's start (the
+    /// same plant and integrator held on the same inputs) to rounding; from 0.5 s in, where
+    /// the log has the wheel speeds but not the lateral velocity (started at 0 by rolling
+    /// without slip), to within what that start costs (measured: 2.6e-6 in m/s, rad/s).
     #[test]
     fn retraces_the_simulators_run_of_a_slipping_robot() {
         let mut s = wmr_scenarios::builtin("realistic-asmdc").expect("a built-in");
@@ -281,16 +303,24 @@ mod tests {
         }
         let dt = rec.t[1] - rec.t[0];
         let log = Log::uniform("<simulated>", rec.t[0], dt, columns).expect("a valid log");
-        let from = 500;
-        let out = replay(&s, &log, from).expect("replays");
-        let mut worst = 0.0f64;
-        for sig in [Signal::V, Signal::W, Signal::OmegaR, Signal::OmegaL] {
-            let (a, b) = (out.get(sig).expect("replayed"), log.get(sig).expect("logged"));
-            for k in 0..a.len() {
-                worst = worst.max((a[k] - b[from + k]).abs());
+        for (from, tolerance) in [(0, 1e-12), (500, 1e-5)] {
+            let out = replay(&s, &log, from).expect("replays");
+            let mut worst = 0.0f64;
+            for sig in [Signal::V, Signal::W, Signal::OmegaR, Signal::OmegaL] {
+                let (a, b) = (
+                    out.get(sig).expect("replayed"),
+                    log.get(sig).expect("logged"),
+                );
+                assert_eq!(a.len(), log.len() - from);
+                for k in 0..a.len() {
+                    worst = worst.max((a[k] - b[from + k]).abs());
+                }
             }
+            assert!(
+                worst < tolerance,
+                "from sample {from}: the replay departs from the run by {worst:e}"
+            );
         }
-        assert!(worst < 1e-9, "replay departs from the run by {worst:e}");
     }
 
     #[test]
@@ -304,6 +334,9 @@ mod tests {
         .expect("a valid log");
         let e = replay(&paper_with(DifferentialDrive::default()), &log, 0).unwrap_err();
         let text = e.to_string();
-        assert!(text.contains("run.csv") && text.contains("`tau_r`"), "{text}");
+        assert!(
+            text.contains("run.csv") && text.contains("`tau_r`"),
+            "{text}"
+        );
     }
 }
