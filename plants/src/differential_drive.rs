@@ -486,17 +486,18 @@ mod tests {
     #[test]
     fn friction_dissipates_its_power_and_scales_by_name() {
         // The torques' power tau . omega minus the friction's F_f v + M_f w is the rate of the
-        // kinetic energy (m v^2 + I w^2 + 2 J omega^2 / 2 ...) / 2.
-        let mut plant = DifferentialDrive::default();
-        plant.wheel_inertia = 1e-3;
-        let f = Friction {
-            viscous_v: 0.4,
-            viscous_w: 0.05,
-            coulomb_v: 0.3,
-            coulomb_w: 0.02,
-            ..Friction::default()
+        // kinetic energy (m v^2 + I w^2 + J (omega_r^2 + omega_l^2)) / 2.
+        let mut plant = DifferentialDrive {
+            wheel_inertia: 1e-3,
+            friction: Some(Friction {
+                viscous_v: 0.4,
+                viscous_w: 0.05,
+                coulomb_v: 0.3,
+                coulomb_w: 0.02,
+                ..Friction::default()
+            }),
+            ..DifferentialDrive::default()
         };
-        plant.friction = Some(f);
         let x = PlantState {
             pose: Pose::new(0.0, 0.0, 0.0),
             nu: Vec2::new(0.02, -0.3),
