@@ -336,6 +336,10 @@ fn a_bad_row_is_refused_naming_the_file_line_and_column() {
         let m = refusal(name, &broken(k, bad), columns);
         assert_names(&m, &[name]);
         assert_names(&m, parts);
+        // The same file with Windows line endings: the same lines named.
+        let crlf = broken(k, bad).replace('\n', "\r\n");
+        let m = refusal(&format!("crlf_{name}"), &crlf, columns);
+        assert_names(&m, parts);
     }
 }
 

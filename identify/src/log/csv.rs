@@ -24,10 +24,10 @@ pub fn read(path: &Path, columns: &ColumnMap) -> Result<Log, LogError> {
         source_name: source.clone(),
         message,
     };
-    let mut reader = ::csv::ReaderBuilder::new()
-        .buffer_capacity(1 << 16)
-        .from_path(path)
-        .map_err(|e| io(format!("cannot be read ({e}); check the path")))?;
+    let bytes =
+        std::fs::read(path).map_err(|e| io(format!("cannot be read ({e}); check the path")))?;
+    let mut lines = Lines::new(&bytes);
+    let mut reader = ::csv::ReaderBuilder::new().from_reader(bytes.as_slice());
     let header: Vec<String> = reader
         .headers()
         .map_err(|e| io(format!("line 1, the header, cannot be read: {e}")))?
@@ -52,9 +52,9 @@ pub fn read(path: &Path, columns: &ColumnMap) -> Result<Log, LogError> {
     let mut record = ::csv::ByteRecord::new();
     while reader
         .read_byte_record(&mut record)
-        .map_err(|e| io(record_error(&e, header.len())))?
+        .map_err(|e| io(record_error(&e, header.len(), &bytes)))?
     {
-        let line = record.position().map_or(0, |p| p.line() as usize);
+        let line = lines.at(record.position().map_or(0, |p| p.byte() as usize));
         let number = |j: usize| -> Result<f64, LogError> {
             let bytes = record.get(j).unwrap_or_default();
             let text = String::from_utf8_lossy(bytes);
@@ -162,14 +162,50 @@ pub fn pick(
     Ok((time, picked))
 }
 
+/// The file's line of a byte offset: 1 + the newlines before it, counted forward from the
+/// last offset asked (records come in order). The csv crate's own line count misses one
+/// line in a file with `\r\n` endings (so does its byte offset, by one byte: see
+/// [`Lines::at`]), so lines are counted here.
+struct Lines<'a> {
+    bytes: &'a [u8],
+    at: usize,
+    line: usize,
+}
+
+impl<'a> Lines<'a> {
+    fn new(bytes: &'a [u8]) -> Self {
+        Self {
+            bytes,
+            at: 0,
+            line: 1,
+        }
+    }
+
+    /// The line of the record whose position is the byte `offset` (at or after the last
+    /// offset asked). After a `\r\n` the csv crate's offset is the `\n`'s: a record starts
+    /// at its first byte that ends no line.
+    fn at(&mut self, offset: usize) -> usize {
+        let mut end = offset.clamp(self.at, self.bytes.len());
+        while end < self.bytes.len() && matches!(self.bytes[end], b'\r' | b'\n') {
+            end += 1;
+        }
+        self.line += self.bytes[self.at..end]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        self.at = end;
+        self.line
+    }
+}
+
 /// A record that cannot be read, in words: its line, and for a row of the wrong length the
 /// fields it has and the header's.
-fn record_error(e: &::csv::Error, fields: usize) -> String {
+fn record_error(e: &::csv::Error, fields: usize, bytes: &[u8]) -> String {
     match e.kind() {
         ::csv::ErrorKind::UnequalLengths { pos, len, .. } => format!(
             "line {} has {len} fields where the header has {fields}; give every row the \
              header's columns",
-            pos.as_ref().map_or(0, |p| p.line())
+            Lines::new(bytes).at(pos.as_ref().map_or(0, |p| p.byte() as usize))
         ),
         _ => format!("{e}; repair the file"),
     }
