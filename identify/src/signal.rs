@@ -39,7 +39,7 @@ pub enum Signal {
 }
 
 impl Signal {
-    /// Every signal, in a fixed order (the index of [`Signal::index`]).
+    /// Every signal, in a fixed order (the order logs list them in).
     pub const ALL: [Signal; 15] = [
         Signal::X,
         Signal::Y,
@@ -57,11 +57,6 @@ impl Signal {
         Signal::VCmd,
         Signal::WCmd,
     ];
-
-    /// Its position in [`Signal::ALL`].
-    pub fn index(self) -> usize {
-        self as usize
-    }
 
     /// The canonical name: `wmr`'s trace column, the key of a `--columns` map.
     pub fn name(self) -> &'static str {
